@@ -1,0 +1,1 @@
+"""UM-CVAE (Zhong et al., ECCV 2022): data, body, model, training, evaluation and ONNX export."""
