@@ -136,6 +136,17 @@ def select(name: str, part1: list[ClipRef], part2: list[ClipRef]):
     return clips, tuple(actions), tuple(styles)
 
 
+def first_per_action(clips: list[ClipRef], n: int) -> list[ClipRef]:
+    """At most n clips of each content, taken round-robin over styles (quick checks, CI)."""
+    ordered = sorted(clips, key=lambda c: (c.path.stem.rsplit("_", 1)[-1], c.name))
+    kept, count = [], {}
+    for c in ordered:
+        if count.get(c.content, 0) < n:
+            count[c.content] = count.get(c.content, 0) + 1
+            kept.append(c)
+    return sorted(kept, key=lambda c: c.name)
+
+
 def split_clips(clips: list[ClipRef], fraction: float = TEST_FRACTION) -> np.ndarray:
     """[C] int8 (1 = test): stratified by (dataset part, content), spread over styles, see
     umcvae.data.split. Stratifying by part keeps bandai10's split identical to bandai18's
@@ -249,6 +260,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fps", type=float, default=float(DEFAULT_FPS))
     ap.add_argument("--only", choices=("bandai10", "bandai18"), action="append")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--per-action", type=int, default=0,
+                    help="keep at most N clips per action (a small set for quick checks; 0 = all)")
     ap.add_argument("--body", type=Path, default=None,
                     help="body asset for leg length/rest (default public/models/body.glb if present)")
     args = ap.parse_args(argv)
@@ -271,6 +284,9 @@ def main(argv=None) -> int:
 
     wanted, seen = [], set()
     selections = {n: select(n, part1, part2) for n in names}
+    if args.per_action:
+        selections = {n: (first_per_action(clips, args.per_action), a, st)
+                      for n, (clips, a, st) in selections.items()}
     for clips, _, _ in selections.values():
         for c in clips:
             if c.name not in seen:

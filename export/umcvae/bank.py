@@ -1,0 +1,157 @@
+"""The FiLM bank (paper 3.1): FiLM parameters precomputed offline from the training sequences.
+
+    python -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out runs/bandai10/film_bank.npz
+
+The action-aware encoder reads labelled training windows (label + motion, cut and canonicalised
+as in training, every `--stride` frames of every train clip) and the FiLM generator turns each
+into (gamma, beta). Per (action, style) at most `--per-group` entries are kept, chosen by
+farthest-point sampling on (gamma, beta) from the group's medoid, so the kept entries cover the
+group's spread instead of crowding around its mode. At generation a bank entry of the requested
+action is drawn at random (paper 3.1) or several are blended (paper 4.4).
+
+npz keys: film [N, 2*D] float32 (gamma then beta), action [N] int64, style [N] int64,
+clip [N] str, window_start [N] int64, action_names [A] str, style_names [S] str.
+For the "w/o FiLM" ablation the bank holds one row per action: gamma = 1, beta = b_action.
+"""
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import sys
+
+import numpy as np
+import torch
+
+from umcvae.io_utils import atomic_write_bytes
+from umcvae.model import UMCVAE, model_from_checkpoint
+from umcvae.train import repo_path
+from umcvae.train_utils.data import load_clips
+from umcvae.train_utils.windows import Clips, canonicalize
+
+BANK_KEYS = ("film", "action", "style", "clip", "window_start", "action_names", "style_names")
+
+
+def window_starts(length: int, frames: int, stride: int) -> np.ndarray:
+    """Start frames of the windows cut from a clip: every `stride` frames, the last one flush
+    with the clip's end; one window at 0 for clips shorter than `frames`."""
+    last = max(0, length - frames)
+    starts = np.arange(0, last + 1, stride)
+    if starts[-1] != last:
+        starts = np.append(starts, last)
+    return starts.astype(np.int64)
+
+
+def cut_windows(clips: Clips, frames: int, stride: int) -> tuple[np.ndarray, np.ndarray]:
+    """-> (clip index [W], window start [W]) over all clips."""
+    idx, start = [], []
+    for c in range(len(clips)):
+        s = window_starts(int(clips.length[c]), frames, stride)
+        idx.append(np.full(len(s), c))
+        start.append(s)
+    return np.concatenate(idx).astype(np.int64), np.concatenate(start)
+
+
+@torch.no_grad()
+def film_parameters(model: UMCVAE, clips: Clips, clip_idx: np.ndarray, starts: np.ndarray,
+                    batch: int = 256) -> np.ndarray:
+    """AAWE + FiLM generator on each window -> [W, 2*D] float32 (gamma then beta)."""
+    frames = model.cfg.window_frames
+    out = []
+    for i in range(0, len(clip_idx), batch):
+        ci, st = clip_idx[i:i + batch], starts[i:i + batch]
+        t = np.minimum(st[:, None] + np.arange(frames)[None, :], clips.length[ci][:, None] - 1)
+        motion = canonicalize(clips.frames[torch.from_numpy(clips.start[ci][:, None] + t)])
+        gamma, beta = model.modulation(motion, torch.from_numpy(clips.action[ci]))
+        out.append(torch.cat((gamma, beta), dim=1).numpy())
+    return np.concatenate(out).astype(np.float32)
+
+
+def farthest_point_order(x: np.ndarray, count: int) -> np.ndarray:
+    """Indices of `count` rows of x [n, d]: the medoid first, then each next row the farthest
+    from those chosen (deterministic)."""
+    x = x.astype(np.float64)
+    count = min(count, len(x))
+    first = int(np.argmin(np.linalg.norm(x - x.mean(0), axis=1)))
+    chosen = [first]
+    dist = np.linalg.norm(x - x[first], axis=1)
+    for _ in range(count - 1):
+        nxt = int(np.argmax(dist))
+        chosen.append(nxt)
+        dist = np.minimum(dist, np.linalg.norm(x - x[nxt], axis=1))
+    return np.asarray(chosen, dtype=np.int64)
+
+
+def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16) -> dict:
+    if not model.cfg.uses_aawe:  # "w/o FiLM": the modulation does not depend on motion
+        a = torch.arange(model.cfg.num_actions)
+        gamma, beta = model.modulation(None, a)
+        film = torch.cat((gamma, beta), 1).detach().numpy().astype(np.float32)
+        n = len(a)
+        return {"film": film, "action": a.numpy().astype(np.int64), "style": np.full(n, -1, np.int64),
+                "clip": np.asarray([""] * n), "window_start": np.zeros(n, np.int64),
+                "action_names": np.asarray(clips.action_names), "style_names": np.asarray(clips.style_names)}
+    clip_idx, starts = cut_windows(clips, model.cfg.window_frames, stride)
+    film = film_parameters(model, clips, clip_idx, starts)
+    keep = []
+    actions, styles = clips.action[clip_idx], clips.style[clip_idx]
+    for a in range(model.cfg.num_actions):
+        for s in range(len(clips.style_names)):
+            members = np.flatnonzero((actions == a) & (styles == s))
+            if len(members):
+                keep.append(members[farthest_point_order(film[members], per_group)])
+    keep = np.concatenate(keep)
+    return {"film": film[keep], "action": actions[keep].astype(np.int64), "style": styles[keep].astype(np.int64),
+            "clip": clips.name[clip_idx[keep]].astype(str), "window_start": starts[keep].astype(np.int64),
+            "action_names": np.asarray(clips.action_names), "style_names": np.asarray(clips.style_names)}
+
+
+def save_bank(bank: dict, path: str) -> None:
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **{k: bank[k] for k in BANK_KEYS})
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def load_bank(path: str) -> dict:
+    with np.load(path, allow_pickle=False) as f:
+        bank = {k: f[k] for k in f.files}
+    missing = [k for k in BANK_KEYS if k not in bank]
+    if missing:
+        raise ValueError(f"{path}: FiLM bank lacks {missing}; rebuild it with `python -m umcvae.bank`")
+    return bank
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
+    p.add_argument("--out", default="runs/bandai10/film_bank.npz")
+    p.add_argument("--dataset", help="dataset file (default: the checkpoint's training set)")
+    p.add_argument("--per-group", type=int, default=48, help="max entries per (action, style)")
+    p.add_argument("--stride", type=int, default=16, help="frames between windows of a clip")
+    p.add_argument("--copy-to", help="also write the bank here (e.g. export/checkpoints/film_bank_bandai10.npz)")
+    args = p.parse_args(argv)
+    if args.per_group < 1 or args.stride < 1:
+        p.error("--per-group and --stride must be >= 1")
+    if not os.path.exists(args.checkpoint):
+        print(f"error: checkpoint {args.checkpoint} not found (train with `python -m umcvae.train`)", file=sys.stderr)
+        return 2
+    torch.set_num_threads(os.cpu_count() or 1)
+    model, ckpt = model_from_checkpoint(args.checkpoint)
+    dataset = args.dataset or ckpt["config"]["train"]["dataset"]
+    clips = load_clips(repo_path(dataset), "train")
+    if len(clips.action_names) != model.cfg.num_actions:
+        print(f"error: {dataset} has {len(clips.action_names)} actions, the model {model.cfg.num_actions}", file=sys.stderr)
+        return 2
+    bank = build_bank(model, clips, args.per_group, args.stride)
+    for path in filter(None, (args.out, args.copy_to)):
+        save_bank(bank, path)
+    counts = np.bincount(bank["action"], minlength=model.cfg.num_actions)
+    print(json.dumps({"entries": int(len(bank["film"])), "dim": int(bank["film"].shape[1]),
+                      "per_action": dict(zip(map(str, bank["action_names"]), counts.tolist())),
+                      "float16_bytes": int(bank["film"].size * 2), "out": args.out}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,206 @@
+"""Export what the page loads: decoder.onnx, film_bank.bin and manifest.json (issue 5).
+
+`python -m umcvae.export [--checkpoint export/checkpoints/umcvae_bandai10.pt]
+                         [--bank export/checkpoints/film_bank_bandai10.npz] [--out public/models]`
+
+Every file is written atomically and the manifest last, with the sha256 of every file it names:
+a crashed export leaves the previous model intact, and a page that finds a hash mismatch refuses
+to run. Re-exporting the same checkpoint gives byte-identical files.
+"""
+import argparse
+import io
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+import onnx
+import torch
+
+from umcvae import skeleton
+from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.model import length_tensor, model_from_checkpoint
+
+DECODER_FILE = "decoder.onnx"
+BANK_FILE = "film_bank.bin"
+MANIFEST_FILE = "manifest.json"
+PARITY_LENGTHS = (40, 60, 120)
+PARITY_BATCHES = (1, 8)
+PARITY_TOLERANCE = 1e-4
+FLOAT16_TOLERANCE_M = 1e-3  # joint positions may move at most 1 mm when the bank is float16
+
+DATA_CREDIT = ("Bandai Namco Research Inc., Bandai-Namco-Research-Motiondataset, CC BY-NC 4.0 "
+               "(https://github.com/BandaiNamcoResearchInc/Bandai-Namco-Research-Motiondataset)")
+BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny package (NAVER, "
+               "code Apache-2.0), re-rigged to SMPL's 24 joints by umcvae.body.build")
+
+
+def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
+    """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
+    decoder.eval()
+    args = (torch.zeros(1, latent_dim), torch.ones(1, latent_dim), torch.zeros(1, latent_dim),
+            length_tensor(60))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, DECODER_FILE)
+        torch.onnx.export(
+            decoder, args, path, dynamo=False, opset_version=17,
+            input_names=["z", "gamma", "beta", "length"], output_names=["motion"],
+            dynamic_axes={"z": {0: "B"}, "gamma": {0: "B"}, "beta": {0: "B"}, "motion": {0: "B", 1: "T"}},
+        )
+        model = onnx.load(path)
+    # Drop what varies between runs or machines, so a re-export gives the same bytes.
+    model.producer_version = ""
+    model.doc_string = "UM-CVAE temporal decoder (FiLM + latent reinforcement inside)"
+    onnx.checker.check_model(model)
+    return model.SerializeToString(deterministic=True)
+
+
+def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, seed: int = 0) -> float:
+    """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES; raises above tolerance."""
+    import onnxruntime as ort
+    session = ort.InferenceSession(onnx_bytes, providers=["CPUExecutionProvider"])
+    gen = torch.Generator().manual_seed(seed)
+    worst = 0.0
+    for frames in PARITY_LENGTHS:
+        for batch in PARITY_BATCHES:
+            z = torch.randn(batch, latent_dim, generator=gen)
+            gamma = 1 + 0.3 * torch.randn(batch, latent_dim, generator=gen)
+            beta = 0.3 * torch.randn(batch, latent_dim, generator=gen)
+            with torch.no_grad():
+                ref = decoder(z, gamma, beta, length_tensor(frames)).numpy()
+            out = session.run(["motion"], {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
+                                           "length": np.array([frames], dtype=np.int64)})[0]
+            if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
+                raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
+            worst = max(worst, float(np.abs(out - ref).max()))
+    if worst > PARITY_TOLERANCE:
+        raise RuntimeError(f"ONNX decoder differs from torch by {worst:.2e} > {PARITY_TOLERANCE}")
+    return worst
+
+
+def choose_bank_dtype(decoder, film: np.ndarray, joints_fn, latent_dim: int, frames: int = 60) -> tuple[str, float]:
+    """float16 if decoding with the rounded bank moves no joint by more than 1 mm, else float32."""
+    gen = torch.Generator().manual_seed(1)
+    rows = film[np.linspace(0, len(film) - 1, num=min(len(film), 32)).astype(int)]
+    z = torch.randn(len(rows), latent_dim, generator=gen)
+    full = torch.as_tensor(rows, dtype=torch.float32)
+    half = torch.as_tensor(rows.astype(np.float16).astype(np.float32))
+    with torch.no_grad():
+        a = decoder(z, full[:, :latent_dim], full[:, latent_dim:], length_tensor(frames))
+        b = decoder(z, half[:, :latent_dim], half[:, latent_dim:], length_tensor(frames))
+    err = float(np.linalg.norm(joints_fn(a.numpy()) - joints_fn(b.numpy()), axis=-1).max())
+    return ("float16" if err <= FLOAT16_TOLERANCE_M else "float32"), err
+
+
+def load_bank(path: str) -> dict:
+    with np.load(path, allow_pickle=False) as f:
+        bank = {k: f[k] for k in f.files}
+    for key in ("film", "action", "style", "clip"):
+        if key not in bank:
+            raise ValueError(f"{path}: FiLM bank lacks key '{key}' (see umcvae.bank)")
+    if bank["film"].ndim != 2 or not np.isfinite(bank["film"]).all():
+        raise ValueError(f"{path}: 'film' must be a finite [N, 2*latent] array, got {bank['film'].shape}")
+    return bank
+
+
+def pretty(name: str) -> str:
+    return name.replace("-", " ").replace("_", " ").capitalize()
+
+
+def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np.ndarray,
+                   body_file: str, metrics, files: dict) -> dict:
+    action_names = [str(a) for a in bank["action_names"]]
+    style_names = [str(s) for s in bank["style_names"]]
+    starts = bank.get("window_start", np.zeros(len(bank["film"]), dtype=np.int64))
+    return {
+        "schema": "umcvae-manifest/1",
+        "fps": int(ckpt.get("fps", skeleton.DEFAULT_FPS)),
+        "actions": [{"id": i, "name": n, "label": pretty(n)} for i, n in enumerate(action_names)],
+        "styles": [{"id": i, "name": n, "label": pretty(n)} for i, n in enumerate(style_names)],
+        "skeleton": {"joints": list(skeleton.SMPL_JOINTS), "parents": list(skeleton.SMPL_PARENTS),
+                     "rest_joints_m": np.round(rest_joints.astype(np.float64), 6).tolist()},
+        "pose": {
+            "channels": skeleton.POSE_CHANNELS,
+            "layout": "24 x 6D joint rotation (joint-major, SMPL order), then root translation (3)",
+            "rot6d": skeleton.ROT6D,
+            "rot6d_detail": "first two columns of the 3x3 rotation matrix, first column first: R00 R10 R20 R01 R11 R21",
+            "rotation_frame": "local to the parent joint; rest = T-pose with world-aligned joint frames",
+            "translation": {"units": "m", "axes": "Y up, +Z forward, +X the body's left",
+                            "origin": "X and Z relative to frame 0; Y relative to the rest pelvis height"},
+        },
+        "decoder": {
+            "file": DECODER_FILE, "opset": 17,
+            "inputs": {"z": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
+                       "gamma": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
+                       "beta": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
+                       "length": {"dtype": "int64", "shape": [1]}},
+            "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
+            "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
+        },
+        "film_bank": {
+            "file": BANK_FILE, "dtype": bank_dtype, "count": int(len(bank["film"])),
+            "dim": int(bank["film"].shape[1]),
+            "layout": "row-major [count, dim], little-endian; each row: gamma (latent_dim) then beta (latent_dim)",
+            "entries": [{"action": int(a), "style": int(s), "clip": str(c), "start": int(w)}
+                        for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], starts)],
+        },
+        "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
+        "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
+                  "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),
+                  "final_losses": ckpt.get("final_losses"), "trained": bool(ckpt.get("steps"))},
+        "data": {"name": ckpt.get("dataset", "bandai10"),
+                 "source": "Bandai Namco Research Motion Dataset (dataset-2), retargeted to SMPL-24",
+                 "license": "CC BY-NC 4.0", "credit": DATA_CREDIT, "non_commercial": True,
+                 "notice": "The trained model inherits the data's licence: non-commercial use only."},
+        "metrics": metrics,
+        "files": files,
+    }
+
+
+def export(checkpoint: str, bank_path: str, out: str, body_file: str = "body.glb") -> dict:
+    from umcvae.motion_joints import JointsFromPoses
+    model, ckpt = model_from_checkpoint(checkpoint)
+    ckpt["_sha256"] = sha256_file(checkpoint)
+    cfg = model.cfg
+    decoder = model.decoder.eval()
+    onnx_bytes = decoder_onnx_bytes(decoder, cfg.latent_dim)
+    worst = check_parity(decoder, onnx_bytes, cfg.latent_dim)
+    bank = load_bank(bank_path)
+    body_path = os.path.join(out, body_file)
+    joints_fn = JointsFromPoses(body_path)
+    bank_dtype, f16_err = choose_bank_dtype(decoder, bank["film"], joints_fn, cfg.latent_dim)
+    bank_bytes = bank["film"].astype("<f2" if bank_dtype == "float16" else "<f4").tobytes(order="C")
+    metrics_path = os.path.join(out, "metrics.json")
+    metrics = json.load(open(metrics_path)) if os.path.exists(metrics_path) else None
+
+    atomic_write_bytes(os.path.join(out, DECODER_FILE), onnx_bytes)
+    atomic_write_bytes(os.path.join(out, BANK_FILE), bank_bytes)
+    files = {}
+    for name in (DECODER_FILE, BANK_FILE, body_file):
+        p = os.path.join(out, name)
+        files[name] = {"bytes": os.path.getsize(p), "sha256": sha256_file(p)}
+    manifest = build_manifest(ckpt, cfg, bank, bank_dtype, joints_fn.rest_joints, body_file, metrics, files)
+    atomic_write_json(os.path.join(out, MANIFEST_FILE), manifest)
+    return {"parity_max_abs": worst, "bank_dtype": bank_dtype, "float16_joint_error_m": f16_err,
+            "decoder_bytes": len(onnx_bytes), "bank_bytes": len(bank_bytes), "bank_count": len(bank["film"])}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
+    p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
+    p.add_argument("--out", default="public/models")
+    args = p.parse_args(argv)
+    for path in (args.checkpoint, args.bank):
+        if not os.path.exists(path):
+            print(f"error: {path} not found (train with `python -m umcvae.train`, then build the bank "
+                  f"with `python -m umcvae.bank`)", file=sys.stderr)
+            return 2
+    report = export(args.checkpoint, args.bank, args.out)
+    print(json.dumps(report, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

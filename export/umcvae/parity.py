@@ -1,0 +1,58 @@
+"""Golden decoder inputs and torch outputs for the parity tests (issue 5, section 2).
+
+`python -m umcvae.parity [--checkpoint export/checkpoints/umcvae_bandai10.pt] [--out tests/fixtures/parity]`
+
+Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {40, 60, 120} and
+B in {1, 8}, and `index.json` listing them. pytest checks onnxruntime (Python) against them and
+Vitest checks onnxruntime-web (Node, wasm) against the same files; rerun after every re-export.
+"""
+import argparse
+import json
+import os
+
+import numpy as np
+import torch
+
+from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
+from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.model import length_tensor, model_from_checkpoint
+
+
+def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, seed: int = 7) -> list:
+    model, _ = model_from_checkpoint(checkpoint)
+    dim = model.cfg.latent_dim
+    gen = torch.Generator().manual_seed(seed)
+    index = []
+    for frames in PARITY_LENGTHS:
+        for batch in PARITY_BATCHES:
+            name = f"b{batch}_t{frames}"
+            z = torch.randn(batch, dim, generator=gen)
+            gamma = 1 + 0.3 * torch.randn(batch, dim, generator=gen)
+            beta = 0.3 * torch.randn(batch, dim, generator=gen)
+            with torch.no_grad():
+                motion = model.decoder(z, gamma, beta, length_tensor(frames))
+            entry = {"name": name, "B": batch, "T": frames}
+            for key, tensor in (("z", z), ("gamma", gamma), ("beta", beta), ("motion", motion)):
+                file = f"{name}.{key}.f32"
+                atomic_write_bytes(os.path.join(out, file), tensor.numpy().astype("<f4").tobytes())
+                entry[key] = file
+            index.append(entry)
+    for entry in index:
+        entry["decoder_sha256"] = sha256_file(decoder_onnx)
+    atomic_write_json(os.path.join(out, "index.json"), index)
+    return index
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description="write decoder parity fixtures")
+    p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
+    p.add_argument("--decoder", default="public/models/decoder.onnx")
+    p.add_argument("--out", default="tests/fixtures/parity")
+    args = p.parse_args(argv)
+    cases = write_parity_fixtures(args.checkpoint, args.out, args.decoder)
+    print(json.dumps({"cases": [c["name"] for c in cases], "out": args.out}))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,147 @@
+"""Filmstrips of generated motions: z ~ N(0, I) modulated by random FiLM-bank entries of an action.
+
+    python -m umcvae.sample --action walk --n 4 --out docs/samples/walk.png
+    python -m umcvae.sample --all --out-dir docs/samples          (one image per action)
+
+Each row is one sample; the columns are evenly spaced frames, skeletons from the body's forward
+kinematics in a three-quarter view, each panel centred on the pelvis (the row's title gives the
+distance the root travelled). Left limbs blue, right limbs red.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+import torch
+
+from umcvae.bank import load_bank
+from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
+from umcvae.train import repo_path
+
+
+def joint_positions(poses: np.ndarray, body_path: str) -> np.ndarray:
+    """[..., 147] poses -> [..., 24, 3] joint positions (metres) by the body's forward kinematics."""
+    from umcvae.body import BodyModel
+    body = BodyModel(repo_path(body_path))
+    flat = torch.as_tensor(poses.reshape(-1, poses.shape[-1]), dtype=torch.float32)
+    with torch.no_grad():
+        joints, _ = body(flat, vertex_subset=torch.zeros(1, dtype=torch.int64))
+    return joints.numpy().reshape(poses.shape[:-1] + (24, 3))
+
+
+def generate(model, bank: dict, action: int, n: int, frames: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """-> (motions [n, frames, 147], bank rows used [n])."""
+    rows = np.flatnonzero(bank["action"] == action)
+    if len(rows) == 0:
+        raise ValueError(f"the FiLM bank has no entry of action {action}")
+    rng = np.random.default_rng(seed)
+    pick = rng.choice(rows, size=n, replace=len(rows) < n)
+    film = torch.as_tensor(bank["film"][pick], dtype=torch.float32)
+    d = model.cfg.latent_dim
+    z = torch.randn(n, d, generator=torch.Generator().manual_seed(seed))
+    with torch.no_grad():
+        motion = model.decoder(z, film[:, :d], film[:, d:], length_tensor(frames))
+    return motion.numpy(), pick
+
+
+def _side(name: str) -> str:
+    return "#1f5fbf" if name.startswith("left") else "#c8322d" if name.startswith("right") else "#222222"
+
+
+def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, columns: int = 8) -> None:
+    """joints [n, T, 24, 3] -> PNG with n rows x `columns` panels."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n, t = joints.shape[:2]
+    cols = np.linspace(0, t - 1, columns).round().astype(int)
+    az = np.deg2rad(35.0)  # three-quarter view: the camera sits front-left of the body
+    fig, axes = plt.subplots(n, columns, figsize=(1.45 * columns, 2.3 * n), squeeze=False)
+    for r in range(n):
+        for c, f in enumerate(cols):
+            ax = axes[r, c]
+            p = joints[r, f] - joints[r, f, 0] * np.array([1.0, 0.0, 1.0])  # centre on pelvis X/Z
+            u = p[:, 0] * np.cos(az) + p[:, 2] * np.sin(az)
+            v = p[:, 1]
+            for j, parent in enumerate(SMPL_PARENTS):
+                if parent >= 0:
+                    ax.plot([u[j], u[parent]], [v[j], v[parent]], color=_side(SMPL_JOINTS[j]), lw=2)
+            ax.scatter(u[15], v[15], s=30, color="#222222")  # head
+            ax.axhline(0.0, color="#999999", lw=0.8)
+            ax.set_xlim(-0.9, 0.9)
+            ax.set_ylim(-0.05, 2.1)
+            ax.set_aspect("equal")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            for s in ax.spines.values():
+                s.set_visible(False)
+            if r == 0:
+                ax.set_title(f"frame {f}", fontsize=8)
+        axes[r, 0].set_ylabel(row_labels[r], fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    tmp = out + ".tmp.png"
+    fig.savefig(tmp, dpi=90)
+    plt.close(fig)
+    os.replace(tmp, out)
+
+
+def render_action(model, bank, action_name: str, n: int, frames: int, seed: int, out: str, body: str) -> None:
+    names = [str(a) for a in bank["action_names"]]
+    if action_name not in names:
+        raise ValueError(f"unknown action {action_name!r}; actions: {names}")
+    a = names.index(action_name)
+    motion, rows = generate(model, bank, a, n, frames, seed)
+    joints = joint_positions(motion, body)
+    styles = [str(s) for s in bank["style_names"]]
+    labels = []
+    for i, row in enumerate(rows):
+        travel = np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]])
+        style = styles[bank["style"][row]] if bank["style"][row] >= 0 else "-"
+        labels.append(f"bank #{row} ({style})\nroot moved {travel:.2f} m")
+    draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
+    p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
+    p.add_argument("--body", default="public/models/body.glb")
+    p.add_argument("--action", help="action name, e.g. walk")
+    p.add_argument("--all", action="store_true", help="one image per action into --out-dir")
+    p.add_argument("--out", help="PNG path (with --action)")
+    p.add_argument("--out-dir", default="docs/samples")
+    p.add_argument("--n", type=int, default=4)
+    p.add_argument("--frames", type=int, default=64)
+    p.add_argument("--seed", type=int, default=0)
+    args = p.parse_args(argv)
+    if not (16 <= args.frames <= 200) or args.n < 1:
+        p.error("--frames must be in [16, 200] and --n >= 1")
+    if not args.all and not (args.action and args.out):
+        p.error("give --action and --out, or --all")
+    for path in (args.checkpoint, args.bank):
+        if not os.path.exists(path):
+            print(f"error: {path} not found (python -m umcvae.train, then python -m umcvae.bank)", file=sys.stderr)
+            return 2
+    model, _ = model_from_checkpoint(args.checkpoint)
+    bank = load_bank(args.bank)
+    try:
+        if args.all:
+            for name in bank["action_names"]:
+                render_action(model, bank, str(name), args.n, args.frames, args.seed,
+                              os.path.join(args.out_dir, f"{name}.png"), args.body)
+        else:
+            render_action(model, bank, args.action, args.n, args.frames, args.seed, args.out, args.body)
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Helpers of umcvae.train: window sampling, canonicalisation, data and body loading."""

@@ -1,0 +1,126 @@
+"""Training windows: random fixed-length crops of clips, padded, optionally mirrored, canonicalised.
+
+A batch is a pure function of (seed, epoch, rank, batch index), so a resumed run draws exactly
+the batches it would have drawn (the sampler position is just (epoch, batch index)).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch.utils.data import DistributedSampler
+
+from umcvae.body.rotation import matrix_to_rot6d, rot6d_to_matrix
+from umcvae.skeleton import NUM_JOINTS, SMPL_MIRROR, TRANSLATION_SLICE
+
+
+@dataclass
+class Clips:
+    """The clips training reads: frames [F, 147] float32 and per-clip start, length, labels."""
+
+    frames: torch.Tensor
+    start: np.ndarray
+    length: np.ndarray
+    action: np.ndarray
+    style: np.ndarray
+    name: np.ndarray
+    action_names: list
+    style_names: list
+    mirror_action: np.ndarray | None = None
+    mirrored_frames: torch.Tensor | None = None  # same layout as frames, left/right mirrored
+
+    def __len__(self) -> int:
+        return len(self.start)
+
+
+def mirror_frames_fallback(frames: torch.Tensor) -> torch.Tensor:
+    """Left/right mirror [..., 147] poses (X -> -X): R' = M R M with M = diag(-1, 1, 1), joints
+    swapped with their partners, translation x negated. Used only when umcvae.data.mirror lacks
+    a function for it."""
+    shape = frames.shape
+    rot = rot6d_to_matrix(frames[..., : 6 * NUM_JOINTS].reshape(*shape[:-1], NUM_JOINTS, 6))
+    m = torch.diag(torch.tensor([-1.0, 1.0, 1.0], dtype=frames.dtype))
+    rot = (m @ rot @ m)[..., list(SMPL_MIRROR), :, :]
+    trans = frames[..., TRANSLATION_SLICE] * torch.tensor([-1.0, 1.0, 1.0], dtype=frames.dtype)
+    return torch.cat((matrix_to_rot6d(rot).reshape(*shape[:-1], 6 * NUM_JOINTS), trans), dim=-1)
+
+
+def canonicalize(windows: torch.Tensor) -> torch.Tensor:
+    """[B, T, 147] -> same, re-based so each window starts like a clip does (docs/architecture.md):
+    root X/Z at 0 and heading towards +Z in the first frame. Y (height) is left alone.
+
+    Windows cut from the middle of a clip otherwise start anywhere on the floor facing anywhere,
+    which the decoder (z ~ N(0, I), no position input) could only learn as noise.
+    """
+    b, t, _ = windows.shape
+    root = rot6d_to_matrix(windows[..., 0:6])  # [B, T, 3, 3] root rotation in world axes
+    forward = root[:, 0, :, 2]  # image of +Z at the first frame
+    yaw = torch.atan2(forward[:, 0], forward[:, 2])
+    c, s = torch.cos(-yaw), torch.sin(-yaw)
+    ry = torch.zeros(b, 3, 3, dtype=windows.dtype)
+    ry[:, 0, 0], ry[:, 0, 2], ry[:, 1, 1], ry[:, 2, 0], ry[:, 2, 2] = c, s, 1.0, -s, c
+    root = ry[:, None] @ root
+    trans = windows[..., TRANSLATION_SLICE].clone()
+    trans[..., [0, 2]] -= trans[:, :1, [0, 2]]
+    trans = (ry[:, None] @ trans.unsqueeze(-1)).squeeze(-1)
+    out = windows.clone()
+    out[..., 0:6] = matrix_to_rot6d(root)
+    out[..., TRANSLATION_SLICE] = trans
+    return out
+
+
+class WindowBatches:
+    """Batches of random windows from a set of clips, per epoch a DistributedSampler permutation.
+
+    batch(epoch, index) -> (motion [B, T, 147], action [B], clip [B]); deterministic.
+    """
+
+    def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
+                 mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
+                 fixed_windows: int = 0):
+        self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
+        self.seed, self.rank, self.canonical = seed, rank, canonical
+        self.mirror = mirror and clips.mirrored_frames is not None
+        self.sampler = DistributedSampler(range(len(clips)), num_replicas=num_replicas, rank=rank,
+                                          shuffle=True, seed=seed, drop_last=True)
+        self.fixed = None
+        self._order_epoch, self._order = None, None
+        if fixed_windows:  # overfitting tests: the same few windows every step
+            rng = np.random.default_rng((seed, 999))
+            idx = rng.choice(len(clips), size=fixed_windows, replace=len(clips) < fixed_windows)
+            self.fixed = self._windows(idx, rng)
+        if len(self.sampler) < batch_size and self.fixed is None:
+            raise ValueError(f"{len(self.sampler)} clips per process, fewer than batch_size={batch_size}")
+
+    @property
+    def batches_per_epoch(self) -> int:
+        return 1 if self.fixed is not None else len(self.sampler) // self.batch_size
+
+    def _windows(self, idx: np.ndarray, rng: np.random.Generator):
+        c = self.clips
+        length = c.length[idx]
+        offset = (rng.random(len(idx)) * np.maximum(length - self.window_frames + 1, 1)).astype(np.int64)
+        t = offset[:, None] + np.arange(self.window_frames)[None, :]
+        t = np.minimum(t, length[:, None] - 1)  # short clips: repeat the last frame
+        rows = torch.from_numpy(c.start[idx][:, None] + t)
+        action = c.action[idx].copy()
+        motion = c.frames[rows]
+        if self.mirror:
+            flip = rng.random(len(idx)) < 0.5
+            if flip.any():
+                motion[torch.from_numpy(flip)] = c.mirrored_frames[rows[torch.from_numpy(flip)]]
+                action[flip] = c.mirror_action[action[flip]]
+        if self.canonical:
+            motion = canonicalize(motion)
+        return motion, torch.from_numpy(action).long(), torch.from_numpy(idx)
+
+    def batch(self, epoch: int, index: int):
+        if self.fixed is not None:
+            return self.fixed
+        if self._order_epoch != epoch:
+            self.sampler.set_epoch(epoch)
+            self._order_epoch, self._order = epoch, list(iter(self.sampler))
+        idx = np.asarray(self._order[index * self.batch_size:(index + 1) * self.batch_size], dtype=np.int64)
+        rng = np.random.default_rng((self.seed, epoch, self.rank, index))
+        return self._windows(idx, rng)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Rebuilds every artifact of the project from the raw motion capture, in order (about 2.5 hours on
+# 2 CPU cores; each step can also be run alone, see README "Rebuilding every artifact").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/venv.sh
+py=.venv/bin/python
+step() { echo; echo "== $* =="; "$@"; }
+step $py -m umcvae.data.prepare                                   # data/bandai10.npz, data/bandai18.npz
+if $py -c "import anny" 2>/dev/null; then                          # the body needs anny (build-time only)
+  step $py -m umcvae.body.build
+else
+  echo "anny not installed: keeping the committed public/models/body.glb (pip install -r export/requirements-body.txt to rebuild it)"
+fi
+step $py -m umcvae.train --config export/configs/bandai10.json --name bandai10 --release export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz
+step $py -m umcvae.export
+step $py -m umcvae.parity
+step $py -m umcvae.evaluate.train_recognizer
+for name in umcvae_equal_budget wo_in wo_film wo_lr; do
+  step $py -m umcvae.train --config export/configs/$name.json --name $name --release export/checkpoints/ablations/$name.pt
+  if [[ $name != wo_film ]]; then
+    step $py -m umcvae.bank --checkpoint export/checkpoints/ablations/$name.pt --out export/checkpoints/ablations/${name}_bank.npz
+  fi
+done
+step $py -m umcvae.evaluate                                      # metrics.json, README table, docs/*.png
+step $py -m umcvae.export                                        # embeds the metrics in the manifest
+for action in $($py -c "import json; print(' '.join(a['name'] for a in json.load(open('public/models/manifest.json'))['actions']))"); do
+  step $py -m umcvae.sample --action "$action" --n 4 --out "docs/samples/$action.png"
+done
+step $py -m umcvae.bench

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained for the
+# same wall-clock budget (MINUTES, default 12) on this machine, then released (weights only) to
+# export/checkpoints/ablations/ with a small FiLM bank (8 entries per action and style).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+MINUTES="${MINUTES:-12}"
+py=.venv/bin/python
+out=export/checkpoints/ablations
+mkdir -p "$out"
+for pair in umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_film wo_lr:wo_lr; do
+  name=${pair%%:*}; config=${pair##*:}
+  if [[ -f "$out/$name.pt" ]]; then echo "$name: released already, skipping"; continue; fi
+  resume=""; [[ -f "runs/$name/checkpoint.pt" ]] && resume="--resume"
+  $py -m umcvae.train --config "export/configs/$config.json" --name "$name" --minutes "$MINUTES" $resume
+  $py -m umcvae.train --release "runs/$name" --out "$out/$name.pt"
+  if [[ $name != wo_film ]]; then  # ACTOR's action bias needs no bank
+    $py -m umcvae.bank --checkpoint "$out/$name.pt" --out "$out/${name}_bank.npz" --per-group 8
+  fi
+done

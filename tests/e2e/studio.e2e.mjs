@@ -1,0 +1,390 @@
+#!/usr/bin/env node
+// Browser end-to-end tests of the built studio (issue 7 section 5, issue 8 section 4 budgets).
+// Expects the built site served at E2E_URL (default http://127.0.0.1:4173/), as scripts/e2e.sh
+// does. Headless Chromium from /usr/bin/chromium through playwright-core. Prints one line per
+// test, the measured budgets, and a closing "N passed, M failed"; exits non-zero on failure.
+// Artifacts (screenshots) go to test-results/ (git-ignored); UPDATE_SCREENSHOT=1 also copies
+// the 4-sample comparison to docs/screenshot.png.
+import { chromium } from 'playwright-core';
+import { copyFileSync, existsSync, mkdirSync, readdirSync, readFileSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
+
+const BASE = process.env.E2E_URL ?? 'http://127.0.0.1:4173/';
+const ORIGIN = new URL(BASE).origin;
+const OUT = 'test-results';
+const DIST = process.env.E2E_DIST ?? 'dist';
+// Generous: on a machine shared with a training run a cold start can take a minute.
+const READY_MS = Number(process.env.E2E_READY_TIMEOUT_MS ?? 240_000);
+const STEP_MS = Number(process.env.E2E_STEP_TIMEOUT_MS ?? 120_000);
+mkdirSync(OUT, { recursive: true });
+
+const browser = await chromium.launch({
+  timeout: READY_MS,
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader'],
+});
+
+/** Every request to another origin, across all pages (must stay empty). */
+const external = [];
+/** Console errors and uncaught exceptions of pages that should have none. */
+const consoleErrors = [];
+const measures = {};
+
+async function newPage({ viewport = { width: 1280, height: 800 }, expectErrors = false, route, init } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  if (init) await context.addInitScript(init);
+  context.setDefaultTimeout(STEP_MS);
+  context.setDefaultNavigationTimeout(READY_MS);
+  await context.addInitScript(() => {
+    window.__studioTest = true;
+  });
+  await context.route('**/*', async (r) => {
+    const url = new URL(r.request().url());
+    if (url.origin !== ORIGIN) {
+      external.push(url.href);
+      return r.abort('blockedbyclient');
+    }
+    if (route && (await route(r, url))) return;
+    return r.continue();
+  });
+  const page = await context.newPage();
+  if (!expectErrors) {
+    page.on('console', (m) => {
+      if (m.type() === 'error') consoleErrors.push(`${m.text()} (${m.location().url})`);
+    });
+    page.on('pageerror', (e) => consoleErrors.push(`uncaught: ${e.message}`));
+  }
+  return { context, page };
+}
+
+/** Screenshots without a focus ring from the last control a test touched. */
+async function shoot(page, name) {
+  await page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
+  await page.screenshot({ path: join(OUT, name) });
+}
+
+async function openStudio(page, hash = '') {
+  const t0 = Date.now();
+  await page.goto(BASE + (hash ? `#${hash}` : ''));
+  await waitReady(page);
+  return Date.now() - t0;
+}
+
+async function waitReady(page) {
+  await page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
+  const err = await page.evaluate(() => window.__studio.error);
+  if (err) throw new Error(`the studio failed to start: ${err.kind}: ${err.message}`);
+}
+
+/** Applies a state patch (or runs `act`) and waits until the resulting motion is on screen. */
+async function regenerate(page, patchOrAct) {
+  if (typeof patchOrAct === 'function') await patchOrAct();
+  else await page.evaluate((p) => window.__studio.set(p), patchOrAct);
+  await page.waitForFunction(() => window.__studio.settled(), null, { timeout: STEP_MS, polling: 50 });
+  return page.evaluate(() => window.__studio.lastMotion());
+}
+
+function digest(m) {
+  let h = 2166136261;
+  const bytes = new Uint8Array(new Float32Array(m.data).buffer);
+  for (let i = 0; i < bytes.length; i++) h = Math.imul(h ^ bytes[i], 16777619) >>> 0;
+  return `${m.dims.join('x')}:${h.toString(16)}`;
+}
+
+/** Per sample: largest range over time of any rotation channel, and the root's ground travel. */
+function movement(m) {
+  const [B, T, C] = m.dims;
+  const out = [];
+  for (let b = 0; b < B; b++) {
+    let maxRange = 0;
+    for (let c = 0; c < C - 3; c++) {
+      let lo = Infinity;
+      let hi = -Infinity;
+      for (let t = 0; t < T; t++) {
+        const v = m.data[(b * T + t) * C + c];
+        lo = Math.min(lo, v);
+        hi = Math.max(hi, v);
+      }
+      maxRange = Math.max(maxRange, hi - lo);
+    }
+    let travel = 0;
+    for (let t = 1; t < T; t++) {
+      const i = (b * T + t) * C + C - 3;
+      const j = (b * T + t - 1) * C + C - 3;
+      travel += Math.hypot(m.data[i] - m.data[j], m.data[i + 2] - m.data[j + 2]);
+    }
+    out.push({ maxRange, travel });
+  }
+  return out;
+}
+
+/** Fraction of sampled canvas pixels that differ between two moments `ms` apart. */
+async function pixelChange(page, ms = 350) {
+  return page.evaluate(async (wait) => {
+    const canvas = document.querySelector('canvas.stage-canvas');
+    const w = 160;
+    const h = Math.max(1, Math.round((canvas.height / canvas.width) * w));
+    const grab = () => {
+      const c = document.createElement('canvas');
+      c.width = w;
+      c.height = h;
+      const ctx = c.getContext('2d');
+      ctx.drawImage(canvas, 0, 0, w, h);
+      return ctx.getImageData(0, 0, w, h).data;
+    };
+    const a = grab();
+    await new Promise((r) => setTimeout(r, wait));
+    const b = grab();
+    let changed = 0;
+    for (let i = 0; i < a.length; i += 4) if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 12) changed++;
+    return changed / (w * h);
+  }, ms);
+}
+
+const tests = [];
+const test = (name, fn) => tests.push({ name, fn });
+function assert(cond, msg) {
+  if (!cond) throw new Error(msg);
+}
+
+// ------------------------------------------------------------------------------------------
+let main; // one page shared by the functional tests (loading it costs seconds under SwiftShader)
+let manifest;
+
+test('the built page loads and shows the first animated frame', async () => {
+  main = await newPage();
+  const wall = await openStudio(main.page);
+  const first = await main.page.evaluate(() => window.__studio.firstFrameMs);
+  measures.firstFrameMs = Math.round(first);
+  measures.startup = await main.page.evaluate(() => Object.fromEntries(Object.entries(window.__studio.timings).map(([k, v]) => [k, Math.round(v)])));
+  measures.loadWallMs = wall;
+  manifest = await main.page.evaluate(async () => (await fetch('models/manifest.json')).json());
+  const frames0 = await main.page.evaluate(() => window.__studio.framesRendered);
+  await main.page.waitForTimeout(400);
+  const c = await main.page.evaluate(() => window.__studio.clock());
+  assert(c.playing, 'playback should start playing');
+  assert((await main.page.evaluate(() => window.__studio.framesRendered)) > frames0, 'the render loop is not running');
+  await shoot(main.page, 'default.png');
+  return `first animated frame ${measures.firstFrameMs} ms after navigation`;
+});
+
+test('every action: the motion moves, walks and runs travel, pixels change between frames', async () => {
+  const { page } = main;
+  const trained = manifest.model?.trained !== false;
+  const notes = [];
+  for (const a of manifest.actions) {
+    const m = await regenerate(page, { action: a.name, samples: 1, view: 'samples', lengthFrames: 60, filmBlend: 0, zBlend: 0 });
+    assert(m.dims[0] === 1 && m.dims[1] === 60 && m.dims[2] === manifest.pose.channels, `${a.name}: dims ${m.dims}`);
+    const [mv] = movement(m);
+    assert(mv.maxRange > 0.05, `${a.name}: joints barely move (largest 6D channel range ${mv.maxRange.toFixed(4)})`);
+    if (/walk|run|jog|dash/i.test(a.name)) {
+      if (trained) assert(mv.travel > 0.3, `${a.name}: the root travels only ${mv.travel.toFixed(2)} m`);
+      else notes.push(`${a.name} travel not checked (untrained model)`);
+    }
+    const change = await pixelChange(page);
+    assert(change > 0.002, `${a.name}: canvas pixels did not change between frames (${(change * 100).toFixed(2)}%)`);
+  }
+  return `${manifest.actions.length} actions${notes.length ? `; ${notes.join(', ')}` : ''}`;
+});
+
+test('changing the action, the length and the FiLM slider changes the motion', async () => {
+  const { page } = main;
+  const [a0, a1] = manifest.actions;
+  const base = await regenerate(page, { action: a0.name, style: 'any', samples: 1, lengthFrames: 60, seed: 7, filmA: { kind: 'auto' }, filmB: { kind: 'action', action: (a1 ?? a0).name }, filmBlend: 0, zBlend: 0 });
+  const other = await regenerate(page, () => page.selectOption('[data-control="action"]', (a1 ?? a0).name));
+  if (a1) assert(digest(other) !== digest(base), 'changing the action did not change the motion');
+  await regenerate(page, () => page.selectOption('[data-control="action"]', a0.name));
+  const longer = await regenerate(page, () => page.locator('[data-control="length"]').fill('80'));
+  assert(longer.dims[1] === 80, `length slider: got ${longer.dims[1]} frames, wanted 80`);
+  await regenerate(page, () => page.locator('[data-control="length"]').fill('60'));
+  const again = await page.evaluate(() => window.__studio.lastMotion());
+  assert(digest(again) === digest(base), 'returning to the same controls did not give the same motion');
+  const blended = await regenerate(page, () => page.locator('[data-control="film-t"]').fill('0.6'));
+  assert(digest(blended) !== digest(base), 'the FiLM interpolation slider did not change the motion');
+  const zb = await regenerate(page, () => page.locator('[data-control="z-t"]').fill('0.5'));
+  assert(digest(zb) !== digest(blended), 'the z blend slider did not change the motion');
+  await regenerate(page, { filmBlend: 0, zBlend: 0 });
+});
+
+test('the same seed gives the same pose data after a reload', async () => {
+  const { page } = main;
+  const before = await regenerate(page, async () => {
+    await page.locator('[data-control="seed"]').fill('31337');
+    await page.locator('[data-control="seed"]').press('Enter');
+  });
+  assert((await page.evaluate(() => window.__studio.state().seed)) === 31337, 'the seed field did not set the seed');
+  await page.waitForTimeout(600); // the URL is written throttled
+  await page.reload(); // keeps the URL, whose hash now holds the state
+  await waitReady(page);
+  const after = await page.evaluate(() => window.__studio.lastMotion());
+  assert(digest(after) === digest(before), `reload changed the motion (${digest(before)} vs ${digest(after)})`);
+});
+
+test('dice, keyboard and playback controls', async () => {
+  const { page } = main;
+  await regenerate(page, { samples: 1, lengthFrames: 60 });
+  const seed0 = await page.evaluate(() => window.__studio.state().seed);
+  const t0 = Date.now();
+  await regenerate(page, () => page.click('[data-control="dice"]'));
+  measures.diceToMotionMs = Math.round(await page.evaluate(() => window.__studio.lastLatencyMs));
+  measures.diceToMotionWallMs = Date.now() - t0;
+  assert((await page.evaluate(() => window.__studio.state().seed)) !== seed0, 'the dice did not change the seed');
+  await page.locator('canvas.stage-canvas').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('Space');
+  let c = await page.evaluate(() => window.__studio.clock());
+  assert(!c.playing, 'space did not pause');
+  const f0 = Math.round(c.frame);
+  await page.keyboard.press('ArrowRight');
+  c = await page.evaluate(() => window.__studio.clock());
+  assert(Math.round(c.frame) === (f0 + 1) % c.frames, `right arrow: frame ${c.frame}, expected ${f0 + 1}`);
+  await page.keyboard.press('ArrowLeft');
+  c = await page.evaluate(() => window.__studio.clock());
+  assert(Math.round(c.frame) === f0, 'left arrow did not step back');
+  await page.locator('[data-control="timeline"]').fill('10');
+  c = await page.evaluate(() => window.__studio.clock());
+  assert(Math.round(c.frame) === 10, `scrubbing: frame ${c.frame}`);
+  const seed1 = await page.evaluate(() => window.__studio.state().seed);
+  await page.locator('canvas.stage-canvas').click({ position: { x: 5, y: 5 } });
+  await regenerate(page, () => page.keyboard.press('r'));
+  assert((await page.evaluate(() => window.__studio.state().seed)) !== seed1, 'R did not draw a new seed');
+  await page.keyboard.press('Space');
+  assert((await page.evaluate(() => window.__studio.clock())).playing, 'space did not resume');
+  await page.selectOption('[data-control="speed"]', '2');
+  assert((await page.evaluate(() => window.__studio.state().speed)) === 2, 'speed select');
+  await page.selectOption('[data-control="speed"]', '1');
+  return `dice to motion on screen ${measures.diceToMotionMs} ms`;
+});
+
+test('four samples side by side, and the review grid of every action', async () => {
+  const { page } = main;
+  const m = await regenerate(page, { samples: 4, seed: 42, action: manifest.actions[0].name, view: 'samples', overlays: ['mesh'] });
+  assert(m.dims[0] === 4, `expected 4 samples, got ${m.dims[0]}`);
+  const samples = [0, 1, 2, 3].map((i) => digest({ dims: [1], data: m.data.slice(i * m.dims[1] * m.dims[2], (i + 1) * m.dims[1] * m.dims[2]) }));
+  assert(new Set(samples).size === 4, 'the 4 samples are not all different');
+  assert((await page.locator('.label3d').count()) === 4, 'each sample should have a label');
+  await page.waitForTimeout(800);
+  await shoot(page, 'compare-4.png');
+  if (process.env.UPDATE_SCREENSHOT === '1' || !existsSync('docs/screenshot.png')) copyFileSync(join(OUT, 'compare-4.png'), 'docs/screenshot.png');
+  const grid = await regenerate(page, { view: 'review_actions', overlays: ['mesh'] });
+  assert(grid.dims[0] === manifest.actions.length, `review grid: ${grid.dims[0]} samples for ${manifest.actions.length} actions`);
+  await page.waitForTimeout(500);
+  await shoot(page, 'review-actions.png');
+  await regenerate(page, { view: 'samples', samples: 1 });
+});
+
+test('a phone viewport keeps every control reachable', async () => {
+  await main.context.close(); // one rendering page at a time: SwiftShader renders on the CPU
+  const { context, page } = await newPage({ viewport: { width: 390, height: 844 } });
+  await openStudio(page);
+  const toggleBtn = page.locator('.collapse-btn');
+  assert(await toggleBtn.isVisible(), 'the panel toggle is not visible on a phone');
+  assert((await toggleBtn.getAttribute('aria-expanded')) === 'false', 'on a phone the panel should start folded');
+  await shoot(page, 'phone.png');
+  await toggleBtn.click();
+  assert(await page.locator('[data-control="action"]').isVisible(), 'unfolding the panel did not show the controls');
+  await shoot(page, 'phone-panel.png');
+  await page.locator('[data-control="dice"]').scrollIntoViewIfNeeded();
+  assert(await page.locator('[data-control="dice"]').isVisible(), 'the dice is not reachable');
+  await context.close();
+});
+
+test('a corrupt decoder.onnx shows the error panel', async () => {
+  const { context, page } = await newPage({
+    expectErrors: true,
+    route: async (r, url) => {
+      if (!url.pathname.endsWith('/decoder.onnx')) return false;
+      const res = await r.fetch();
+      const body = Buffer.from(await res.body());
+      for (let i = 0; i < body.length; i += 97) body[i] ^= 0x5a; // same size, wrong bytes
+      await r.fulfill({ response: res, body });
+      return true;
+    },
+  });
+  await page.goto(BASE);
+  await page.waitForSelector('[data-testid="error-panel"]:not([hidden])', { timeout: READY_MS });
+  const text = await page.locator('[data-testid="error-panel"]').innerText();
+  assert(/corrupt/i.test(text) && /decoder\.onnx/.test(text), `error panel text: ${text}`);
+  await shoot(page, 'error-corrupt.png');
+  await context.close();
+});
+
+test('a missing manifest shows the error panel', async () => {
+  const { context, page } = await newPage({
+    expectErrors: true,
+    route: async (r, url) => {
+      if (!url.pathname.endsWith('/manifest.json')) return false;
+      await r.fulfill({ status: 404, body: 'not found' });
+      return true;
+    },
+  });
+  await page.goto(BASE);
+  await page.waitForSelector('[data-testid="error-panel"]:not([hidden])', { timeout: READY_MS });
+  const text = await page.locator('[data-testid="error-panel"]').innerText();
+  assert(/missing/i.test(text), `error panel text: ${text}`);
+  await context.close();
+});
+
+test('no WebGL and no WebAssembly each show the error panel', async () => {
+  const cases = [
+    [
+      'no WebGL',
+      () => {
+        const get = HTMLCanvasElement.prototype.getContext;
+        HTMLCanvasElement.prototype.getContext = function (type, ...rest) {
+          return /webgl/.test(type) ? null : get.call(this, type, ...rest);
+        };
+      },
+      /3D graphics/,
+    ],
+    ['no WebAssembly', () => delete window.WebAssembly, /cannot run the model/],
+  ];
+  for (const [name, init, re] of cases) {
+    const { context, page } = await newPage({ expectErrors: true, init });
+    await page.goto(BASE);
+    await page.waitForSelector('[data-testid="error-panel"]:not([hidden])');
+    const text = await page.locator('[data-testid="error-panel"]').innerText();
+    assert(re.test(text), `${name}: error panel text: ${text}`);
+    await context.close();
+  }
+});
+
+test('no request leaves the origin and no console error was logged', async () => {
+  assert(external.length === 0, `requests to other origins: ${external.slice(0, 5).join(', ')}`);
+  assert(consoleErrors.length === 0, `console errors: ${consoleErrors.slice(0, 5).join(' | ')}`);
+  return `0 external requests, 0 console errors`;
+});
+
+test('JavaScript budget: <= 700 kB gzipped without the wasm', async () => {
+  const dir = join(DIST, 'assets');
+  let gz = 0;
+  for (const f of readdirSync(dir)) {
+    if (!/\.(m?js)$/.test(f)) continue;
+    gz += gzipSync(readFileSync(join(dir, f)), { level: 9 }).length;
+  }
+  measures.jsGzipKB = Math.round(gz / 1024);
+  assert(gz <= 700 * 1024, `JS is ${measures.jsGzipKB} kB gzipped`);
+  return `${measures.jsGzipKB} kB gzipped (all .js/.mjs in ${dir}, wasm excluded)`;
+});
+
+// ------------------------------------------------------------------------------------------
+let passed = 0;
+let failed = 0;
+const started = Date.now();
+for (const t of tests) {
+  const t0 = Date.now();
+  try {
+    const note = await t.fn();
+    passed++;
+    console.log(`  ✓ ${t.name} (${((Date.now() - t0) / 1000).toFixed(1)} s)${note ? ` — ${note}` : ''}`);
+  } catch (err) {
+    failed++;
+    console.log(`  ✗ ${t.name} (${((Date.now() - t0) / 1000).toFixed(1)} s)\n      ${String(err?.message ?? err).split('\n').join('\n      ')}`);
+    if (main?.page) await main.page.screenshot({ path: join(OUT, `failure-${passed + failed}.png`) }).catch(() => {});
+  }
+}
+await browser.close();
+console.log(`e2e budgets: ${JSON.stringify(measures)}`);
+console.log(`${passed} passed, ${failed} failed (${((Date.now() - started) / 1000).toFixed(0)} s)`);
+process.exit(failed === 0 ? 0 : 1);

@@ -1,0 +1,108 @@
+"""The committed model files: manifest schema, hashes, sizes, and decoder parity with torch."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from umcvae import skeleton
+from umcvae.io_utils import sha256_file
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MODELS = os.path.join(ROOT, "public", "models")
+PARITY = os.path.join(ROOT, "tests", "fixtures", "parity")
+
+
+@pytest.fixture(scope="module")
+def manifest():
+    with open(os.path.join(MODELS, "manifest.json")) as f:
+        return json.load(f)
+
+
+def test_manifest_describes_the_files_it_ships(manifest):
+    for name, info in manifest["files"].items():
+        path = os.path.join(MODELS, name)
+        assert os.path.getsize(path) == info["bytes"], name
+        assert sha256_file(path) == info["sha256"], f"{name} changed after export"
+    assert os.path.getsize(os.path.join(MODELS, manifest["decoder"]["file"])) <= 8 * 2**20
+    assert os.path.getsize(os.path.join(MODELS, manifest["film_bank"]["file"])) <= 4 * 2**20
+
+
+def test_manifest_schema(manifest):
+    assert manifest["pose"]["channels"] == skeleton.POSE_CHANNELS
+    assert manifest["pose"]["rot6d"] == "columns"
+    assert manifest["skeleton"]["joints"] == list(skeleton.SMPL_JOINTS)
+    assert manifest["skeleton"]["parents"] == list(skeleton.SMPL_PARENTS)
+    assert np.asarray(manifest["skeleton"]["rest_joints_m"]).shape == (24, 3)
+    bank = manifest["film_bank"]
+    assert len(bank["entries"]) == bank["count"]
+    assert bank["dim"] == 2 * manifest["decoder"]["latent_dim"]
+    actions = {a["id"] for a in manifest["actions"]}
+    assert {e["action"] for e in bank["entries"]} == actions, "every action needs bank entries"
+    assert manifest["model"]["trained"] is True
+    assert manifest["data"]["non_commercial"] is True
+
+
+def test_bank_file_matches_manifest(manifest):
+    bank = manifest["film_bank"]
+    dtype = {"float16": "<f2", "float32": "<f4"}[bank["dtype"]]
+    values = np.fromfile(os.path.join(MODELS, bank["file"]), dtype=dtype)
+    assert values.size == bank["count"] * bank["dim"]
+    assert np.isfinite(values).all()
+
+
+def test_onnxruntime_matches_torch_goldens():
+    import onnxruntime as ort
+    with open(os.path.join(PARITY, "index.json")) as f:
+        cases = json.load(f)
+    decoder = os.path.join(MODELS, "decoder.onnx")
+    assert {c["decoder_sha256"] for c in cases} == {sha256_file(decoder)}, \
+        "parity fixtures are stale: run `python -m umcvae.parity`"
+    session = ort.InferenceSession(decoder, providers=["CPUExecutionProvider"])
+    load = lambda name, shape: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape)
+    assert {(c["B"], c["T"]) for c in cases} == {(b, t) for b in (1, 8) for t in (40, 60, 120)}
+    for c in cases:
+        b, t = c["B"], c["T"]
+        feeds = {k: load(c[k], (b, 256)) for k in ("z", "gamma", "beta")}
+        feeds["length"] = np.array([t], dtype=np.int64)
+        out = session.run(["motion"], feeds)[0]
+        assert out.shape == (b, t, 147)
+        assert np.abs(out - load(c["motion"], (b, t, 147))).max() <= 1e-4, c["name"]
+
+
+def test_torch_checkpoint_reproduces_goldens():
+    import torch
+
+    from umcvae.model import length_tensor, model_from_checkpoint
+    model, _ = model_from_checkpoint(os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt"))
+    with open(os.path.join(PARITY, "index.json")) as f:
+        case = json.load(f)[0]
+    load = lambda name, shape: torch.from_numpy(np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape))
+    b, t = case["B"], case["T"]
+    with torch.no_grad():
+        out = model.decoder(load(case["z"], (b, 256)), load(case["gamma"], (b, 256)), load(case["beta"], (b, 256)),
+                            length_tensor(t)).numpy()
+    assert np.abs(out - load(case["motion"], (b, t, 147)).numpy()).max() <= 1e-5
+
+
+def test_reexport_gives_identical_files(tmp_path):
+    import shutil
+
+    from umcvae.export import export
+    shutil.copy(os.path.join(MODELS, "body.glb"), tmp_path / "body.glb")
+    ckpt = os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt")
+    bank = os.path.join(ROOT, "export", "checkpoints", "film_bank_bandai10.npz")
+    report = export(ckpt, bank, str(tmp_path))
+    assert report["parity_max_abs"] <= 1e-4
+    for name in ("decoder.onnx", "film_bank.bin"):
+        assert sha256_file(tmp_path / name) == sha256_file(os.path.join(MODELS, name)), name
+    fresh = json.load(open(tmp_path / "manifest.json"))
+    shipped = json.load(open(os.path.join(MODELS, "manifest.json")))
+    fresh.pop("metrics"), shipped.pop("metrics")
+    assert fresh == shipped
+
+
+def test_export_refuses_a_missing_checkpoint(tmp_path, capsys):
+    from umcvae.export import main
+    assert main(["--checkpoint", str(tmp_path / "nope.pt"), "--out", str(tmp_path)]) == 2
+    assert "nope.pt not found" in capsys.readouterr().err

@@ -1,0 +1,138 @@
+"""umcvae.model: shapes, the instance norm's place, latent reinforcement, FiLM identity, config errors."""
+import pytest
+import torch
+
+from umcvae.model import (ActionAgnosticEncoder, ModelConfig, TemporalDecoder, UMCVAE, film,
+                          length_tensor)
+
+torch.set_num_threads(1)
+D = 256
+
+
+@pytest.fixture(scope="module")
+def model():
+    torch.manual_seed(0)
+    return UMCVAE(ModelConfig(num_actions=5)).eval()
+
+
+def test_training_forward_shapes(model):
+    x = torch.randn(3, 64, 147)
+    out = model.train()(x, torch.tensor([0, 3, 4]))
+    model.eval()
+    assert out["recon"].shape == (3, 64, 147)
+    for key in ("mu", "logvar", "z", "gamma", "beta"):
+        assert out[key].shape == (3, D)
+
+
+@pytest.mark.parametrize("frames", [16, 40, 64, 120, 200])
+def test_decoder_generates_any_length(model, frames):
+    gamma, beta = model.modulation(torch.randn(2, 64, 147), torch.tensor([1, 2]))
+    motion = model.generate(gamma, beta, frames, generator=torch.Generator().manual_seed(0))
+    assert motion.shape == (2, frames, 147)
+    assert torch.isfinite(motion).all()
+
+
+def test_instance_norm_sits_between_layers_3_and_4():
+    enc = ActionAgnosticEncoder(ModelConfig())
+    order = []
+    for i, conv in enumerate(enc.convs):
+        conv.register_forward_hook(lambda m, a, o, i=i: order.append(f"conv{i + 1}"))
+    enc.instance_norm.register_forward_hook(lambda m, a, o: order.append("in"))
+    seen = {}
+    enc.instance_norm.register_forward_hook(lambda m, a, o: seen.update(x=a[0], y=o))
+    enc(torch.randn(2, 64, 147))
+    assert order == ["conv1", "conv2", "conv3", "in", "conv4", "conv5", "conv6"]
+    assert isinstance(enc.instance_norm, torch.nn.InstanceNorm1d)
+    # the IN input is layer 3's output (8 frames for a 64-frame window), normalised over time
+    assert seen["x"].shape[-1] == 8
+    assert torch.allclose(seen["y"].mean(-1), torch.zeros(()), atol=1e-5)
+
+
+def test_ablations_remove_instance_norm():
+    assert isinstance(ActionAgnosticEncoder(ModelConfig(instance_norm=False)).instance_norm, torch.nn.Identity)
+    m = UMCVAE(ModelConfig(modulation="bias"))
+    assert isinstance(m.action_agnostic_encoder.instance_norm, torch.nn.Identity)
+    assert not hasattr(m, "action_aware_encoder")
+    gamma, beta = m.modulation(None, torch.tensor([0, 1]))
+    assert torch.equal(gamma, torch.ones(2, D))
+    # the label reaches the encoder in the bias ablation
+    x = torch.randn(1, 64, 147)
+    mu0, _ = m.encode(x, torch.tensor([0]))
+    mu1, _ = m.encode(x, torch.tensor([1]))
+    assert not torch.allclose(mu0, mu1)
+
+
+def gru_inputs(decoder: TemporalDecoder, z, gamma, beta, frames=32):
+    seen = []
+    hooks = [g.register_forward_hook(lambda m, a, o: seen.append(a[0].detach().clone())) for g in decoder.grus]
+    with torch.no_grad():
+        decoder(z, gamma, beta, length_tensor(frames))
+    for h in hooks:
+        h.remove()
+    return seen
+
+
+@pytest.mark.parametrize("reinforce", [True, False])
+def test_latent_reinforcement_feeds_z_into_gru_layers_2_to_4(reinforce):
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig(latent_reinforcement=reinforce)).eval()
+    z = torch.randn(2, D)
+    # gamma = 0 cuts z out of z' = gamma * z + beta, so z can reach the GRUs only through LR
+    gamma, beta = torch.zeros(2, D), torch.randn(2, D)
+    a = gru_inputs(dec, z, gamma, beta)
+    b = gru_inputs(dec, z + torch.randn(2, D), gamma, beta)
+    assert len(a) == 4
+    assert torch.equal(a[0], b[0])  # layer 1 sees z' only
+    for layer in (1, 2, 3):
+        changed = not torch.allclose(a[layer], b[layer])
+        assert changed == reinforce, f"GRU layer {layer + 1}"
+
+
+def test_gamma_one_beta_zero_is_the_unmodulated_path():
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig()).eval()
+    z = torch.randn(3, D)
+    with torch.no_grad():
+        modulated = dec(z, torch.ones(3, D), torch.zeros(3, D), length_tensor(50))
+        plain = dec.decode_modulated(z, z, length_tensor(50))
+    assert torch.equal(modulated, plain)
+    assert torch.equal(film(z, torch.ones(3, D), torch.zeros(3, D)), z)
+
+
+def test_film_generator_starts_near_identity(model):
+    gamma, beta = model.modulation(torch.randn(4, 64, 147), torch.tensor([0, 1, 2, 3]))
+    assert (gamma - 1).abs().mean() < 0.5
+
+
+def test_decoder_exports_to_onnx_with_dynamic_length(tmp_path):
+    ort = pytest.importorskip("onnxruntime")
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig()).eval()
+    path = str(tmp_path / "decoder.onnx")
+    args = (torch.zeros(1, D), torch.ones(1, D), torch.zeros(1, D), length_tensor(60))
+    torch.onnx.export(dec, args, path, dynamo=False, opset_version=17,
+                      input_names=["z", "gamma", "beta", "length"], output_names=["motion"],
+                      dynamic_axes={"z": {0: "B"}, "gamma": {0: "B"}, "beta": {0: "B"}, "motion": {0: "B", 1: "T"}})
+    sess = ort.InferenceSession(path, providers=["CPUExecutionProvider"])
+    g = torch.Generator().manual_seed(1)
+    for frames, batch in ((40, 1), (120, 3)):
+        z, gamma, beta = (torch.randn(batch, D, generator=g) for _ in range(3))
+        with torch.no_grad():
+            ref = dec(z, gamma, beta, length_tensor(frames)).numpy()
+        out = sess.run(None, {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
+                              "length": length_tensor(frames).numpy()})[0]
+        assert out.shape == (batch, frames, 147)
+        assert abs(out - ref).max() < 1e-4
+
+
+def test_config_rejects_unknown_keys_and_bad_values():
+    with pytest.raises(ValueError, match="unknown model config key"):
+        ModelConfig.from_dict({"latent_dims": 128})
+    with pytest.raises(ValueError, match="modulation"):
+        ModelConfig(modulation="concat")
+    with pytest.raises(ValueError, match="6 temporal conv"):
+        ModelConfig(aage_kernels=(15, 15, 7))
+    with pytest.raises(ValueError, match="decoder_hidden"):
+        ModelConfig(decoder_hidden=128)
+    cfg = ModelConfig.from_dict(ModelConfig(latent_dim=256).to_dict())
+    assert cfg == ModelConfig()

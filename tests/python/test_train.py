@@ -1,0 +1,181 @@
+"""umcvae.train: overfitting, exact resume, config errors, windows, DDP under torchrun."""
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import torch
+
+from umcvae.train import Config, Trainer, learning_rate, load_config, main
+from umcvae.train_utils.data import VertexLossBody, identity_pose, load_clips
+from umcvae.train_utils.synthetic import make_synthetic_dataset
+from umcvae.train_utils.windows import WindowBatches, canonicalize, mirror_frames_fallback
+
+torch.set_num_threads(1)
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    path = str(tmp_path_factory.mktemp("data") / "synthetic.npz")
+    make_synthetic_dataset(path)
+    return path
+
+
+def small_config(dataset, **train):
+    base = {"dataset": dataset, "body": None, "batch_size": 4, "max_steps": 6, "log_every": 1,
+            "num_threads": 1, "warmup_steps": 2, "mirror": True}
+    base.update(train)
+    return Config.from_dict({"name": "t", "model": {"num_actions": 3, "aawe_node_channels": [6, 8, 6],
+                                                    "gagcn_gating_hidden": 16, "aawe_temporal_channels": 32},
+                             "train": base})
+
+
+class ToyBody(torch.nn.Module):
+    """Stands in for the body issue's BodyModel: vertices = root translation + rotated offsets."""
+
+    def __init__(self):
+        super().__init__()
+        self.register_buffer("offsets", torch.randn(24, 5, 3, generator=torch.Generator().manual_seed(0)) * 0.1)
+
+    def forward(self, pose, shape=None, vertex_subset=None):
+        from umcvae.body.rotation import rot6d_to_matrix
+        rot = rot6d_to_matrix(pose[:, :144].reshape(-1, 24, 6))
+        verts = (rot[:, :, None] @ self.offsets[None, ..., None]).squeeze(-1) + pose[:, None, None, 144:]
+        verts = verts.reshape(len(pose), -1, 3)
+        joints = pose[:, None, 144:].expand(-1, 24, 3)
+        return joints, verts if vertex_subset is None else verts[:, vertex_subset]
+
+
+def test_overfit_8_windows_cuts_loss_tenfold_within_60s(dataset, tmp_path):
+    cfg = Config.from_dict({"name": "overfit", "model": {"num_actions": 3}, "train": {
+        "dataset": dataset, "body": None, "batch_size": 8, "fixed_windows": 8, "max_steps": 400,
+        "lr": 2e-3, "warmup_steps": 10, "log_every": 10, "num_threads": 1, "mirror": False}})
+    trainer = Trainer(cfg, str(tmp_path / "overfit"), quiet=True)
+    first = trainer.train_step()["pose"]
+    t0 = time.perf_counter()
+    trainer.fit(max_wall_s=60, stop_below_pose=first / 10)
+    seconds = time.perf_counter() - t0
+    assert trainer.last_losses["pose"] <= first / 10, (first, trainer.last_losses, trainer.step)
+    assert seconds < 60
+
+
+def test_resume_gives_the_same_next_step_loss(dataset, tmp_path):
+    cfg = small_config(dataset, max_steps=6)
+    ref = Trainer(cfg, str(tmp_path / "ref"), quiet=True)
+    ref_losses = [ref.train_step()["total"] for _ in range(5)]
+
+    # the "killed" run: stops after 3 steps (fit saves its checkpoint on the way out)
+    Trainer(cfg, str(tmp_path / "run"), quiet=True).fit(stop_at_step=3)
+    resumed = Trainer(cfg, str(tmp_path / "run"), resume=True, quiet=True)
+    assert resumed.step == 3
+    nxt = [resumed.train_step()["total"] for _ in range(2)]
+    assert nxt == ref_losses[3:5]
+
+
+def test_second_phase_starts_from_a_checkpoint_and_adds_up(dataset, tmp_path):
+    first = Trainer(small_config(dataset, max_steps=3), str(tmp_path / "p1"), quiet=True)
+    first.fit()
+    release = str(tmp_path / "release.pt")
+    cfg = small_config(dataset, max_steps=2, init_from=str(tmp_path / "p1" / "checkpoint.pt"),
+                       release_checkpoint=release)
+    second = Trainer(cfg, str(tmp_path / "p2"), quiet=True)
+    for k, v in first.model.state_dict().items():
+        assert torch.equal(v, second.model.state_dict()[k])
+    second.fit()
+    rel = torch.load(release, weights_only=False)
+    assert rel["steps"] == 5 and [p["steps"] for p in rel["phases"]] == [3, 2]
+    assert set(rel) >= {"config", "model", "train_minutes", "final_losses", "dataset"}
+
+
+def test_seed_makes_runs_repeatable(dataset, tmp_path):
+    runs = []
+    for name in ("a", "b"):  # one after the other: the noise comes from torch's global RNG
+        t = Trainer(small_config(dataset), str(tmp_path / name), quiet=True)
+        runs.append([t.train_step()["total"] for _ in range(2)])
+    assert runs[0] == runs[1]
+
+
+def test_vertex_loss_through_the_body(dataset, tmp_path):
+    trainer = Trainer(small_config(dataset), str(tmp_path / "v"), quiet=True)
+    trainer.vertex_body = VertexLossBody(ToyBody(), count=16)
+    assert trainer.vertex_body.subset.shape == (16,)
+    rec = trainer.train_step()
+    assert rec["vertex"] > 0 and np.isfinite(rec["total"])
+
+
+def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps({"model": {}, "train": {"batch_sise": 3}}))
+    with pytest.raises(ValueError, match="unknown train config key.*batch_sise"):
+        load_config(str(p))
+    assert main(["--config", str(p)]) == 2
+    assert "batch_sise" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="unknown config key"):
+        Config.from_dict({"modle": {}})
+    with pytest.raises(ValueError, match="batch_size"):
+        Config.from_dict({"train": {"batch_size": 0}})
+
+
+def test_shipped_configs_parse():
+    folder = os.path.join(REPO, "export", "configs")
+    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
+    assert names <= set(os.listdir(folder))
+    cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
+    assert not cfgs["wo_in.json"].model.instance_norm
+    assert cfgs["wo_film.json"].model.modulation == "bias"
+    assert not cfgs["wo_lr.json"].model.latent_reinforcement
+    budgets = {cfgs[n].train.minutes for n in ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")}
+    assert len(budgets) == 1
+
+
+def test_lr_schedule_warms_up_then_decays():
+    tc = small_config("x").train
+    lrs = [learning_rate(s, 100, tc) for s in range(100)]
+    assert lrs[0] < lrs[2] and max(lrs) <= tc.lr and lrs[-1] < 0.1 * tc.lr
+
+
+def test_windows_pad_short_clips_and_start_canonical(dataset):
+    clips = load_clips(dataset, "train", mirror=True)
+    batches = WindowBatches(clips, 64, 4, seed=0, mirror=True)
+    motion, action, clip = batches.batch(0, 0)
+    assert motion.shape == (4, 64, 147)
+    assert torch.allclose(motion[:, 0, [144, 146]], torch.zeros(4, 2), atol=1e-6)
+    m2, _, _ = batches.batch(0, 0)
+    assert torch.equal(motion, m2)  # a batch is a function of (epoch, index)
+    # a clip shorter than the window ends with copies of its last frame
+    short = WindowBatches(clips, 200, 4, seed=0, canonical=False)
+    m, _, idx = short.batch(0, 0)
+    n = int(clips.length[idx[0]])
+    assert torch.equal(m[0, n:], m[0, n - 1:n].expand(200 - n, -1))
+
+
+def test_mirroring_twice_is_identity_and_canonical_heading_is_forward():
+    frames = torch.from_numpy(np.load if False else identity_pose(3).numpy())
+    x = torch.randn(2, 10, 147)
+    x[..., :144] = identity_pose(20).reshape(2, 10, 147)[..., :144] + 0.1 * torch.randn(2, 10, 144)
+    from umcvae.body.rotation import matrix_to_rot6d, rot6d_to_matrix
+    x[..., :144] = matrix_to_rot6d(rot6d_to_matrix(x[..., :144].reshape(2, 10, 24, 6))).reshape(2, 10, 144)
+    assert torch.allclose(mirror_frames_fallback(mirror_frames_fallback(x)), x, atol=1e-5)
+    c = canonicalize(x)
+    fwd = rot6d_to_matrix(c[:, 0, 0:6])[:, :, 2]
+    assert torch.allclose(fwd[:, 0], torch.zeros(2), atol=1e-5) and (fwd[:, 2] > 0).all()
+    assert frames.shape == (3, 147)
+
+
+def test_torchrun_two_cpu_processes(dataset, tmp_path):
+    cfg = small_config(dataset, max_steps=3, batch_size=2).to_dict()
+    cfg["name"] = "ddp"
+    p = tmp_path / "ddp.json"
+    p.write_text(json.dumps(cfg))
+    torchrun = os.path.join(os.path.dirname(sys.executable), "torchrun")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    r = subprocess.run([torchrun, "--nproc_per_node", "2", "--master_port", "29517", "-m", "umcvae.train",
+                        "--config", str(p), "--runs", str(tmp_path / "runs")],
+                       capture_output=True, text=True, timeout=60, env=env)
+    assert r.returncode == 0, r.stderr[-3000:]
+    final = json.load(open(tmp_path / "runs" / "ddp" / "final.json"))
+    assert final["world_size"] == 2 and final["steps"] == 3

@@ -1,0 +1,72 @@
+import { describe, expect, it } from 'vitest';
+import { existsSync, readFileSync } from 'node:fs';
+import { GenerationError } from '../../../web/generator/errors';
+import { displayName, validateManifest } from '../../../web/generator/manifest';
+import { makeManifest, mutable } from './helpers';
+
+function codeOf(fn: () => unknown): string {
+  try {
+    fn();
+  } catch (e) {
+    expect(e).toBeInstanceOf(GenerationError);
+    return (e as GenerationError).code + ': ' + (e as GenerationError).message;
+  }
+  return 'no error';
+}
+
+describe('validateManifest', () => {
+  it('accepts a well-formed manifest', () => {
+    const m = makeManifest();
+    expect(validateManifest(JSON.parse(JSON.stringify(m)))).toEqual(m);
+  });
+
+  const breakers: [string, (m: Record<string, any>) => void, RegExp][] = [
+    ['not an object', (m) => Object.keys(m).forEach((k) => delete m[k]), /schema/],
+    ['wrong schema', (m) => (m.schema = 'other/1'), /schema/],
+    ['no actions', (m) => (m.actions = []), /actions/],
+    ['ids out of order', (m) => (m.actions[1].id = 5), /actions\[1\]\.id/],
+    ['channels mismatch', (m) => (m.pose.channels = 147), /pose\.channels/],
+    ['bad rot6d', (m) => (m.pose.rot6d = 'diag'), /rot6d/],
+    ['parent after child', (m) => (m.skeleton.parents = [-1, 2, 0]), /parents\[1\]/],
+    ['missing decoder input', (m) => delete m.decoder.inputs.length, /decoder\.inputs\.length/],
+    ['entry count', (m) => m.film_bank.entries.pop(), /film_bank\.entries/],
+    ['entry action out of range', (m) => (m.film_bank.entries[0].action = 9), /entries\[0\]\.action/],
+    ['bank dim', (m) => (m.film_bank.dim = 7), /film_bank\.dim/],
+    ['bank bytes', (m) => (m.files['film_bank.bin'].bytes = 3), /film_bank\.bin.*bytes/],
+    ['bad sha', (m) => (m.files['decoder.onnx'].sha256 = 'xyz'), /sha256/],
+    ['escaping path', (m) => (m.decoder.file = '../secret.onnx'), /relative/],
+    ['other origin', (m) => (m.body.file = 'https://example.com/b.glb'), /relative/],
+    ['length range', (m) => (m.decoder.length_range = [100, 10]), /length_range/],
+  ];
+  for (const [name, mutate, re] of breakers) {
+    it(`rejects: ${name}`, () => {
+      const m = mutable(makeManifest());
+      mutate(m);
+      const msg = codeOf(() => validateManifest(m));
+      expect(msg).toMatch(/^manifest-invalid: manifest\.json: /);
+      expect(msg).toMatch(re);
+    });
+  }
+
+  it('rejects non-objects', () => {
+    expect(codeOf(() => validateManifest(null))).toMatch(/manifest-invalid/);
+    expect(codeOf(() => validateManifest([1]))).toMatch(/manifest-invalid/);
+  });
+
+  it('validates the committed manifest when it exists', () => {
+    const path = 'public/models/manifest.json';
+    if (!existsSync(path)) {
+      console.log(`skipped: ${path} does not exist yet`);
+      return;
+    }
+    const m = validateManifest(JSON.parse(readFileSync(path, 'utf8')));
+    expect(m.actions.length).toBeGreaterThan(0);
+  });
+});
+
+describe('displayName', () => {
+  it('prefers the label and makes names readable', () => {
+    expect(displayName({ id: 0, name: 'walk', label: 'Walking' })).toBe('Walking');
+    expect(displayName({ id: 0, name: 'wave_left-hand' })).toBe('Wave left hand');
+  });
+});

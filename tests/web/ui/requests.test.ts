@@ -1,0 +1,45 @@
+import { describe, expect, it } from 'vitest';
+import { defaultState } from '../../../web/ui/urlState';
+import { filmSpec, REVIEW_SAMPLES, requestsFor } from '../../../web/ui/requests';
+import { validateRequest } from '../../../web/generator/request';
+import { makeManifest } from '../generator/helpers';
+
+const manifest = makeManifest();
+const ctx = { actions: manifest.actions.map((a) => a.name), styles: manifest.styles.map((s) => s.name), bankCount: manifest.film_bank.count };
+const base = defaultState(ctx);
+
+describe('requestsFor', () => {
+  it('defaults to the paper sampling: one request, random bank entry, no z blend', () => {
+    const [r, ...rest] = requestsFor(base, manifest);
+    expect(rest).toHaveLength(0);
+    expect(r).toMatchObject({ action: 'walk', style: null, length: 60, seed: 42, count: 1, film: { kind: 'random' }, z: null });
+    validateRequest(manifest, r!);
+  });
+
+  it('blends FiLM sources A and B with weights 1 - t and t', () => {
+    const s = { ...base, style: 'active', filmA: { kind: 'entry' as const, index: 0 }, filmB: { kind: 'action' as const, action: 'run' }, filmBlend: 0.25 };
+    expect(filmSpec(s)).toEqual({ kind: 'blend', entries: [{ index: 0, weight: 0.75 }, { action: 'run', weight: 0.25 }] });
+    // "auto" means the chosen action with the chosen style; zero weights are dropped.
+    expect(filmSpec({ ...s, filmA: { kind: 'auto' }, filmBlend: 0.5 }).kind).toBe('blend');
+    expect(filmSpec({ ...s, filmA: { kind: 'auto' }, filmBlend: 1 })).toEqual({ kind: 'blend', entries: [{ action: 'run', weight: 1 }] });
+    expect(filmSpec({ ...s, filmA: { kind: 'auto' }, filmB: { kind: 'auto' }, filmBlend: 0.5 })).toEqual({
+      kind: 'blend',
+      entries: [
+        { action: 'walk', style: 'active', weight: 0.5 },
+        { action: 'walk', style: 'active', weight: 0.5 },
+      ],
+    });
+    for (const r of requestsFor(s, manifest)) validateRequest(manifest, r);
+  });
+
+  it('slerps z only when the z slider is above 0', () => {
+    expect(requestsFor({ ...base, zBlend: 0.4, zSeedB: 9 }, manifest)[0]!.z).toEqual({ seedB: 9, t: 0.4 });
+  });
+
+  it('asks for every action once in the review grid, and for many samples in the other review', () => {
+    const all = requestsFor({ ...base, view: 'review_actions', filmBlend: 0.5 }, manifest);
+    expect(all.map((r) => r.action)).toEqual(['walk', 'run', 'wave_left_hand']);
+    expect(all.every((r) => r.count === 1 && r.film?.kind === 'random')).toBe(true);
+    expect(requestsFor({ ...base, view: 'review_samples' }, manifest)[0]!.count).toBe(REVIEW_SAMPLES);
+  });
+});

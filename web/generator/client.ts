@@ -1,0 +1,126 @@
+/**
+ * The page's handle on the generation engine. `MotionGenerator.load` starts the worker, downloads
+ * and verifies the model (progress callback) and resolves once the session exists;
+ * `generate` returns [count, T, channels] motions. Every failure, including a worker that dies,
+ * rejects with a GenerationError.
+ */
+import { GenerationError, type GenerationErrorJSON } from './errors';
+import type { Manifest } from './manifest';
+import type { FromWorker, LoadTimings, ToWorker } from './protocol';
+import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
+import type { Progress } from './download';
+
+export interface GeneratedMotions {
+  /** [count, T, channels] */
+  readonly dims: readonly [number, number, number];
+  readonly data: Float32Array;
+  readonly samples: readonly SampleInfo[];
+  readonly request: GenerateRequest;
+  /** ms spent in the worker (planning + decoder run) */
+  readonly decodeMs: number;
+}
+
+export interface LoadOptions {
+  readonly manifest: Manifest;
+  /** URL of the folder holding manifest.json (model files are relative to it). */
+  readonly baseUrl: string;
+  readonly onProgress?: (p: Progress) => void;
+}
+
+interface Pending {
+  readonly resolve: (m: GeneratedMotions) => void;
+  readonly reject: (e: GenerationError) => void;
+  readonly request: GenerateRequest;
+}
+
+export class MotionGenerator {
+  readonly manifest: Manifest;
+  readonly timings: LoadTimings;
+  private readonly worker: Worker;
+  private readonly pending = new Map<number, Pending>();
+  private nextId = 1;
+  private dead: GenerationError | null = null;
+
+  private constructor(worker: Worker, manifest: Manifest, timings: LoadTimings) {
+    this.worker = worker;
+    this.manifest = manifest;
+    this.timings = timings;
+    worker.onmessage = (ev: MessageEvent<FromWorker>) => this.onMessage(ev.data);
+    worker.onerror = (ev: ErrorEvent) => {
+      ev.preventDefault();
+      this.fail(new GenerationError('worker-crashed', `the generator stopped: ${ev.message || 'unknown error'}`));
+    };
+    worker.onmessageerror = () => this.fail(new GenerationError('worker-crashed', 'the generator sent an unreadable message'));
+  }
+
+  static load(options: LoadOptions): Promise<MotionGenerator> {
+    return new Promise((resolve, reject) => {
+      let worker: Worker;
+      try {
+        worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'umcvae-generator' });
+      } catch (err) {
+        reject(GenerationError.wrap(err, 'worker-crashed', 'could not start the generator worker'));
+        return;
+      }
+      worker.onmessage = (ev: MessageEvent<FromWorker>) => {
+        const msg = ev.data;
+        if (msg.type === 'progress') options.onProgress?.(msg);
+        else if (msg.type === 'ready') resolve(new MotionGenerator(worker, options.manifest, msg.timings));
+        else if (msg.type === 'error' && msg.id === null) {
+          worker.terminate();
+          reject(GenerationError.fromJSON(msg.error));
+        }
+      };
+      worker.onerror = (ev: ErrorEvent) => {
+        ev.preventDefault();
+        worker.terminate();
+        reject(new GenerationError('worker-crashed', `the generator worker failed to start: ${ev.message || 'script error'}`));
+      };
+      const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl };
+      worker.postMessage(init);
+    });
+  }
+
+  /** Generates `request.count` motions in one batched decoder call. */
+  generate(request: GenerateRequest): Promise<GeneratedMotions> {
+    if (this.dead) return Promise.reject(this.dead);
+    try {
+      validateRequest(this.manifest, request); // fail fast, with the same errors the worker gives
+    } catch (err) {
+      return Promise.reject(GenerationError.wrap(err, 'bad-request', 'bad request'));
+    }
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, request });
+      const msg: ToWorker = { type: 'generate', id, request };
+      this.worker.postMessage(msg);
+    });
+  }
+
+  terminate(): void {
+    this.worker.terminate();
+    this.fail(new GenerationError('worker-crashed', 'the generator was shut down'));
+  }
+
+  private onMessage(msg: FromWorker): void {
+    if (msg.type === 'result') {
+      const p = this.pending.get(msg.id);
+      this.pending.delete(msg.id);
+      p?.resolve({ dims: msg.dims, data: msg.data, samples: msg.samples, request: p.request, decodeMs: msg.decodeMs });
+    } else if (msg.type === 'error') {
+      if (msg.id === null) {
+        this.fail(GenerationError.fromJSON(msg.error));
+        return;
+      }
+      const p = this.pending.get(msg.id);
+      this.pending.delete(msg.id);
+      p?.reject(GenerationError.fromJSON(msg.error as GenerationErrorJSON));
+    }
+  }
+
+  private fail(err: GenerationError): void {
+    this.dead ??= err;
+    for (const p of this.pending.values()) p.reject(err);
+    this.pending.clear();
+  }
+}

@@ -1,0 +1,84 @@
+/**
+ * The temporal decoder as an onnxruntime InferenceSession: inputs z, gamma, beta [B, latent_dim]
+ * float32 and length [1] int64; output [B, T, channels] float32 (names from the manifest).
+ * The runtime module is passed in, so the same code runs in the worker (onnxruntime-web, wasm)
+ * and in Node tests.
+ */
+import type * as OrtModule from 'onnxruntime-web';
+import { GenerationError } from './errors';
+import { DECODER_INPUTS, type Manifest } from './manifest';
+import type { DecoderBatch } from './request';
+
+export type Ort = Pick<typeof OrtModule, 'InferenceSession' | 'Tensor'>;
+
+export interface MotionTensor {
+  /** [count, T, channels] */
+  readonly dims: readonly [number, number, number];
+  readonly data: Float32Array;
+}
+
+export class Decoder {
+  private constructor(
+    private readonly ort: Ort,
+    private readonly session: OrtModule.InferenceSession,
+    private readonly manifest: Manifest,
+  ) {}
+
+  static async create(ort: Ort, modelBytes: Uint8Array, manifest: Manifest): Promise<Decoder> {
+    let session: OrtModule.InferenceSession;
+    try {
+      session = await ort.InferenceSession.create(modelBytes, {
+        executionProviders: ['wasm'],
+        graphOptimizationLevel: 'all',
+      });
+    } catch (err) {
+      throw GenerationError.wrap(err, 'file-corrupt', `${manifest.decoder.file} could not be opened by onnxruntime`);
+    }
+    const missing = DECODER_INPUTS.filter((n) => !session.inputNames.includes(n));
+    if (missing.length > 0 || !session.outputNames.includes(manifest.decoder.output.name)) {
+      throw new GenerationError(
+        'file-corrupt',
+        `${manifest.decoder.file} has inputs [${session.inputNames.join(', ')}] and outputs [${session.outputNames.join(', ')}]; ` +
+          `the manifest expects [${DECODER_INPUTS.join(', ')}] -> ${manifest.decoder.output.name}`,
+      );
+    }
+    return new Decoder(ort, session, manifest);
+  }
+
+  /** Decodes one batch in a single session run. */
+  async run(batch: DecoderBatch): Promise<MotionTensor> {
+    const d = this.manifest.decoder.latent_dim;
+    const { Tensor } = this.ort;
+    const feeds = {
+      z: new Tensor('float32', batch.z, [batch.batch, d]),
+      gamma: new Tensor('float32', batch.gamma, [batch.batch, d]),
+      beta: new Tensor('float32', batch.beta, [batch.batch, d]),
+      length: new Tensor('int64', BigInt64Array.from([BigInt(batch.length)]), [1]),
+    };
+    let out: OrtModule.InferenceSession.OnnxValueMapType;
+    try {
+      out = await this.session.run(feeds);
+    } catch (err) {
+      throw GenerationError.wrap(err, 'inference-failed', 'the decoder failed');
+    }
+    const tensor = out[this.manifest.decoder.output.name];
+    const channels = this.manifest.pose.channels;
+    const dims = tensor?.dims ?? [];
+    if (!tensor || tensor.type !== 'float32' || dims.length !== 3 || dims[0] !== batch.batch || dims[1] !== batch.length || dims[2] !== channels) {
+      throw new GenerationError(
+        'inference-failed',
+        `the decoder returned ${tensor?.type ?? 'nothing'} [${dims.join(', ')}], expected float32 [${batch.batch}, ${batch.length}, ${channels}]`,
+      );
+    }
+    const data = tensor.data as Float32Array;
+    for (let i = 0; i < data.length; i++) {
+      if (!Number.isFinite(data[i] as number)) throw new GenerationError('inference-failed', 'the decoder produced a non-finite value');
+    }
+    // Copy out of the runtime's memory so the buffer can be transferred to the page.
+    return { dims: [batch.batch, batch.length, channels], data: new Float32Array(data) };
+  }
+
+  async release(): Promise<void> {
+    await this.session.release();
+  }
+}

@@ -1,0 +1,84 @@
+/**
+ * Fetches one model file with byte-level progress and checks it against the manifest's
+ * `files` entry (exact size, then sha256). Used by the worker (decoder, bank) and the page (body).
+ */
+import { GenerationError } from './errors';
+import type { FileInfo } from './manifest';
+
+export interface Progress {
+  readonly file: string;
+  readonly loaded: number;
+  /** Expected bytes (from the manifest, else Content-Length, else 0 = unknown). */
+  readonly total: number;
+}
+
+export type ProgressCallback = (p: Progress) => void;
+
+/** Lowercase hex sha256 of the bytes (WebCrypto: browsers, workers and Node 20). */
+export async function sha256Hex(bytes: Uint8Array): Promise<string> {
+  const digest = await globalThis.crypto.subtle.digest('SHA-256', bytes as Uint8Array<ArrayBuffer>);
+  return Array.from(new Uint8Array(digest), (b) => b.toString(16).padStart(2, '0')).join('');
+}
+
+/** Reads a response body to the end, reporting progress; stops early if it overruns `limit`. */
+async function readAll(res: Response, file: string, total: number, limit: number, onProgress?: ProgressCallback): Promise<Uint8Array> {
+  const chunks: Uint8Array[] = [];
+  let loaded = 0;
+  if (!res.body) {
+    const buf = new Uint8Array(await res.arrayBuffer());
+    onProgress?.({ file, loaded: buf.byteLength, total });
+    return buf;
+  }
+  const reader = res.body.getReader();
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    chunks.push(value);
+    loaded += value.byteLength;
+    onProgress?.({ file, loaded, total });
+    if (loaded > limit) {
+      await reader.cancel();
+      break;
+    }
+  }
+  const out = new Uint8Array(loaded);
+  let offset = 0;
+  for (const c of chunks) {
+    out.set(c, offset);
+    offset += c.byteLength;
+  }
+  return out;
+}
+
+/**
+ * Downloads `url` (named `file` in messages). With `expected`, a size or hash mismatch throws
+ * GenerationError 'file-truncated' / 'file-corrupt'; a failed request throws 'file-missing'.
+ */
+export async function downloadFile(url: string, file: string, expected: FileInfo | null, onProgress?: ProgressCallback): Promise<Uint8Array> {
+  let res: Response;
+  try {
+    res = await fetch(url);
+  } catch (err) {
+    throw GenerationError.wrap(err, 'file-missing', `could not download ${file}`);
+  }
+  if (!res.ok) {
+    throw new GenerationError('file-missing', `could not download ${file}: the server answered ${res.status} ${res.statusText}`.trim());
+  }
+  const header = Number(res.headers.get('content-length') ?? 0);
+  const total = expected?.bytes ?? (Number.isFinite(header) ? header : 0);
+  onProgress?.({ file, loaded: 0, total });
+  const bytes = await readAll(res, file, total, expected ? expected.bytes : Number.POSITIVE_INFINITY, onProgress);
+  if (expected) {
+    if (bytes.byteLength !== expected.bytes) {
+      throw new GenerationError(
+        'file-truncated',
+        `${file} is ${bytes.byteLength > expected.bytes ? 'longer' : 'shorter'} than the manifest says (${bytes.byteLength}${bytes.byteLength > expected.bytes ? '+' : ''} of ${expected.bytes} bytes)`,
+      );
+    }
+    const hash = await sha256Hex(bytes);
+    if (hash !== expected.sha256) {
+      throw new GenerationError('file-corrupt', `${file} is corrupt: its sha256 ${hash.slice(0, 12)}... differs from the manifest's ${expected.sha256.slice(0, 12)}...`);
+    }
+  }
+  return bytes;
+}

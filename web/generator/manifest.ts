@@ -1,0 +1,205 @@
+/**
+ * The model manifest (docs/architecture.md, "Model manifest"): its TypeScript shape and a
+ * validator that turns any malformed JSON into a GenerationError('manifest-invalid') naming the
+ * field. Everything the page knows about the model comes from here.
+ */
+import { GenerationError } from './errors';
+
+export interface Labelled {
+  readonly id: number;
+  readonly name: string;
+  readonly label?: string;
+}
+
+export interface BankEntry {
+  readonly action: number;
+  readonly style: number;
+  readonly clip: string;
+  readonly start?: number;
+}
+
+export interface FileInfo {
+  readonly bytes: number;
+  readonly sha256: string;
+}
+
+export interface Manifest {
+  readonly schema: string;
+  readonly fps: number;
+  readonly actions: readonly Labelled[];
+  readonly styles: readonly Labelled[];
+  readonly skeleton: {
+    readonly joints: readonly string[];
+    readonly parents: readonly number[];
+    readonly rest_joints_m: readonly (readonly number[])[];
+  };
+  readonly pose: {
+    readonly channels: number;
+    readonly rot6d: 'columns' | 'rows';
+    readonly layout?: string;
+    readonly rotation_frame?: string;
+    readonly translation?: { readonly units?: string; readonly axes?: string; readonly origin?: string };
+  };
+  readonly decoder: {
+    readonly file: string;
+    readonly opset?: number;
+    readonly inputs: Readonly<Record<string, { readonly dtype: string; readonly shape: readonly (string | number)[] }>>;
+    readonly output: { readonly name: string; readonly dtype: string; readonly shape: readonly (string | number)[] };
+    readonly latent_dim: number;
+    readonly length_range: readonly [number, number];
+    readonly train_length?: number;
+  };
+  readonly film_bank: {
+    readonly file: string;
+    readonly dtype: 'float16' | 'float32';
+    readonly count: number;
+    readonly dim: number;
+    readonly layout?: string;
+    readonly entries: readonly BankEntry[];
+  };
+  readonly body: { readonly file: string; readonly license?: string; readonly credit?: string };
+  readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
+  readonly data?: { readonly [key: string]: unknown };
+  readonly metrics?: unknown;
+  readonly files: Readonly<Record<string, FileInfo>>;
+}
+
+/** Input names the decoder graph must take (docs/architecture.md). */
+export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'length'] as const;
+
+function fail(field: string, why: string): never {
+  throw new GenerationError('manifest-invalid', `manifest.json: ${field} ${why}`);
+}
+
+function isObject(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}
+
+function int(v: unknown, field: string, min = 0): number {
+  if (typeof v !== 'number' || !Number.isInteger(v) || v < min) fail(field, `must be an integer >= ${min}`);
+  return v;
+}
+
+function str(v: unknown, field: string): string {
+  if (typeof v !== 'string' || v.length === 0) fail(field, 'must be a non-empty string');
+  return v;
+}
+
+function arr(v: unknown, field: string): unknown[] {
+  if (!Array.isArray(v)) fail(field, 'must be a list');
+  return v;
+}
+
+function obj(v: unknown, field: string): Record<string, unknown> {
+  if (!isObject(v)) fail(field, 'must be an object');
+  return v;
+}
+
+function labelled(v: unknown, field: string): Labelled[] {
+  return arr(v, field).map((item, i) => {
+    const o = obj(item, `${field}[${i}]`);
+    if (int(o.id, `${field}[${i}].id`) !== i) fail(`${field}[${i}].id`, `must equal its position ${i}`);
+    str(o.name, `${field}[${i}].name`);
+    if (o.label !== undefined) str(o.label, `${field}[${i}].label`);
+    return o as unknown as Labelled;
+  });
+}
+
+/** A manifest file path must stay inside the manifest's folder (no scheme, no "..", no "/"). */
+function relativeFile(v: unknown, field: string): string {
+  const s = str(v, field);
+  if (/^[a-z][a-z0-9+.-]*:/i.test(s) || s.startsWith('/') || s.split('/').includes('..')) {
+    fail(field, `must be a path relative to the manifest's folder, got "${s}"`);
+  }
+  return s;
+}
+
+/** Checks everything the engine and the page rely on; returns the same object, typed. */
+export function validateManifest(json: unknown): Manifest {
+  const m = obj(json, '(root)');
+  str(m.schema, 'schema');
+  if (!String(m.schema).startsWith('umcvae-manifest/')) fail('schema', `is "${String(m.schema)}", expected umcvae-manifest/<n>`);
+  if (typeof m.fps !== 'number' || !(m.fps > 0)) fail('fps', 'must be a positive number');
+  const actions = labelled(m.actions, 'actions');
+  if (actions.length === 0) fail('actions', 'must not be empty');
+  const styles = labelled(m.styles ?? [], 'styles');
+
+  const sk = obj(m.skeleton, 'skeleton');
+  const joints = arr(sk.joints, 'skeleton.joints');
+  joints.forEach((j, i) => str(j, `skeleton.joints[${i}]`));
+  const parents = arr(sk.parents, 'skeleton.parents');
+  if (parents.length !== joints.length) fail('skeleton.parents', 'must have one entry per joint');
+  parents.forEach((p, i) => {
+    if (typeof p !== 'number' || !Number.isInteger(p) || p >= i || p < (i === 0 ? -1 : 0)) {
+      fail(`skeleton.parents[${i}]`, 'must be -1 for the root and an earlier joint otherwise');
+    }
+  });
+  const rest = arr(sk.rest_joints_m, 'skeleton.rest_joints_m');
+  if (rest.length !== joints.length) fail('skeleton.rest_joints_m', 'must have one row per joint');
+  rest.forEach((r, i) => {
+    const row = arr(r, `skeleton.rest_joints_m[${i}]`);
+    if (row.length !== 3 || !row.every((x) => typeof x === 'number' && Number.isFinite(x))) {
+      fail(`skeleton.rest_joints_m[${i}]`, 'must be 3 finite numbers');
+    }
+  });
+
+  const pose = obj(m.pose, 'pose');
+  const channels = int(pose.channels, 'pose.channels', 1);
+  if (channels !== joints.length * 6 + 3) fail('pose.channels', `is ${channels}, expected 6 x ${joints.length} joints + 3`);
+  if (pose.rot6d !== 'columns' && pose.rot6d !== 'rows') fail('pose.rot6d', 'must be "columns" or "rows"');
+
+  const dec = obj(m.decoder, 'decoder');
+  relativeFile(dec.file, 'decoder.file');
+  const inputs = obj(dec.inputs, 'decoder.inputs');
+  for (const name of DECODER_INPUTS) obj(inputs[name], `decoder.inputs.${name}`);
+  const output = obj(dec.output, 'decoder.output');
+  str(output.name, 'decoder.output.name');
+  const latentDim = int(dec.latent_dim, 'decoder.latent_dim', 1);
+  const range = arr(dec.length_range, 'decoder.length_range');
+  if (range.length !== 2) fail('decoder.length_range', 'must be [min, max]');
+  const lo = int(range[0], 'decoder.length_range[0]', 1);
+  const hi = int(range[1], 'decoder.length_range[1]', 1);
+  if (hi < lo) fail('decoder.length_range', 'must have min <= max');
+
+  const bank = obj(m.film_bank, 'film_bank');
+  relativeFile(bank.file, 'film_bank.file');
+  if (bank.dtype !== 'float16' && bank.dtype !== 'float32') fail('film_bank.dtype', 'must be "float16" or "float32"');
+  const count = int(bank.count, 'film_bank.count', 1);
+  const dim = int(bank.dim, 'film_bank.dim', 2);
+  if (dim !== 2 * latentDim) fail('film_bank.dim', `is ${dim}, expected 2 x latent_dim = ${2 * latentDim}`);
+  const entries = arr(bank.entries, 'film_bank.entries');
+  if (entries.length !== count) fail('film_bank.entries', `has ${entries.length} rows, count says ${count}`);
+  entries.forEach((e, i) => {
+    const o = obj(e, `film_bank.entries[${i}]`);
+    const a = int(o.action, `film_bank.entries[${i}].action`);
+    if (a >= actions.length) fail(`film_bank.entries[${i}].action`, `is ${a}, only ${actions.length} actions`);
+    const s = int(o.style, `film_bank.entries[${i}].style`);
+    if (styles.length > 0 && s >= styles.length) fail(`film_bank.entries[${i}].style`, `is ${s}, only ${styles.length} styles`);
+    if (typeof o.clip !== 'string') fail(`film_bank.entries[${i}].clip`, 'must be a string');
+  });
+
+  const body = obj(m.body, 'body');
+  relativeFile(body.file, 'body.file');
+
+  const files = obj(m.files, 'files');
+  for (const f of [dec.file, bank.file, body.file] as string[]) {
+    const info = obj(files[f], `files["${f}"]`);
+    int(info.bytes, `files["${f}"].bytes`, 1);
+    if (typeof info.sha256 !== 'string' || !/^[0-9a-f]{64}$/.test(info.sha256)) {
+      fail(`files["${f}"].sha256`, 'must be 64 lowercase hex digits');
+    }
+  }
+  const bankBytes = count * dim * (bank.dtype === 'float16' ? 2 : 4);
+  const bankInfo = files[bank.file as string] as Record<string, unknown>;
+  if (bankInfo.bytes !== bankBytes) {
+    fail(`files["${String(bank.file)}"].bytes`, `is ${String(bankInfo.bytes)}, count x dim x dtype gives ${bankBytes}`);
+  }
+  return m as unknown as Manifest;
+}
+
+/** The human-readable name of an action or style: its label, else its name made readable. */
+export function displayName(item: Labelled): string {
+  if (item.label) return item.label;
+  const words = item.name.replace(/[_-]+/g, ' ').trim();
+  return words.charAt(0).toUpperCase() + words.slice(1);
+}

@@ -1,0 +1,81 @@
+/**
+ * The engine's module Web Worker: owns the one InferenceSession (onnxruntime-web, wasm, 1 thread)
+ * and the FiLM bank; answers generate requests with batched decoder runs. Every failure is
+ * posted back as an 'error' message (with the request id, or null for loading).
+ */
+import * as ort from 'onnxruntime-web/wasm';
+import wasmUrl from 'onnxruntime-web/ort-wasm-simd-threaded.wasm?url';
+import mjsUrl from 'onnxruntime-web/ort-wasm-simd-threaded.mjs?url';
+import { FilmBank } from './bank';
+import { Decoder } from './decoder';
+import { downloadFile } from './download';
+import { GenerationError } from './errors';
+import type { Manifest } from './manifest';
+import type { FromWorker, ToWorker } from './protocol';
+import { planBatch } from './request';
+
+const scope = self as unknown as DedicatedWorkerGlobalScope;
+
+let manifest: Manifest | null = null;
+let bank: FilmBank | null = null;
+let decoder: Decoder | null = null;
+let loading: Promise<void> | null = null;
+
+function post(msg: FromWorker, transfer: Transferable[] = []): void {
+  scope.postMessage(msg, transfer);
+}
+
+async function load(m: Manifest, baseUrl: string): Promise<void> {
+  if (typeof WebAssembly !== 'object') throw new GenerationError('wasm-unsupported', 'this browser cannot run WebAssembly');
+  const started = performance.now();
+  const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
+  const url = (file: string) => new URL(file, baseUrl).href;
+  const wasmAbsolute = new URL(wasmUrl, import.meta.url).href;
+  const [modelBytes, bankBytes, wasmBytes] = await Promise.all([
+    downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),
+    downloadFile(url(m.film_bank.file), m.film_bank.file, m.files[m.film_bank.file] ?? null, progress),
+    downloadFile(wasmAbsolute, 'onnxruntime.wasm', null, progress),
+  ]);
+  const downloaded = performance.now();
+  bank = FilmBank.fromBytes(bankBytes, m);
+  ort.env.wasm.numThreads = 1; // threads need cross-origin isolation and are slower for this model
+  ort.env.wasm.wasmPaths = { wasm: wasmAbsolute, mjs: new URL(mjsUrl, import.meta.url).href };
+  ort.env.wasm.wasmBinary = wasmBytes;
+  decoder = await Decoder.create(ort, modelBytes, m);
+  manifest = m;
+  post({ type: 'ready', timings: { downloadMs: downloaded - started, sessionMs: performance.now() - downloaded } });
+}
+
+function errorJSON(err: unknown, fallback: 'inference-failed' | 'worker-crashed') {
+  return GenerationError.wrap(err, fallback, 'unexpected failure in the generator').toJSON();
+}
+
+// Requests are decoded one after another (one session, one thread).
+let queue: Promise<void> = Promise.resolve();
+
+scope.onmessage = (ev: MessageEvent<ToWorker>) => {
+  const msg = ev.data;
+  if (msg.type === 'init') {
+    loading ??= load(msg.manifest, msg.baseUrl).catch((err: unknown) => {
+      post({ type: 'error', id: null, error: errorJSON(err, 'worker-crashed') });
+    });
+    return;
+  }
+  if (msg.type === 'generate') {
+    queue = queue.then(async () => {
+      try {
+        await loading;
+        if (!manifest || !bank || !decoder) throw new GenerationError('not-loaded', 'the model is not loaded');
+        const t0 = performance.now();
+        const batch = planBatch(manifest, bank, msg.request);
+        const motion = await decoder.run(batch);
+        post(
+          { type: 'result', id: msg.id, dims: motion.dims, data: motion.data, samples: batch.samples, decodeMs: performance.now() - t0 },
+          [motion.data.buffer],
+        );
+      } catch (err) {
+        post({ type: 'error', id: msg.id, error: errorJSON(err, 'inference-failed') });
+      }
+    });
+  }
+};

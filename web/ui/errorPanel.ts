@@ -1,0 +1,95 @@
+/**
+ * The failure panel: what failed and what the visitor (or the site's owner) can do about it.
+ * Shown instead of a blank page for no WebGL, no WebAssembly, and missing or corrupt files.
+ */
+import { GenerationError, type GenerationErrorCode } from '../generator/errors';
+import { h } from './dom';
+
+export type StudioErrorKind = GenerationErrorCode | 'webgl-unsupported' | 'manifest-missing' | 'body-invalid' | 'unexpected';
+
+interface Advice {
+  readonly title: string;
+  readonly todo: string;
+}
+
+const ADVICE: Partial<Record<StudioErrorKind, Advice>> = {
+  'webgl-unsupported': {
+    title: 'This browser cannot show 3D graphics',
+    todo: 'The studio needs WebGL 2. Use a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is switched on in the browser settings.',
+  },
+  'wasm-unsupported': {
+    title: 'This browser cannot run the model',
+    todo: 'The generator runs as WebAssembly. Use a current browser, and check that WebAssembly is not disabled by a policy or an extension.',
+  },
+  'manifest-missing': {
+    title: 'The model is missing',
+    todo: 'public/models/manifest.json could not be loaded. If you host this site, run the export (python -m umcvae.export) and deploy the whole public/models folder; otherwise try again later.',
+  },
+  'manifest-invalid': {
+    title: 'The model description is broken',
+    todo: 'manifest.json does not match the format the page expects. Re-run the export (python -m umcvae.export) and deploy its output unchanged.',
+  },
+  'file-missing': {
+    title: 'A model file could not be downloaded',
+    todo: 'Check your connection and reload. If you host this site, make sure every file of public/models was deployed.',
+  },
+  'file-truncated': {
+    title: 'A model file arrived incomplete',
+    todo: 'Reload the page. If it happens again, the deployed file is cut short: deploy public/models again (large files sometimes fail to upload completely, or are Git LFS pointers).',
+  },
+  'file-corrupt': {
+    title: 'A model file is corrupt',
+    todo: 'The file does not match the checksum in the manifest. Reload the page; if that does not help, deploy the files of one export together (manifest.json, decoder.onnx, film_bank.bin, body.glb).',
+  },
+  'body-invalid': {
+    title: 'The body model could not be read',
+    todo: 'body.glb does not have the expected skeleton. Rebuild it (python -m umcvae.body.build) and deploy it with the matching manifest.',
+  },
+  'worker-crashed': {
+    title: 'The generator stopped',
+    todo: 'Reload the page. If it keeps failing, the browser may be low on memory: close other tabs and try again.',
+  },
+};
+
+export class ErrorPanel {
+  readonly el: HTMLElement;
+  private readonly title: HTMLElement;
+  private readonly what: HTMLElement;
+  private readonly todo: HTMLElement;
+  private readonly code: HTMLElement;
+
+  constructor() {
+    this.title = h('h2', { class: 'error-title' });
+    this.what = h('p', { class: 'error-what' });
+    this.todo = h('p', { class: 'error-todo' });
+    this.code = h('code', { class: 'error-code' });
+    const reload = h('button', { type: 'button', class: 'button primary' }, 'Reload');
+    reload.addEventListener('click', () => location.reload());
+    this.el = h(
+      'div',
+      { class: 'error-panel', role: 'alertdialog', 'aria-modal': 'true', 'aria-labelledby': 'error-title', hidden: true, 'data-testid': 'error-panel' },
+      h('div', { class: 'error-card' }, h('div', { class: 'error-icon', 'aria-hidden': 'true' }, '!'), this.title, this.what, this.todo, h('div', { class: 'error-actions' }, reload, this.code)),
+    );
+    this.title.id = 'error-title';
+  }
+
+  get visible(): boolean {
+    return !this.el.hidden;
+  }
+
+  show(kind: StudioErrorKind, message: string): void {
+    const advice = ADVICE[kind] ?? { title: 'Something went wrong', todo: 'Reload the page. If the problem stays, please report it with the message above.' };
+    this.title.textContent = advice.title;
+    this.what.textContent = message;
+    this.todo.textContent = advice.todo;
+    this.code.textContent = kind;
+    this.el.dataset.kind = kind;
+    this.el.hidden = false;
+  }
+
+  /** Shows any thrown value, using a GenerationError's code when it is one. */
+  showError(err: unknown, fallback: StudioErrorKind = 'unexpected'): void {
+    if (err instanceof GenerationError) this.show(err.code, err.message);
+    else this.show(fallback, err instanceof Error ? err.message : String(err));
+  }
+}

@@ -1,0 +1,59 @@
+/**
+ * From the studio's state to engine requests. Pure, so the mapping (which the URL format and
+ * the README promise) is unit-tested.
+ *
+ * - view 'samples': one request of `samples` motions of the chosen action.
+ * - view 'review_samples': one request of REVIEW_SAMPLES motions of the chosen action.
+ * - view 'review_actions': one request per action (one motion each, paper sampling), same seed.
+ * FiLM: A alone at t = 0 with A = auto is the paper's sampling ({kind: 'random'}); anything else
+ * is a blend (1 - t) A + t B. z: slerp(z(seed), z(zSeedB), zBlend) when zBlend > 0.
+ */
+import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
+import type { Manifest } from '../generator/manifest';
+import type { FilmSource, StudioState } from './urlState';
+
+export const REVIEW_SAMPLES = 9;
+
+/** Keys of the state that change the generated motion (others are display-only). */
+export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view'] as const;
+
+function source(src: FilmSource, state: Readonly<StudioState>): EngineFilmSource {
+  const style = state.style === 'any' ? null : state.style;
+  switch (src.kind) {
+    case 'auto':
+      return { action: state.action, style };
+    case 'entry':
+      return { index: src.index };
+    case 'action':
+      return { action: src.action };
+  }
+}
+
+export function filmSpec(state: Readonly<StudioState>): FilmSpec {
+  const t = state.filmBlend;
+  if (state.filmA.kind === 'auto' && t === 0) return { kind: 'random' };
+  const entries = [
+    { ...source(state.filmA, state), weight: 1 - t },
+    { ...source(state.filmB, state), weight: t },
+  ].filter((e) => e.weight > 0);
+  return { kind: 'blend', entries };
+}
+
+export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): GenerateRequest[] {
+  const z = state.zBlend > 0 ? { seedB: state.zSeedB, t: state.zBlend } : null;
+  const common = { length: state.lengthFrames, seed: state.seed, z };
+  if (state.view === 'review_actions') {
+    // Every action once, sampled as in the paper (a random bank entry of that action): this
+    // view judges label compliance, so the FiLM blend and the style filter do not apply.
+    return manifest.actions.map((a) => ({ ...common, action: a.name, style: null, count: 1, film: { kind: 'random' } }));
+  }
+  return [
+    {
+      ...common,
+      action: state.action,
+      style: state.style === 'any' ? null : state.style,
+      count: state.view === 'review_samples' ? REVIEW_SAMPLES : state.samples,
+      film: filmSpec(state),
+    },
+  ];
+}

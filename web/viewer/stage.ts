@@ -1,0 +1,202 @@
+/**
+ * The studio: renderer, scene, lights with soft shadows, a ground with a fading grid, fog, and
+ * the render loop. Knows nothing about motions; performers are added to `stage.content`.
+ */
+import {
+  ACESFilmicToneMapping,
+  CanvasTexture,
+  Color,
+  DirectionalLight,
+  Fog,
+  Group,
+  HemisphereLight,
+  Mesh,
+  MeshStandardMaterial,
+  PCFShadowMap,
+  PerspectiveCamera,
+  PlaneGeometry,
+  Scene,
+  ShaderMaterial,
+  SRGBColorSpace,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
+
+export interface StageOptions {
+  /** Keep the drawing buffer so tests can read pixels back (costs a little speed). */
+  readonly preserveDrawingBuffer?: boolean;
+  /** Cap on devicePixelRatio (2 by default). */
+  readonly maxPixelRatio?: number;
+  /** Key light shadow map resolution (2048 by default). */
+  readonly shadowMapSize?: number;
+}
+
+const BACKGROUND = new Color('#14171d');
+
+/** A subtle radial vignette on a large disc, so the floor fades into the background. */
+function groundMaterial(): MeshStandardMaterial {
+  const size = 512;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = size;
+  const ctx = canvas.getContext('2d');
+  if (ctx) {
+    const g = ctx.createRadialGradient(size / 2, size / 2, 0, size / 2, size / 2, size / 2);
+    g.addColorStop(0, '#3a3f4a');
+    g.addColorStop(0.55, '#262a32');
+    g.addColorStop(1, '#14171d');
+    ctx.fillStyle = g;
+    ctx.fillRect(0, 0, size, size);
+  }
+  const tex = new CanvasTexture(canvas);
+  tex.colorSpace = SRGBColorSpace;
+  return new MeshStandardMaterial({ map: tex, roughness: 0.95, metalness: 0 });
+}
+
+/** An anti-aliased grid drawn in the fragment shader, fading with distance (no line aliasing). */
+function gridMaterial(): ShaderMaterial {
+  return new ShaderMaterial({
+    transparent: true,
+    depthWrite: false,
+    uniforms: { uColor: { value: new Color('#8a93a6') }, uFade: { value: 14 } },
+    vertexShader: /* glsl */ `
+      varying vec3 vWorld;
+      void main() {
+        vec4 w = modelMatrix * vec4(position, 1.0);
+        vWorld = w.xyz;
+        gl_Position = projectionMatrix * viewMatrix * w;
+      }`,
+    fragmentShader: /* glsl */ `
+      uniform vec3 uColor;
+      uniform float uFade;
+      varying vec3 vWorld;
+      float line(vec2 p, float cell) {
+        vec2 c = p / cell;
+        vec2 g = abs(fract(c - 0.5) - 0.5) / fwidth(c);
+        return 1.0 - min(min(g.x, g.y), 1.0);
+      }
+      void main() {
+        float minor = line(vWorld.xz, 0.5) * 0.18;
+        float major = line(vWorld.xz, 2.0) * 0.38;
+        float fade = 1.0 - smoothstep(uFade * 0.35, uFade, length(vWorld.xz));
+        float a = max(minor, major) * fade;
+        if (a < 0.003) discard;
+        gl_FragColor = vec4(uColor, a);
+      }`,
+  });
+}
+
+export class Stage {
+  readonly renderer: WebGLRenderer;
+  readonly scene = new Scene();
+  readonly camera: PerspectiveCamera;
+  /** Performers, labels and overlays go here. */
+  readonly content = new Group();
+  readonly keyLight: DirectionalLight;
+  private readonly container: HTMLElement;
+  private readonly maxPixelRatio: number;
+  private readonly resizeObserver: ResizeObserver;
+
+  constructor(container: HTMLElement, options: StageOptions = {}) {
+    this.container = container;
+    this.maxPixelRatio = options.maxPixelRatio ?? 2;
+    this.renderer = new WebGLRenderer({
+      antialias: true,
+      preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
+      powerPreference: 'high-performance',
+    });
+    this.renderer.outputColorSpace = SRGBColorSpace;
+    this.renderer.toneMapping = ACESFilmicToneMapping;
+    this.renderer.toneMappingExposure = 1.05;
+    this.renderer.shadowMap.enabled = true;
+    this.renderer.shadowMap.type = PCFShadowMap;
+    this.renderer.domElement.classList.add('stage-canvas');
+    this.renderer.domElement.setAttribute('aria-label', 'Generated motions, 3D view');
+    container.appendChild(this.renderer.domElement);
+
+    this.scene.background = BACKGROUND;
+    this.scene.fog = new Fog(BACKGROUND, 12, 30);
+    this.camera = new PerspectiveCamera(35, 1, 0.05, 100);
+    this.camera.position.set(2.6, 1.7, 6.2);
+
+    const hemi = new HemisphereLight('#dfe8ff', '#2a2622', 1.1);
+    this.scene.add(hemi);
+    this.keyLight = new DirectionalLight('#fff3e6', 2.4);
+    this.keyLight.position.set(3.5, 7, 4.5);
+    this.keyLight.castShadow = true;
+    this.keyLight.shadow.mapSize.set(options.shadowMapSize ?? 2048, options.shadowMapSize ?? 2048);
+    this.keyLight.shadow.radius = 6;
+    this.keyLight.shadow.bias = -0.0004;
+    this.keyLight.shadow.normalBias = 0.02;
+    this.fitShadow(new Vector3(), 4);
+    this.scene.add(this.keyLight, this.keyLight.target);
+    const rim = new DirectionalLight('#9fb8ff', 1.1);
+    rim.position.set(-4, 3, -5);
+    this.scene.add(rim);
+
+    const ground = new Mesh(new PlaneGeometry(60, 60), groundMaterial());
+    ground.rotation.x = -Math.PI / 2;
+    ground.receiveShadow = true;
+    ground.name = 'ground';
+    this.scene.add(ground);
+    const grid = new Mesh(new PlaneGeometry(60, 60), gridMaterial());
+    grid.rotation.x = -Math.PI / 2;
+    grid.position.y = 0.001;
+    grid.renderOrder = 1;
+    this.scene.add(grid);
+    this.scene.add(this.content);
+
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(container);
+    this.resize();
+  }
+
+  /** Aims the key light's shadow camera at a ground area of `radius` metres around `centre`. */
+  fitShadow(centre: Vector3, radius: number): void {
+    const cam = this.keyLight.shadow.camera;
+    const r = Math.max(2, radius);
+    cam.left = -r;
+    cam.right = r;
+    cam.top = r;
+    cam.bottom = -r;
+    cam.near = 0.5;
+    cam.far = 30;
+    cam.updateProjectionMatrix();
+    this.keyLight.target.position.copy(centre);
+    this.keyLight.position.copy(centre).add(new Vector3(3.5, 7, 4.5));
+  }
+
+  /** Fog starts behind what the camera frames (`distance` m away), so big layouts stay clear. */
+  fitFog(distance: number): void {
+    const fog = this.scene.fog as Fog;
+    fog.near = Math.max(12, distance * 1.6);
+    fog.far = Math.max(30, distance * 4);
+  }
+
+  resize(): void {
+    const w = Math.max(1, this.container.clientWidth);
+    const h = Math.max(1, this.container.clientHeight);
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, this.maxPixelRatio));
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  render(): void {
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  dispose(): void {
+    this.resizeObserver.disconnect();
+    this.renderer.dispose();
+  }
+}
+
+/** True when this browser can create a WebGL2 context (checked before building the stage). */
+export function webglAvailable(): boolean {
+  try {
+    const c = document.createElement('canvas');
+    return !!c.getContext('webgl2');
+  } catch {
+    return false;
+  }
+}

@@ -1,0 +1,164 @@
+/**
+ * The 3D view of the studio: a Stage, the performers (one per sample) on one shared clock, their
+ * layout (side by side, or a review grid), overlays, labels and the camera rig.
+ */
+import { Color, Vector3 } from 'three';
+import { CSS2DRenderer } from 'three/examples/jsm/renderers/CSS2DRenderer.js';
+import type { BodyTemplate } from './bodyTemplate';
+import { CameraRig, type CameraMode } from './cameraRig';
+import { PlaybackClock } from './clock';
+import { extentOfPath, layoutGrid, layoutRow, type Extent } from './layout';
+import type { MotionClip } from './motionClip';
+import { Performer, type PerformerLabel } from './performer';
+import { Stage, type StageOptions } from './stage';
+
+/** Sample colours (muted, tell-apart on the dark floor); the labels use the same swatches. */
+export const SAMPLE_COLORS = ['#d9c4ae', '#9fb9de', '#cfa9d6', '#a8d2b3', '#e6b68a', '#b7bfcc', '#e3a3a3', '#a3d8dd', '#d7d39a'];
+
+export type LayoutMode = 'row' | 'grid';
+
+export interface ViewerSample {
+  readonly clip: MotionClip;
+  readonly label: Omit<PerformerLabel, 'color'>;
+}
+
+/** Half the arm span plus a margin: the ground box a body needs around its root path. */
+const BODY_HALF_WIDTH_M = 0.55;
+const GAP_M = 0.35;
+/** Review grid cells: wider, so the labels of neighbours do not collide. */
+const GRID_GAP_M = 1.1;
+
+export class Viewer {
+  readonly stage: Stage;
+  readonly clock = new PlaybackClock();
+  readonly camera: CameraRig;
+  private readonly labels: CSS2DRenderer;
+  private template: BodyTemplate | null = null;
+  private performers: Performer[] = [];
+  private shape: Readonly<Record<string, number>> = {};
+  private overlays = { mesh: true, skeleton: false, trails: false };
+  private layoutKey = '';
+  private readonly followPoint = new Vector3();
+  private readonly tmp = new Vector3();
+
+  constructor(container: HTMLElement, options: StageOptions = {}) {
+    this.stage = new Stage(container, options);
+    this.labels = new CSS2DRenderer();
+    this.labels.domElement.className = 'labels-layer';
+    Object.assign(this.labels.domElement.style, { position: 'absolute', inset: '0', pointerEvents: 'none' });
+    container.appendChild(this.labels.domElement);
+    this.camera = new CameraRig(this.stage.camera, this.stage.renderer.domElement);
+    new ResizeObserver(() => this.labels.setSize(container.clientWidth, container.clientHeight)).observe(container);
+    this.labels.setSize(container.clientWidth, container.clientHeight);
+  }
+
+  setTemplate(template: BodyTemplate): void {
+    this.template = template;
+  }
+
+  /**
+   * Shows these samples (replacing the previous ones) on the shared clock. Re-frames the camera
+   * when the number of samples or the layout mode changed, not on every regeneration, so a
+   * visitor's orbit survives slider drags.
+   */
+  setSamples(samples: readonly ViewerSample[], fps: number, mode: LayoutMode): void {
+    const template = this.template;
+    if (!template) return;
+    while (this.performers.length > samples.length) this.performers.pop()?.dispose();
+    while (this.performers.length < samples.length) {
+      const color = new Color(SAMPLE_COLORS[this.performers.length % SAMPLE_COLORS.length]);
+      const p = new Performer(template, color);
+      p.setShape(this.shape);
+      this.stage.content.add(p.group);
+      this.performers.push(p);
+    }
+    samples.forEach((s, i) => {
+      const p = this.performers[i] as Performer;
+      p.setInPlace(mode === 'grid');
+      p.setClip(s.clip);
+      p.setLabel({ ...s.label, color: SAMPLE_COLORS[i % SAMPLE_COLORS.length] as string });
+    });
+    this.applyVisibility();
+    this.clock.setClip(Math.max(1, ...samples.map((s) => s.clip.frames)), fps);
+    this.layout(mode, `${mode}:${samples.length}`);
+    this.update();
+  }
+
+  setShape(weights: Readonly<Record<string, number>>): void {
+    this.shape = { ...weights };
+    for (const p of this.performers) p.setShape(this.shape);
+    this.update();
+  }
+
+  setOverlays(mesh: boolean, skeleton: boolean, trails: boolean): void {
+    this.overlays = { mesh, skeleton, trails };
+    this.applyVisibility();
+  }
+
+  setCameraMode(mode: CameraMode): void {
+    this.camera.mode = mode;
+  }
+
+  resetCamera(): void {
+    this.camera.reset();
+  }
+
+  /** The first sample's body root (skinned mesh and bones), e.g. for the glTF export. */
+  firstBody(): import('three').Object3D | null {
+    return this.performers[0]?.body.root ?? null;
+  }
+
+  get sampleCount(): number {
+    return this.performers.length;
+  }
+
+  /** Poses every performer at the clock's frame (call once per animation frame). */
+  update(): void {
+    const frame = this.clock.frame;
+    this.followPoint.set(0, 0, 0);
+    for (const p of this.performers) {
+      p.update(frame);
+      this.followPoint.add(p.rootWorld(this.tmp));
+    }
+    if (this.performers.length > 0) this.followPoint.multiplyScalar(1 / this.performers.length);
+    this.camera.update(this.performers.length > 0 ? this.followPoint : null);
+  }
+
+  render(): void {
+    this.stage.render();
+    this.labels.render(this.stage.scene, this.stage.camera);
+  }
+
+  private applyVisibility(): void {
+    for (const p of this.performers) p.setVisibility(this.overlays.mesh, this.overlays.skeleton, this.overlays.trails);
+  }
+
+  private layout(mode: LayoutMode, key: string): void {
+    const extents: Extent[] = this.performers.map((p) => extentOfPath(p.rootPathXZ(), BODY_HALF_WIDTH_M));
+    const placements = mode === 'grid' ? layoutGrid(extents, GRID_GAP_M) : layoutRow(extents, GAP_M);
+    let minX = Infinity;
+    let maxX = -Infinity;
+    let minZ = Infinity;
+    let maxZ = -Infinity;
+    this.performers.forEach((p, i) => {
+      const pl = placements[i] as { x: number; z: number };
+      const e = extents[i] as Extent;
+      p.group.position.set(pl.x, 0, pl.z);
+      minX = Math.min(minX, e.minX + pl.x);
+      maxX = Math.max(maxX, e.maxX + pl.x);
+      minZ = Math.min(minZ, e.minZ + pl.z);
+      maxZ = Math.max(maxZ, e.maxZ + pl.z);
+    });
+    if (!Number.isFinite(minX)) return;
+    const centre = new Vector3((minX + maxX) / 2, 0, (minZ + maxZ) / 2);
+    const hx = (maxX - minX) / 2;
+    const hz = (maxZ - minZ) / 2;
+    this.stage.fitShadow(centre, Math.max(hx, hz) + 1.5);
+    this.labels.domElement.classList.toggle('labels-compact', mode === 'grid');
+    if (key !== this.layoutKey) {
+      this.layoutKey = key;
+      this.camera.frame(centre, hx, hz, 1.8, mode === 'grid');
+    }
+    this.stage.fitFog(this.stage.camera.position.distanceTo(this.camera.controls.target));
+  }
+}
