@@ -1,4 +1,5 @@
-import { defineConfig } from 'vite';
+import { defineConfig } from 'vitest/config';
+import { CONTENT_SECURITY_POLICY } from './web/io/csp.ts';
 
 // base './' makes the built site work from any sub-path of any static host.
 export default defineConfig({
@@ -8,6 +9,17 @@ export default defineConfig({
   worker: { format: 'es' },
   build: { outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500 },
   server: { host: '127.0.0.1' },
+  plugins: [
+    {
+      // The built page carries the CSP (web/io/csp.ts); the dev server does not, because Vite's
+      // hot-reload client injects inline styles.
+      name: 'content-security-policy',
+      apply: 'build',
+      transformIndexHtml: () => [
+        { tag: 'meta', injectTo: 'head-prepend', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY } },
+      ],
+    },
+  ],
   test: {
     include: ['tests/web/**/*.test.ts'],
     environment: 'node',

@@ -12,17 +12,13 @@ if $py -c "import anny" 2>/dev/null; then                          # the body ne
 else
   echo "anny not installed: keeping the committed public/models/body.glb (pip install -r export/requirements-body.txt to rebuild it)"
 fi
-step $py -m umcvae.train --config export/configs/bandai10.json --name bandai10 --release export/checkpoints/umcvae_bandai10.pt
-step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz
+step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1
+step $py -m umcvae.train --config export/configs/bandai10.json --name bandai10_final      # phase 2, writes export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --per-group 28
 step $py -m umcvae.export
 step $py -m umcvae.parity
 step $py -m umcvae.evaluate.train_recognizer
-for name in umcvae_equal_budget wo_in wo_film wo_lr; do
-  step $py -m umcvae.train --config export/configs/$name.json --name $name --release export/checkpoints/ablations/$name.pt
-  if [[ $name != wo_film ]]; then
-    step $py -m umcvae.bank --checkpoint export/checkpoints/ablations/$name.pt --out export/checkpoints/ablations/${name}_bank.npz
-  fi
-done
+step bash scripts/train-ablations.sh                              # the equal-budget rows
 step $py -m umcvae.evaluate                                      # metrics.json, README table, docs/*.png
 step $py -m umcvae.export                                        # embeds the metrics in the manifest
 for action in $($py -c "import json; print(' '.join(a['name'] for a in json.load(open('public/models/manifest.json'))['actions']))"); do

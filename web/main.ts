@@ -10,7 +10,7 @@ import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
 import { displayName, validateManifest, type Manifest } from './generator/manifest';
 import { randomSeed } from './generator/prng';
-import { h } from './ui/dom';
+import { h, ICONS } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
 import { bindKeyboard } from './ui/keyboard';
 import { LoadingOverlay } from './ui/loading';
@@ -19,7 +19,7 @@ import { Playbar } from './ui/playbar';
 import { MOTION_KEYS, requestsFor } from './ui/requests';
 import { StateStore, type StateKey } from './ui/store';
 import { throttle } from './ui/throttle';
-import { formatNotice, modelId, parseLocation, serializeState, type ShapeSpec, type StudioState, type UrlStateContext } from './ui/urlState';
+import { formatNotice, modelId, parseLocation, serializeState, shareUrl, type ShapeSpec, type StudioState, type UrlStateContext } from './ui/urlState';
 import { mountDownloads } from './ui/downloadsMenu';
 import { AboutDialog } from './ui/aboutDialog';
 import { BodyTemplate, BodyTemplateError } from './viewer/bodyTemplate';
@@ -146,6 +146,22 @@ function sampleLabels(manifest: Manifest, motions: GeneratedMotions): ViewerSamp
   });
 }
 
+/** Clipboard write with the old execCommand fallback (older Safari, insecure origins). */
+async function copyText(text: string): Promise<boolean> {
+  try {
+    await navigator.clipboard.writeText(text);
+    return true;
+  } catch {
+    const area = h('textarea', { class: 'offscreen', readonly: true });
+    area.value = text;
+    document.body.append(area);
+    area.select();
+    const ok = document.execCommand('copy');
+    area.remove();
+    return ok;
+  }
+}
+
 function concatMotions(list: readonly GeneratedMotions[]): GeneratedMotions | null {
   const first = list[0];
   if (!first) return null;
@@ -227,8 +243,10 @@ async function start(): Promise<void> {
 
   // --- view and controls ------------------------------------------------------------------
   // Tests read pixels back; they set this flag with an init script before the page loads.
-  const testing = (window as unknown as { __studioTest?: boolean }).__studioTest === true;
-  const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024 } : {});
+  // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
+  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean };
+  const testing = flags.__studioTest === true;
+  const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true } : {});
   viewer.setTemplate(template);
   const dice = () => store.set({ seed: randomSeed() });
   const about = new AboutDialog(manifest);
@@ -253,11 +271,21 @@ async function start(): Promise<void> {
   if (parsed.notices.length > 0) setTimeout(() => (notices.hidden = true), 9000);
 
   let current: GeneratedMotions | null = null;
+  const copyLink = h('button', { type: 'button', class: 'button', 'data-control': 'copy-link', title: 'Copy a link that reopens exactly these motions' });
+  copyLink.innerHTML = ICONS.link;
+  copyLink.append('Copy link');
+  copyLink.addEventListener('click', async () => {
+    const url = shareUrl(location.href, store.get(), ctx);
+    const done = await copyText(url);
+    copyLink.lastChild!.textContent = done ? 'Copied' : 'Copy failed';
+    setTimeout(() => (copyLink.lastChild!.textContent = 'Copy link'), 1600);
+  });
+  panel.downloads.append(copyLink);
   mountDownloads(panel.downloads, {
     current: () => current,
     manifest,
     body: () => viewer.firstBody(),
-    shareUrl: () => location.href,
+    shareUrl: () => shareUrl(location.href, store.get(), ctx),
   });
 
   // --- generation ---------------------------------------------------------------------------

@@ -47,7 +47,7 @@ def run_web(decoder: str, repeats: int) -> dict:
     if not os.path.exists(script):
         return {}
     try:
-        out = subprocess.run(["node", script, "--json", "--decoder", decoder, "--repeats", str(repeats)],
+        out = subprocess.run(["node", script, decoder, "--reps", str(repeats)],
                              capture_output=True, text=True, timeout=600, check=True).stdout
     except (OSError, subprocess.SubprocessError) as err:
         print(f"onnxruntime-web bench skipped: {err}", file=sys.stderr)
@@ -55,7 +55,7 @@ def run_web(decoder: str, repeats: int) -> dict:
     for line in reversed(out.strip().splitlines()):
         if line.startswith("{"):
             data = json.loads(line)
-            return {(r["B"], r["T"]): r["ms"] for r in data.get("results", [])}
+            return {(r["B"], r["T"]): r["median_ms"] for r in data.get("results", [])}
     return {}
 
 

@@ -70,9 +70,17 @@ const ORIGIN = `http://127.0.0.1:${server.address().port}`;
 
 const results = [];
 const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY, 'i') : null; // run a subset while developing
+const VERBOSE = process.env.E2E_VERBOSE === '1';
+let stepT0 = Date.now();
+/** With E2E_VERBOSE=1: time since the previous step, to see where a slow check spends it. */
+function step(what) {
+  if (VERBOSE) console.log(`       ${what}: ${Date.now() - stepT0} ms`);
+  stepT0 = Date.now();
+}
 async function check(name, fn) {
   if (ONLY && !ONLY.test(name)) return;
   const t0 = Date.now();
+  stepT0 = t0;
   try {
     await fn();
     results.push({ name, ok: true });
@@ -267,6 +275,7 @@ await check(`the build works from a sub-path (${SUBPATH}) with no missing file`,
 await check('phone (390 x 844): every control reachable, canvas usable, touch orbit works, screenshot', async () => {
   const phone = await newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 1, isMobile: true, hasTouch: true });
   const page = await openStudio(phone, `/#a=${actions[0]}&seed=42`, 'phone');
+  step('load');
   await page.screenshot({ path: join(OUT, 'phone.png') });
   const canvas = await page.locator('canvas').first().boundingBox();
   assert(canvas && canvas.width >= 300 && canvas.height >= 250, `canvas too small on a phone: ${JSON.stringify(canvas)}`);
@@ -276,21 +285,26 @@ await check('phone (390 x 844): every control reachable, canvas usable, touch or
   // each control, scrolled into view, must be on screen and not covered by anything else
   const report = await page.evaluate(async () => {
     const out = { total: 0, unreachable: [] };
-    for (const el of document.querySelectorAll('[data-control]')) {
-      if (el.closest('[hidden]')) continue; // e.g. the style row when the bank has no styles
+    for (const control of document.querySelectorAll('[data-control]')) {
+      if (control.closest('[hidden]')) continue; // e.g. the style row when the bank has no styles
       out.total += 1;
+      // a visually hidden input (custom switch) is operated through its label
+      const box0 = control.getBoundingClientRect();
+      const proxy = (box0.width <= 1 || box0.height <= 1 || getComputedStyle(control).opacity === '0') ? (control.labels?.[0] ?? control.closest('label')) : null;
+      const el = proxy ?? control;
       el.scrollIntoView({ block: 'center', inline: 'center' });
       const r = el.getBoundingClientRect();
       const cx = r.left + r.width / 2, cy = r.top + r.height / 2;
       const hit = document.elementFromPoint(cx, cy);
       const onScreen = r.width > 0 && r.height > 0 && cx >= 0 && cy >= 0 && cx <= innerWidth && cy <= innerHeight;
       if (!onScreen || !hit || !(el === hit || el.contains(hit) || hit.contains(el) || (hit.tagName === 'LABEL' && hit.control === el))) {
-        out.unreachable.push(`${el.getAttribute('data-control')} (${hit ? hit.tagName.toLowerCase() + '.' + hit.className : 'nothing'} on top)`);
+        out.unreachable.push(`${control.getAttribute('data-control')} (${hit ? hit.tagName.toLowerCase() + '.' + hit.className : 'nothing'} on top)`);
       }
     }
     return out;
   });
   assert(report.total >= 8, `only ${report.total} controls found`);
+  step('controls');
   assert(report.unreachable.length === 0, `not reachable on a phone: ${report.unreachable.join(', ')}`);
   await page.screenshot({ path: join(OUT, 'phone-panel.png') });
   // close the panel again if there is a toggle, pause, and drag a finger across the canvas
@@ -308,14 +322,17 @@ await check('phone (390 x 844): every control reachable, canvas usable, touch or
   assert(!(await page.evaluate(() => window.__studio.clock().playing)), 'space did not pause the playback');
   const box = await page.locator('canvas').first().boundingBox();
   const shot = async () => createHash('sha256').update(await page.locator('canvas').first().screenshot()).digest('hex');
+  step('screenshots and pause');
   const beforeTouch = await shot();
   const cdp = await phone.newCDPSession(page);
   const x0 = box.x + box.width * 0.3, y0 = box.y + box.height * 0.5;
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: x0, y: y0 }] });
-  for (let k = 1; k <= 10; k++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x0 + k * 15, y: y0 }] });
+  // few, large moves: every touch event waits for a rendered frame, and SwiftShader frames are slow
+  for (let k = 1; k <= 4; k++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x0 + k * 40, y: y0 }] });
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
   await page.waitForTimeout(300);
   assert((await shot()) !== beforeTouch, 'a touch drag did not change the view');
+  step('touch orbit');
   await page.screenshot({ path: join(OUT, 'phone-orbited.png') });
   await page.close();
   await phone.close();

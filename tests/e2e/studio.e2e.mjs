@@ -4,7 +4,8 @@
 // does. Headless Chromium from /usr/bin/chromium through playwright-core. Prints one line per
 // test, the measured budgets, and a closing "N passed, M failed"; exits non-zero on failure.
 // Artifacts (screenshots) go to test-results/ (git-ignored); UPDATE_SCREENSHOT=1 also copies
-// the 4-sample comparison to docs/screenshot.png.
+// the 4-sample comparison to docs/screenshot.png (also written when it does not exist yet).
+// E2E_ONLY=<regex> runs only the matching tests (after the page-load test).
 import { chromium } from 'playwright-core';
 import { copyFileSync, existsSync, mkdirSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
@@ -37,9 +38,11 @@ async function newPage({ viewport = { width: 1280, height: 800 }, expectErrors =
   if (init) await context.addInitScript(init);
   context.setDefaultTimeout(STEP_MS);
   context.setDefaultNavigationTimeout(READY_MS);
-  await context.addInitScript(() => {
+  // Full quality only when the run refreshes docs/screenshot.png; otherwise no MSAA (CPU rendering).
+  await context.addInitScript((fast) => {
     window.__studioTest = true;
-  });
+    window.__studioTestFast = fast;
+  }, process.env.UPDATE_SCREENSHOT !== '1');
   await context.route('**/*', async (r) => {
     const url = new URL(r.request().url());
     if (url.origin !== ORIGIN) {
@@ -259,7 +262,7 @@ test('dice, keyboard and playback controls', async () => {
 
 test('four samples side by side, and the review grid of every action', async () => {
   const { page } = main;
-  const m = await regenerate(page, { samples: 4, seed: 42, action: manifest.actions[0].name, view: 'samples', overlays: ['mesh'] });
+  const m = await regenerate(page, { samples: 4, seed: 42, action: manifest.actions[0].name, view: 'samples', overlays: ['mesh', 'trails'], filmBlend: 0, zBlend: 0 });
   assert(m.dims[0] === 4, `expected 4 samples, got ${m.dims[0]}`);
   const samples = [0, 1, 2, 3].map((i) => digest({ dims: [1], data: m.data.slice(i * m.dims[1] * m.dims[2], (i + 1) * m.dims[1] * m.dims[2]) }));
   assert(new Set(samples).size === 4, 'the 4 samples are not all different');
@@ -372,7 +375,10 @@ test('JavaScript budget: <= 700 kB gzipped without the wasm', async () => {
 let passed = 0;
 let failed = 0;
 const started = Date.now();
-for (const t of tests) {
+// E2E_ONLY=regex runs the first test (it loads the page) and the tests whose names match.
+const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY, 'i') : null;
+for (const [i, t] of tests.entries()) {
+  if (only && i > 0 && !only.test(t.name)) continue;
   const t0 = Date.now();
   try {
     const note = await t.fn();

@@ -33,6 +33,11 @@ export interface LatentSpec {
 export interface GenerateRequest {
   /** Action id or name; used by film 'random' and for labels. */
   readonly action: number | string;
+  /**
+   * One action per sample (length = count), overriding `action` sample by sample: the review grid
+   * decodes every action in one batch this way.
+   */
+  readonly actions?: readonly (number | string)[] | null;
   /** Style id or name; null / undefined = any style. */
   readonly style?: number | string | null;
   readonly length: number;
@@ -99,6 +104,12 @@ export function validateRequest(manifest: Manifest, req: GenerateRequest): void 
   if (typeof req !== 'object' || req === null) throw new GenerationError('bad-request', 'the request must be an object');
   resolveAction(manifest, req.action);
   resolveStyle(manifest, req.style);
+  if (req.actions !== undefined && req.actions !== null) {
+    if (!Array.isArray(req.actions) || req.actions.length !== req.count) {
+      throw new GenerationError('bad-request', `actions must list one action per sample (${String(req.count)})`);
+    }
+    for (const a of req.actions) requireEntries(manifest, resolveAction(manifest, a), resolveStyle(manifest, req.style));
+  }
   const [lo, hi] = manifest.decoder.length_range;
   if (typeof req.length !== 'number' || !Number.isInteger(req.length) || req.length < lo || req.length > hi) {
     throw new GenerationError('bad-length', `length must be a whole number of frames from ${lo} to ${hi}, got ${String(req.length)}`);
@@ -163,8 +174,8 @@ function requireEntries(manifest: Manifest, action: number, style: number | null
 /** Validates the request and builds the decoder inputs for all its samples (one batch). */
 export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateRequest): DecoderBatch {
   validateRequest(manifest, req);
-  const action = resolveAction(manifest, req.action);
   const style = resolveStyle(manifest, req.style);
+  const actionOf = (i: number) => resolveAction(manifest, req.actions?.[i] ?? req.action);
   const d = manifest.decoder.latent_dim;
   const B = req.count;
   const z = new Float32Array(B * d);
@@ -174,6 +185,7 @@ export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateReque
   const film = req.film ?? { kind: 'random' as const };
 
   for (let i = 0; i < B; i++) {
+    const action = actionOf(i);
     let zi = latentFromSeed(req.seed, i, d);
     if (req.z) zi = slerp(zi, latentFromSeed(req.z.seedB, i, d), req.z.t);
     z.set(zi, i * d);

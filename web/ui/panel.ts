@@ -106,7 +106,7 @@ export class ControlPanel {
         const cur = store.get().overlays.filter((x) => x !== o);
         set({ overlays: on ? [...cur, o] : cur });
       });
-      t.input.dataset.control = `overlay-${o}`;
+      t.el.dataset.control = `overlay-${o}`; // on the visible switch (the checkbox itself is hidden)
       this.syncs.push((s) => (t.input.checked = s.overlays.includes(o)));
       return t.el;
     };
@@ -194,7 +194,7 @@ export class ControlPanel {
         ),
         section('Blend latent z', field('Second seed', h('div', { class: 'seed-row' }, zSeed, zDice)), field('Seed → second seed', zT, zTOut)),
         opts.shapes.length > 0 ? section('Body shape', ...shapeRows) : null,
-        section('Export', this.downloads),
+        section('Share and export', this.downloads),
       ),
       h('footer', { class: 'panel-footer' }, this.status),
     );

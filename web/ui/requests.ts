@@ -4,12 +4,13 @@
  *
  * - view 'samples': one request of `samples` motions of the chosen action.
  * - view 'review_samples': one request of REVIEW_SAMPLES motions of the chosen action.
- * - view 'review_actions': one request per action (one motion each, paper sampling), same seed.
+ * - view 'review_actions': every action once (paper sampling) in one batch (per MAX_COUNT).
  * FiLM: A alone at t = 0 with A = auto is the paper's sampling ({kind: 'random'}); anything else
  * is a blend (1 - t) A + t B. z: slerp(z(seed), z(zSeedB), zBlend) when zBlend > 0.
  */
 import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
 import type { Manifest } from '../generator/manifest';
+import { MAX_COUNT } from '../generator/request';
 import type { FilmSource, StudioState } from './urlState';
 
 export const REVIEW_SAMPLES = 9;
@@ -45,7 +46,13 @@ export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): G
   if (state.view === 'review_actions') {
     // Every action once, sampled as in the paper (a random bank entry of that action): this
     // view judges label compliance, so the FiLM blend and the style filter do not apply.
-    return manifest.actions.map((a) => ({ ...common, action: a.name, style: null, count: 1, film: { kind: 'random' } }));
+    const names = manifest.actions.map((a) => a.name);
+    const out: GenerateRequest[] = [];
+    for (let i = 0; i < names.length; i += MAX_COUNT) {
+      const chunk = names.slice(i, i + MAX_COUNT);
+      out.push({ ...common, action: chunk[0] as string, actions: chunk, style: null, count: chunk.length, film: { kind: 'random' } });
+    }
+    return out;
   }
   return [
     {

@@ -29,9 +29,30 @@ export interface StageOptions {
   readonly maxPixelRatio?: number;
   /** Key light shadow map resolution (2048 by default). */
   readonly shadowMapSize?: number;
+  /** Multisample anti-aliasing (on by default; software renderers in tests pay dearly for it). */
+  readonly antialias?: boolean;
 }
 
 const BACKGROUND = new Color('#14171d');
+
+/** A studio backdrop: darker at the top, lighter towards the horizon (screen-space texture). */
+function backdrop(): CanvasTexture {
+  const c = document.createElement('canvas');
+  c.width = 4;
+  c.height = 256;
+  const ctx = c.getContext('2d');
+  if (ctx) {
+    const g = ctx.createLinearGradient(0, 0, 0, 256);
+    g.addColorStop(0, '#0c0e12');
+    g.addColorStop(0.62, '#181b22');
+    g.addColorStop(1, '#14171d');
+    ctx.fillStyle = g;
+    ctx.fillRect(0, 0, 4, 256);
+  }
+  const tex = new CanvasTexture(c);
+  tex.colorSpace = SRGBColorSpace;
+  return tex;
+}
 
 /** A subtle radial vignette on a large disc, so the floor fades into the background. */
 function groundMaterial(): MeshStandardMaterial {
@@ -100,7 +121,7 @@ export class Stage {
     this.container = container;
     this.maxPixelRatio = options.maxPixelRatio ?? 2;
     this.renderer = new WebGLRenderer({
-      antialias: true,
+      antialias: options.antialias ?? true,
       preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
       powerPreference: 'high-performance',
     });
@@ -113,7 +134,7 @@ export class Stage {
     this.renderer.domElement.setAttribute('aria-label', 'Generated motions, 3D view');
     container.appendChild(this.renderer.domElement);
 
-    this.scene.background = BACKGROUND;
+    this.scene.background = backdrop();
     this.scene.fog = new Fog(BACKGROUND, 12, 30);
     this.camera = new PerspectiveCamera(35, 1, 0.05, 100);
     this.camera.position.set(2.6, 1.7, 6.2);

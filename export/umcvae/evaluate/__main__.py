@@ -49,6 +49,10 @@ def main(argv=None) -> int:
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--quick", action="store_true")
     p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt",
+                   help="the shipped model's torch checkpoint (its encoders draw the latent-space figure)")
+    p.add_argument("--aug-steps", type=int, default=1500,
+                   help="training steps of each recognizer of the augmentation figure")
     args = p.parse_args(argv)
     torch.set_num_threads(os.cpu_count() or 1)
     t0 = time.time()

@@ -48,7 +48,7 @@ def variable_length(generator, real, recognizer, joints_fn, out_png, lengths=ran
 def embed_2d(x: np.ndarray, seed: int = 0) -> tuple[np.ndarray, str]:
     try:
         from sklearn.manifold import TSNE
-        return TSNE(n_components=2, init="pca", random_state=seed, perplexity=30).fit_transform(x), "t-SNE"
+        return TSNE(n_components=2, init="pca", random_state=seed, perplexity=min(30.0, (len(x) - 1) / 3)).fit_transform(x), "t-SNE"
     except ImportError:  # PCA as the fallback the issue allows
         x = x - x.mean(0)
         _, _, vt = np.linalg.svd(x, full_matrices=False)
@@ -81,14 +81,13 @@ def latent_space(model, real, names, out_png, length=64, seed=0):
     return {"method": method, "file": out_png, "samples": int(len(z))}
 
 
-def augmentation(generator, real, joints_fn, names, rec_blob, out_png, fraction=0.1, seed=0):
+def augmentation(generator, real, joints_fn, names, steps, out_png, fraction=0.1, seed=0):
     """Table 2: recognizer on real + ~10% generated vs real only, test accuracy of each."""
     from umcvae.evaluate.train_recognizer import test_accuracy, train_recognizer
     rng = np.random.default_rng(seed)
     n = max(len(names), int(round(fraction * len(real.train))))
     labels = rng.choice(real.action[real.train], size=n)
     generated = generator.generate(labels, 64, rng)
-    steps = int(rec_blob.get("steps", 3000))
     base = train_recognizer(real, joints_fn, len(names), steps=steps, seed=seed, log=lambda *_: None)
     aug = train_recognizer(real, joints_fn, len(names), steps=steps, seed=seed, extra=(generated, labels),
                            log=lambda *_: None)
@@ -113,9 +112,8 @@ def all_figures(generator, real, recognizer, joints_fn, names, args, rec_blob, d
     os.makedirs(docs, exist_ok=True)
     out = {"variable_length": variable_length(generator, real, recognizer, joints_fn,
                                               os.path.join(docs, "variable_length.png"))}
-    model, _ = model_from_checkpoint(args.checkpoint if hasattr(args, "checkpoint")
-                                     else "export/checkpoints/umcvae_bandai10.pt")
+    model, _ = model_from_checkpoint(args.checkpoint)
     out["latent"] = latent_space(model, real, names, os.path.join(docs, "latent_space.png"))
-    out["augmentation"] = augmentation(generator, real, joints_fn, names, rec_blob,
+    out["augmentation"] = augmentation(generator, real, joints_fn, names, args.aug_steps,
                                        os.path.join(docs, "augmentation.png"))
     return out

@@ -51,6 +51,9 @@ describe('validateRequest', () => {
     [{ ...base, film: { kind: 'blend', entries: [{ action: 'swim', weight: 1 }] } }, 'unknown-action'],
     [{ ...base, film: { kind: 'nope' } }, 'bad-request'],
     [null, 'bad-request'],
+    [{ ...base, actions: ['walk'] }, 'bad-request'],
+    [{ ...base, actions: ['walk', 'fly'] }, 'unknown-action'],
+    [{ ...base, actions: ['walk', 'run'], style: 'elderly' }, 'no-entries'],
   ] as [unknown, GenerationErrorCode][])('rejects %j with %s', (req, code) => {
     expect(codeOf(req)).toBe(code);
   });
@@ -95,6 +98,13 @@ describe('planBatch', () => {
       { index: 4, weight: 0.75 },
     ]);
     expect(b.gamma[0]).toBeCloseTo(0.25 * 1 + 0.75 * 5);
+  });
+
+  it('takes one action per sample from `actions`', () => {
+    const b = planBatch(manifest, bank, { ...base, count: 3, actions: ['walk', 'run', 2] });
+    expect(b.samples.map((s) => s.action)).toEqual([0, 1, 2]);
+    expect([2, 3]).toContain(b.samples[1]!.film[0]!.index);
+    expect(b.samples[2]!.film[0]!.index).toBe(4);
   });
 
   it('slerps z between two seeds', () => {

@@ -38,8 +38,9 @@ describe('requestsFor', () => {
 
   it('asks for every action once in the review grid, and for many samples in the other review', () => {
     const all = requestsFor({ ...base, view: 'review_actions', filmBlend: 0.5 }, manifest);
-    expect(all.map((r) => r.action)).toEqual(['walk', 'run', 'wave_left_hand']);
-    expect(all.every((r) => r.count === 1 && r.film?.kind === 'random')).toBe(true);
+    expect(all).toHaveLength(1); // one batch
+    expect(all[0]).toMatchObject({ actions: ['walk', 'run', 'wave_left_hand'], count: 3, film: { kind: 'random' }, style: null });
+    validateRequest(manifest, all[0]!);
     expect(requestsFor({ ...base, view: 'review_samples' }, manifest)[0]!.count).toBe(REVIEW_SAMPLES);
   });
 });
