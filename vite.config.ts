@@ -15,9 +15,9 @@ export default defineConfig({
       // hot-reload client injects inline styles.
       name: 'content-security-policy',
       apply: 'build',
-      transformIndexHtml: () => [
-        { tag: 'meta', injectTo: 'head-prepend', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY } },
-      ],
+      // Written as raw HTML so the policy's single quotes stay literal (no &#39; entities).
+      transformIndexHtml: (html: string) =>
+        html.replace('<head>', `<head>\n    <meta http-equiv="Content-Security-Policy" content="${CONTENT_SECURITY_POLICY}">`),
     },
   ],
   test: {

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained for the
-# same wall-clock budget (MINUTES, default 12) on this machine, then released (weights only) to
+# same wall-clock budget (train.minutes of each config: 30; MINUTES=N overrides) on this machine, then released (weights only) to
 # export/checkpoints/ablations/ with a small FiLM bank (8 entries per action and style).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MINUTES="${MINUTES:-12}"
+budget=(); [[ -n "${MINUTES:-}" ]] && budget=(--minutes "$MINUTES")
 py=.venv/bin/python
 out=export/checkpoints/ablations
 mkdir -p "$out"
@@ -12,7 +12,7 @@ for pair in umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_fil
   name=${pair%%:*}; config=${pair##*:}
   if [[ -f "$out/$name.pt" ]]; then echo "$name: released already, skipping"; continue; fi
   resume=""; [[ -f "runs/$name/checkpoint.pt" ]] && resume="--resume"
-  $py -m umcvae.train --config "export/configs/$config.json" --name "$name" --minutes "$MINUTES" $resume
+  $py -m umcvae.train --config "export/configs/$config.json" --name "$name" "${budget[@]}" $resume
   $py -m umcvae.train --release "runs/$name" --out "$out/$name.pt"
   if [[ $name != wo_film ]]; then  # ACTOR's action bias needs no bank
     $py -m umcvae.bank --checkpoint "$out/$name.pt" --out "$out/${name}_bank.npz" --per-group 8
