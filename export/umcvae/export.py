@@ -94,11 +94,9 @@ def choose_bank_dtype(decoder, film: np.ndarray, joints_fn, latent_dim: int, fra
 
 
 def load_bank(path: str) -> dict:
-    with np.load(path, allow_pickle=False) as f:
-        bank = {k: f[k] for k in f.files}
-    for key in ("film", "action", "style", "clip"):
-        if key not in bank:
-            raise ValueError(f"{path}: FiLM bank lacks key '{key}' (see umcvae.bank)")
+    """umcvae.bank.load_bank (keys checked there), plus the finite [N, 2 * latent] check."""
+    from umcvae.bank import load_bank as read_bank
+    bank = read_bank(path)
     if bank["film"].ndim != 2 or not np.isfinite(bank["film"]).all():
         raise ValueError(f"{path}: 'film' must be a finite [N, 2*latent] array, got {bank['film'].shape}")
     return bank
@@ -112,7 +110,6 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                    body_file: str, metrics, files: dict) -> dict:
     action_names = [str(a) for a in bank["action_names"]]
     style_names = [str(s) for s in bank["style_names"]]
-    starts = bank.get("window_start", np.zeros(len(bank["film"]), dtype=np.int64))
     return {
         "schema": "umcvae-manifest/1",
         "fps": int(ckpt.get("fps", skeleton.DEFAULT_FPS)),
@@ -143,7 +140,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "dim": int(bank["film"].shape[1]),
             "layout": "row-major [count, dim], little-endian; each row: gamma (latent_dim) then beta (latent_dim)",
             "entries": [{"action": int(a), "style": int(s), "clip": str(c), "start": int(w)}
-                        for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], starts)],
+                        for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], bank["window_start"])],
         },
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],

@@ -19,7 +19,7 @@ def variable_length(generator, real, recognizer, joints_fn, out_png, lengths=ran
     for length in lengths:
         a_s, f_s = [], []
         for s in range(reps):
-            ref = real_features(real, recognizer, joints_fn, s, length, seed)["test"][1]
+            ref = real_features(real, recognizer, joints_fn, s, length, seed, needed=("test",))["test"][1]
             labels = real.action[real.test]
             logits, feats = features_of(generator.generate(labels, length, np.random.default_rng([seed, s, length])),
                                         recognizer, joints_fn)

@@ -20,7 +20,21 @@ def bank_rows_for(actions: np.ndarray, bank_action: np.ndarray, rng: np.random.G
     return rows
 
 
-class OnnxGenerator:
+class BankGenerator:
+    """Paper 3.1 sampling shared by both decoders: z ~ N(0, I), a random bank entry per action.
+
+    Subclasses set self.film [N, 2D], self.bank_action [N], self.latent_dim and implement
+    decode(z [B, D], film [B, 2D], length) -> [B, length, 147].
+    """
+
+    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
+        """actions [N] -> motions [N, length, 147]."""
+        rows = bank_rows_for(actions, self.bank_action, rng)
+        z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
+        return self.decode(z, self.film[rows], length)
+
+
+class OnnxGenerator(BankGenerator):
     """Decodes with public/models/decoder.onnx and the film_bank.bin the manifest describes."""
 
     def __init__(self, models_dir: str, batch: int = 64):
@@ -51,14 +65,8 @@ class OnnxGenerator:
                 "length": np.array([length], dtype=np.int64)})[0])
         return np.concatenate(out)
 
-    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
-        """actions [N] -> motions [N, length, 147]: z ~ N(0, I), a random bank entry per action."""
-        rows = bank_rows_for(actions, self.bank_action, rng)
-        z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
-        return self.decode(z, self.film[rows], length)
 
-
-class TorchGenerator:
+class TorchGenerator(BankGenerator):
     """A checkpoint's decoder with a FiLM bank built in memory (ablation rows)."""
 
     def __init__(self, checkpoint: str, bank_path: str | None = None, batch: int = 64):
@@ -81,12 +89,9 @@ class TorchGenerator:
             self.film = torch.cat((gamma, beta), 1).numpy()
             self.bank_action = acts.numpy()
 
-    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
+    def decode(self, z: np.ndarray, film: np.ndarray, length: int) -> np.ndarray:
         from umcvae.model import length_tensor
-        rows = bank_rows_for(actions, self.bank_action, rng)
-        z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
-        film = self.film[rows]
-        out = np.empty((len(actions), length, POSE_CHANNELS), dtype=np.float32)
+        out = np.empty((len(z), length, POSE_CHANNELS), dtype=np.float32)
         with self.torch.no_grad():
             for i in range(0, len(z), self.batch):
                 f = self.torch.from_numpy(film[i:i + self.batch])

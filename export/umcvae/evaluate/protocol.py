@@ -34,17 +34,26 @@ def features_of(poses: np.ndarray, recognizer, joints_fn) -> tuple[np.ndarray, n
     return extract(recognizer, joints_fn(poses))
 
 
-def real_features(real: RealData, recognizer, joints_fn, rep: int, length: int, seed: int) -> dict:
-    """Features of the real train / test / second-test cuts of one repetition (cached)."""
+CUTS = ("train", "test", "test2")  # drawn in this order from one generator per repetition
+
+
+def real_features(real: RealData, recognizer, joints_fn, rep: int, length: int, seed: int,
+                  needed=CUTS) -> dict:
+    """Features of the real train / test / second-test cuts of one repetition (cached).
+
+    The cuts are always drawn in CUTS order, so asking for fewer gives the same windows; only the
+    needed ones go through forward kinematics and the recognizer.
+    """
     key = (rep, length, seed)
-    if key not in real.cache:
+    cached = real.cache.setdefault(key, {})
+    if not set(needed) <= set(cached):
         rng = np.random.default_rng([seed, rep, 0])
-        cut = lambda clips: real_windows(real.frames, real.clip_start, real.clip_length, clips, length, rng)
-        out = {}
-        for name, clips in (("train", real.train), ("test", real.test), ("test2", real.test)):
-            out[name] = features_of(cut(clips), recognizer, joints_fn)
-        real.cache[key] = out
-    return real.cache[key]
+        for name in CUTS:
+            clips = real.train if name == "train" else real.test
+            poses = real_windows(real.frames, real.clip_start, real.clip_length, clips, length, rng)
+            if name in needed and name not in cached:
+                cached[name] = features_of(poses, recognizer, joints_fn)
+    return cached
 
 
 def evaluate_row(generator, real: RealData, recognizer, joints_fn, reps: int, length: int,

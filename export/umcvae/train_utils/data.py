@@ -7,42 +7,20 @@ import numpy as np
 import torch
 
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
-from umcvae.train_utils.windows import Clips, mirror_frames_fallback
-
-REQUIRED_KEYS = ("frames", "clip_start", "clip_length", "action", "style", "action_names",
-                 "style_names", "clip_name", "split")
+from umcvae.train_utils.windows import Clips
 
 
 def _read_dataset(path: str) -> dict:
     """The dataset as a dict of arrays, read and checked by umcvae.data.dataset.load_dataset
-    (its errors name the file and the problem); the npz read directly if that module is absent."""
-    try:
-        from umcvae.data.dataset import load_dataset
-    except ImportError:
-        load_dataset = None
-    if load_dataset is not None:
-        return dict(vars(load_dataset(path)))
-    if not os.path.exists(path):
-        raise FileNotFoundError(f"dataset {path} not found: build it with `python -m umcvae.data.prepare`")
-    with np.load(path, allow_pickle=False) as f:
-        data = {k: f[k] for k in f.files}
-    missing = [k for k in REQUIRED_KEYS if k not in data]
-    if missing:
-        raise ValueError(f"{path}: dataset lacks key(s) {missing} (see docs/architecture.md)")
-    return data
+    (its errors name the file and the problem)."""
+    from umcvae.data.dataset import load_dataset
+    return dict(vars(load_dataset(path)))
 
 
 def _mirror(frames: torch.Tensor) -> torch.Tensor:
-    try:
-        from umcvae.data import mirror as mirror_module
-        for name in ("mirror_frames", "mirror_poses", "mirror"):
-            fn = getattr(mirror_module, name, None)
-            if callable(fn):
-                out = fn(frames.numpy())
-                return torch.as_tensor(np.asarray(out, dtype=np.float32))
-    except ImportError:
-        pass
-    return mirror_frames_fallback(frames)
+    """Left/right mirror of [F, 147] frames (umcvae.data.mirror; labels are swapped by the caller)."""
+    from umcvae.data.mirror import mirror_frames
+    return torch.as_tensor(np.asarray(mirror_frames(frames.numpy()), dtype=np.float32))
 
 
 def load_clips(path: str, split: str = "train", mirror: bool = False) -> Clips:
