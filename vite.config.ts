@@ -1,5 +1,12 @@
+import { createHash } from 'node:crypto';
+import fs from 'node:fs';
 import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY } from './web/io/csp.ts';
+import { describeUserBody } from './web/io/userBody.ts';
+
+// A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
+// starts or the site is built: the page learns of it without probing the server.
+const userBody = describeUserBody('public', fs, (d) => createHash('sha256').update(d).digest('hex'));
 
 // base './' makes the built site work from any sub-path of any static host.
 export default defineConfig({
@@ -7,6 +14,7 @@ export default defineConfig({
   base: './',
   publicDir: 'public',
   worker: { format: 'es' },
+  define: { __USER_BODY__: JSON.stringify(userBody) },
   build: { outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500 },
   server: { host: '127.0.0.1' },
   plugins: [

@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained for the
-# same wall-clock budget (train.minutes of each config: 30; MINUTES=N overrides) on this machine, then released (weights only) to
-# export/checkpoints/ablations/ with a small FiLM bank (8 entries per action and style).
+# The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained with the
+# same budget (train.max_steps of each config: 1,500 steps of batch 32 on one thread; MINUTES=N adds a
+# wall-clock cap), then released (weights only) to export/checkpoints/ablations/ with a small FiLM
+# bank (8 entries per action and style).
+#   bash scripts/train-ablations.sh                 all four rows, one after the other
+#   bash scripts/train-ablations.sh wo_in wo_lr     only these rows (run two lanes side by side)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 budget=(); [[ -n "${MINUTES:-}" ]] && budget=(--minutes "$MINUTES")
 py=.venv/bin/python
 out=export/checkpoints/ablations
 mkdir -p "$out"
-for pair in umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_film wo_lr:wo_lr; do
+all=(umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_film wo_lr:wo_lr)
+for pair in "${all[@]}"; do
   name=${pair%%:*}; config=${pair##*:}
+  if [[ $# -gt 0 && " $* " != *" $name "* ]]; then continue; fi
   if [[ -f "$out/$name.pt" ]]; then echo "$name: released already, skipping"; continue; fi
   resume=""; [[ -f "runs/$name/checkpoint.pt" ]] && resume="--resume"
   $py -m umcvae.train --config "export/configs/$config.json" --name "$name" "${budget[@]}" $resume

@@ -25,6 +25,7 @@ import { AboutDialog } from './ui/aboutDialog';
 import { BodyTemplate, BodyTemplateError } from './viewer/bodyTemplate';
 import { clipFromMotion } from './viewer/motionClip';
 import { webglAvailable } from './viewer/stage';
+import { chooseBody } from './io/userBody';
 import { Viewer, type ViewerSample } from './viewer/viewer';
 
 const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
@@ -53,6 +54,8 @@ interface StudioHook {
   lastMotion: () => { dims: number[]; data: number[] } | null;
   actions: () => string[];
   clock: () => { frame: number; playing: boolean; frames: number };
+  /** camera, target, followed point; with groundFrames > 0 each body's lowest surface y per frame */
+  probe: (groundFrames?: number) => ReturnType<Viewer['probe']> | null;
 }
 
 const hook: StudioHook = {
@@ -72,6 +75,7 @@ const hook: StudioHook = {
   lastMotion: () => null,
   actions: () => [],
   clock: () => ({ frame: 0, playing: false, frames: 0 }),
+  probe: () => null,
 };
 (window as unknown as { __studio: StudioHook }).__studio = hook;
 
@@ -198,13 +202,16 @@ async function start(): Promise<void> {
   }
   hook.timings.manifest = performance.now();
   const base = new URL('./', MANIFEST_URL).href;
-  for (const f of [manifest.decoder.file, manifest.film_bank.file, manifest.body.file]) loading.expect(f, manifest.files[f]?.bytes ?? 0);
+  const body = chooseBody(manifest.body.file, manifest.files, __USER_BODY__);
+  hook.timings.userBody = body.user ? 1 : 0;
+  for (const f of [manifest.decoder.file, manifest.film_bank.file]) loading.expect(f, manifest.files[f]?.bytes ?? 0);
+  loading.expect(body.file, body.info?.bytes ?? 0);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);
 
   let generator: MotionGenerator;
   let template: BodyTemplate;
   try {
-    const bodyFile = manifest.body.file;
+    const bodyFile = body.file;
     [generator, template] = await Promise.all([
       MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
         hook.timings.model = performance.now();
@@ -212,7 +219,7 @@ async function start(): Promise<void> {
         hook.timings.modelSession = g.timings.sessionMs;
         return g;
       }),
-      downloadFile(new URL(bodyFile, base).href, bodyFile, manifest.files[bodyFile] ?? null, onProgress)
+      downloadFile(new URL(bodyFile, base).href, bodyFile, body.info, onProgress)
         .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
         .then((t) => {
           hook.timings.body = performance.now();
@@ -266,9 +273,12 @@ async function start(): Promise<void> {
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');
-  const notices = h('div', { class: 'pill notice-pill', hidden: parsed.notices.length === 0 }, parsed.notices.map(formatNotice).join(' '));
+  const noticeText = parsed.notices.map(formatNotice);
+  // the user's SMPL body is under SMPL's licence, not ours: say so where the visitor looks
+  if (body.user) noticeText.push(`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`);
+  const notices = h('div', { class: 'pill notice-pill', hidden: noticeText.length === 0 }, noticeText.join(' '));
   viewport.append(h('div', { class: 'hud' }, notices, generating), playbar.el);
-  if (parsed.notices.length > 0) setTimeout(() => (notices.hidden = true), 9000);
+  if (noticeText.length > 0) setTimeout(() => (notices.hidden = true), 9000);
 
   let current: GeneratedMotions | null = null;
   const copyLink = h('button', { type: 'button', class: 'button', 'data-control': 'copy-link', title: 'Copy a link that reopens exactly these motions' });
@@ -356,6 +366,7 @@ async function start(): Promise<void> {
   hook.lastMotion = () => (current ? { dims: [...current.dims], data: Array.from(current.data) } : null);
   hook.actions = () => manifest.actions.map((a) => a.name);
   hook.clock = () => ({ frame: viewer.clock.frame, playing: viewer.clock.playing, frames: viewer.clock.frames });
+  hook.probe = (groundFrames = 0) => viewer.probe(groundFrames);
 
   // --- render loop --------------------------------------------------------------------------
   let last = performance.now();

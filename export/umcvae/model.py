@@ -367,10 +367,18 @@ class UMCVAE(nn.Module):
             return self.film_generator(self.action_aware_encoder(motion, action))
         return self.action_bias(action)
 
-    def forward(self, motion: torch.Tensor, action: torch.Tensor) -> dict:
-        """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ..."""
+    def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0) -> dict:
+        """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
+
+        prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
+        draw from the prior N(0, I), so the decoder is trained on the inference path itself
+        (prior z + the window's FiLM parameters) and must read the action from FiLM.
+        """
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
+        if self.training and prior_z_rate > 0:
+            from_prior = torch.rand(z.shape[0], 1) < prior_z_rate
+            z = torch.where(from_prior, torch.randn_like(z), z)
         gamma, beta = self.modulation(motion, action)
         recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta}

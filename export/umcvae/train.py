@@ -57,6 +57,13 @@ class TrainConfig:
     # KL summed over latent dims, mean over the batch, weighed as in ACTOR (method-notes).
     # 2e-4 was tried first: the posterior collapsed (KL ~19 nats) and the pose loss plateaued.
     lambda_kl: float = 1e-5
+    # Fraction of windows decoded from a prior z instead of the encoder's (UMCVAE.forward). Without
+    # it (session 1) the decoder read the action from z: 93% recognizer accuracy on reconstructions
+    # but ~51% on generations from z ~ N(0, I) + a bank entry.
+    prior_z_rate: float = 0.0
+    # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
+    # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
+    lambda_agnostic: float = 0.0
     vertex_subset: int = 384  # fixed vertices (farthest-point sampled on the rest body)
     vertex_frames: int = 8  # frames per window the vertex loss skins (random each step); 0 = all
     log_every: int = 10
@@ -75,10 +82,12 @@ class TrainConfig:
         for name in ("lr", "checkpoint_minutes"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "weight_decay", "grad_clip",
+        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
                      "warmup_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
+        if not 0 <= self.prior_z_rate <= 1:
+            raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
         if not 0 <= self.min_lr_ratio <= 1:
             raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
         if self.minutes is not None and not self.minutes > 0:
@@ -247,6 +256,11 @@ class Trainer:
         if self.distributed:
             self.net = torch.nn.parallel.DistributedDataParallel(self.model)
         self.optimizer = torch.optim.AdamW(self.model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+        self.adversary, self.adversary_optimizer = None, None
+        if tc.lambda_agnostic > 0:
+            from umcvae.train_utils.adversary import LatentActionAdversary
+            self.adversary = LatentActionAdversary(cfg.model.latent_dim, cfg.model.num_actions)
+            self.adversary_optimizer = torch.optim.AdamW(self.adversary.parameters(), lr=tc.lr)
         self.step, self.epoch, self.batch_index = 0, 0, 0
         self.elapsed_s, self.planned_steps, self.seconds_per_step = 0.0, None, None
         self.last_losses = None
@@ -280,7 +294,9 @@ class Trainer:
                 "planned_steps": self.planned_steps, "seconds_per_step": self.seconds_per_step,
                 "rng": rng_state(), "last_losses": self.last_losses, "fps": 20,
                 "dataset_sha256": self.dataset_sha256, "train_clips": len(self.clips), "phases": self.phases,
-                "action_names": self.clips.action_names, "style_names": self.clips.style_names}
+                "action_names": self.clips.action_names, "style_names": self.clips.style_names,
+                **({"adversary": self.adversary.state_dict(), "adversary_optimizer": self.adversary_optimizer.state_dict()}
+                   if self.adversary is not None else {})}
 
     def _load(self, path: str) -> None:
         if not os.path.exists(path):
@@ -294,6 +310,11 @@ class Trainer:
         self.elapsed_s, self.planned_steps = s["elapsed_s"], s["planned_steps"]
         self.seconds_per_step, self.last_losses = s["seconds_per_step"], s["last_losses"]
         self.phases = s.get("phases", [])
+        if self.adversary is not None:
+            if "adversary" not in s:
+                raise ValueError(f"--resume: {path} was trained without lambda_agnostic")
+            self.adversary.load_state_dict(s["adversary"])
+            self.adversary_optimizer.load_state_dict(s["adversary_optimizer"])
         if self.world == 1:
             set_rng_state(s["rng"])
         else:  # each rank's own noise stream, deterministic from the step
@@ -326,13 +347,24 @@ class Trainer:
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
         for g in self.optimizer.param_groups:
             g["lr"] = lr
-        out = self.net(motion, action)
+        out = self.net(motion, action, tc.prior_z_rate)
         losses = compute_losses(out, motion, tc, self.vertex_body)
+        backward = losses["total"]
+        if self.adversary is not None:
+            for g in self.adversary_optimizer.param_groups:
+                g["lr"] = lr
+            adv = self.adversary.losses(out["mu"], action)
+            backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
+            losses.update(adv)
         self.optimizer.zero_grad(set_to_none=True)
-        losses["total"].backward()
+        if self.adversary is not None:
+            self.adversary_optimizer.zero_grad(set_to_none=True)
+        backward.backward()
         if tc.grad_clip > 0:
             torch.nn.utils.clip_grad_norm_(self.model.parameters(), tc.grad_clip)
         self.optimizer.step()
+        if self.adversary is not None:
+            self.adversary_optimizer.step()
         self.step += 1
         rec = {k: float(v.detach()) for k, v in losses.items()}
         rec["lr"] = lr

@@ -177,6 +177,7 @@ test('every action: the motion moves, walks and runs travel, pixels change betwe
   const { page } = main;
   const trained = manifest.model?.trained !== false;
   const notes = [];
+  const grounding = [];
   for (const a of manifest.actions) {
     const m = await regenerate(page, { action: a.name, samples: 1, view: 'samples', lengthFrames: 60, filmBlend: 0, zBlend: 0 });
     assert(m.dims[0] === 1 && m.dims[1] === 60 && m.dims[2] === manifest.pose.channels, `${a.name}: dims ${m.dims}`);
@@ -188,8 +189,17 @@ test('every action: the motion moves, walks and runs travel, pixels change betwe
     }
     const change = await pixelChange(page);
     assert(change > 0.002, `${a.name}: canvas pixels did not change between frames (${(change * 100).toFixed(2)}%)`);
+    // Feet on the ground: the skinned surface's lowest point over the clip (three.js skinning,
+    // every 4th vertex, 16 frames) touches the floor, neither floating nor sunk by over 4 cm.
+    const [lowest] = (await page.evaluate(() => window.__studio.probe(16))).lowest;
+    const deepest = Math.min(...lowest);
+    assert(Math.abs(deepest) <= 0.04, `${a.name}: the body's lowest point over the clip is ${(deepest * 100).toFixed(1)} cm from the floor`);
+    const sorted = [...lowest].sort((x, y) => x - y);
+    grounding.push({ action: a.name, lowestCm: +(deepest * 100).toFixed(1), medianCm: +(sorted[sorted.length >> 1] * 100).toFixed(1) });
   }
-  return `${manifest.actions.length} actions${notes.length ? `; ${notes.join(', ')}` : ''}`;
+  measures.grounding = grounding;
+  const worst = grounding.reduce((w, g) => (Math.abs(g.lowestCm) > Math.abs(w.lowestCm) ? g : w));
+  return `${manifest.actions.length} actions, lowest surface point within ${Math.abs(worst.lowestCm)} cm of the floor (${worst.action})${notes.length ? `; ${notes.join(', ')}` : ''}`;
 });
 
 test('changing the action, the length and the FiLM slider changes the motion', async () => {
@@ -258,6 +268,49 @@ test('dice, keyboard and playback controls', async () => {
   assert((await page.evaluate(() => window.__studio.state().speed)) === 2, 'speed select');
   await page.selectOption('[data-control="speed"]', '1');
   return `dice to motion on screen ${measures.diceToMotionMs} ms`;
+});
+
+test('the follow camera rides along with a walk; orbit stays put', async () => {
+  const { page } = main;
+  const walk = manifest.actions.find((a) => /walk|run/i.test(a.name)) ?? manifest.actions[0];
+  await regenerate(page, { action: walk.name, samples: 1, lengthFrames: 80, seed: 5, view: 'samples', camera: 'orbit', filmBlend: 0, zBlend: 0 });
+  // pause, then scrub: every probe sees the pose of a known frame
+  if ((await page.evaluate(() => window.__studio.clock())).playing) {
+    await page.locator('canvas.stage-canvas').click({ position: { x: 5, y: 5 } });
+    await page.keyboard.press('Space');
+  }
+  const probeAt = async (frame) => {
+    await page.locator('[data-control="timeline"]').fill(String(frame));
+    const n = await page.evaluate(() => window.__studio.framesRendered);
+    // the rig moves once per rendered frame
+    await page.waitForFunction((k) => window.__studio.framesRendered >= k + 2, n, { timeout: STEP_MS, polling: 20 });
+    return page.evaluate(() => window.__studio.probe());
+  };
+  const xz = (a, b) => Math.hypot(a[0] - b[0], a[2] - b[2]);
+  const o0 = await probeAt(0);
+  const o1 = await probeAt(76);
+  assert(xz(o0.target, o1.target) < 0.01, `orbit: the target moved ${xz(o0.target, o1.target).toFixed(3)} m with the walk`);
+  // Follow from frame 0 (a jump over 0.5 m, as at a loop restart, glides instead of following
+  // at once): steps of 4 frames, about 0.3 m of walking each.
+  await probeAt(0);
+  await regenerate(page, { camera: 'follow' });
+  const path = [];
+  for (let f = 0; f <= 76; f += 4) path.push(await probeAt(f));
+  const first = path[0];
+  const last = path[path.length - 1];
+  assert(first.mode === 'follow', `camera mode ${first.mode}`);
+  const travel = xz(first.follow, last.follow);
+  assert(travel > 0.3, `${walk.name}: the root moved only ${travel.toFixed(2)} m, too little to test following`);
+  const lag = Math.max(...path.map((p) => xz([p.target[0] - first.target[0], 0, p.target[2] - first.target[2]], [p.follow[0] - first.follow[0], 0, p.follow[2] - first.follow[2]])));
+  assert(lag < 0.1, `follow: the camera target drifted ${lag.toFixed(2)} m from the root's path`);
+  const offset = (p) => [p.camera[0] - p.target[0], p.camera[1] - p.target[1], p.camera[2] - p.target[2]];
+  const turn = xz(offset(first), offset(last)) + Math.abs(offset(first)[1] - offset(last)[1]);
+  assert(turn < 0.05, `follow: the viewing offset changed by ${turn.toFixed(3)} m`);
+  await regenerate(page, { camera: 'orbit' });
+  await page.locator('canvas.stage-canvas').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('Space');
+  assert((await page.evaluate(() => window.__studio.clock())).playing, 'space did not resume playback');
+  return `${walk.name}: the camera followed ${travel.toFixed(2)} m of root travel within ${(lag * 100).toFixed(1)} cm`;
 });
 
 test('four samples side by side, and the review grid of every action', async () => {

@@ -24,6 +24,43 @@ def test_training_forward_shapes(model):
         assert out[key].shape == (3, D)
 
 
+def test_prior_z_windows_decode_from_noise_not_from_the_encoder(model):
+    """prior_z_rate = 1: the reconstruction no longer depends on the action-agnostic encoder, so
+    only the KL term reaches it; rate 0 keeps the encoder's z."""
+    x = torch.randn(4, 64, 147)
+    a = torch.tensor([0, 1, 2, 3])
+    model.train()
+    torch.manual_seed(1)
+    out = model(x, a, prior_z_rate=1.0)
+    model.zero_grad()
+    out["recon"].pow(2).mean().backward()
+    encoder_grads = [p.grad for p in model.action_agnostic_encoder.parameters()]
+    assert all(g is None or g.abs().max() == 0 for g in encoder_grads)
+    film_grads = [p.grad for p in model.film_generator.parameters()]
+    assert all(g is not None and g.abs().max() > 0 for g in film_grads)
+    torch.manual_seed(1)
+    kept = model(x, a, prior_z_rate=0.0)
+    eps = (kept["z"] - kept["mu"]) / torch.exp(0.5 * kept["logvar"])
+    assert torch.allclose(eps.std(), torch.tensor(1.0), atol=0.2)  # the reparameterised encoder z
+    assert not torch.allclose(out["z"], kept["z"])
+    model.zero_grad()
+    model.eval()
+
+
+def test_prior_z_rate_picks_about_that_fraction_of_windows(model):
+    x, a = torch.randn(200, 64, 147), torch.zeros(200, dtype=torch.long)
+    model.train()
+    with torch.no_grad():
+        mu, logvar = model.encode(x, a)
+        torch.manual_seed(3)
+        out = model(x, a, prior_z_rate=0.3)
+        torch.manual_seed(3)  # the same draws: reparameterisation noise first, then the choice
+        encoder_z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
+    model.eval()
+    kept = torch.isclose(out["z"], encoder_z, atol=1e-6).all(dim=1)
+    assert 0.2 < 1 - kept.float().mean().item() < 0.4
+
+
 @pytest.mark.parametrize("frames", [16, 40, 64, 120, 200])
 def test_decoder_generates_any_length(model, frames):
     gamma, beta = model.modulation(torch.randn(2, 64, 147), torch.tensor([1, 2]))

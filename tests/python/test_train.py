@@ -12,7 +12,8 @@ import torch
 from umcvae.train import Config, Trainer, learning_rate, load_config, main
 from umcvae.train_utils.data import VertexLossBody, identity_pose, load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
-from umcvae.train_utils.windows import WindowBatches, canonicalize, mirror_frames_fallback
+from umcvae.data.mirror import mirror_frames
+from umcvae.train_utils.windows import WindowBatches, canonicalize
 
 torch.set_num_threads(1)
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -128,8 +129,14 @@ def test_shipped_configs_parse():
     assert not cfgs["wo_in.json"].model.instance_norm
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
-    budgets = {cfgs[n].train.minutes for n in ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")}
-    assert len(budgets) == 1
+    # one equal budget and one recipe for the four equal-budget rows, the shipped model's recipe
+    recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
+    rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
+    assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
+    assert recipe(cfgs["bandai10_equal_budget.json"].train) == recipe(cfgs["bandai10.json"].train)
+    assert cfgs["bandai10.json"].train.init_from is None  # one run from scratch: reproducible
+    with pytest.raises(ValueError, match="prior_z_rate"):
+        Config.from_dict({"train": {"prior_z_rate": 1.5}})
 
 
 def test_lr_schedule_warms_up_then_decays():
@@ -159,7 +166,7 @@ def test_mirroring_twice_is_identity_and_canonical_heading_is_forward():
     x[..., :144] = identity_pose(20).reshape(2, 10, 147)[..., :144] + 0.1 * torch.randn(2, 10, 144)
     from umcvae.body.rotation import matrix_to_rot6d, rot6d_to_matrix
     x[..., :144] = matrix_to_rot6d(rot6d_to_matrix(x[..., :144].reshape(2, 10, 24, 6))).reshape(2, 10, 144)
-    assert torch.allclose(mirror_frames_fallback(mirror_frames_fallback(x)), x, atol=1e-5)
+    assert torch.allclose(mirror_frames(mirror_frames(x)), x, atol=1e-5)
     c = canonicalize(x)
     fwd = rot6d_to_matrix(c[:, 0, 0:6])[:, :, 2]
     assert torch.allclose(fwd[:, 0], torch.zeros(2), atol=1e-5) and (fwd[:, 2] > 0).all()
@@ -179,3 +186,22 @@ def test_torchrun_two_cpu_processes(dataset, tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     final = json.load(open(tmp_path / "runs" / "ddp" / "final.json"))
     assert final["world_size"] == 2 and final["steps"] == 3
+
+
+def test_agnostic_adversary_trains_and_resumes_exactly(dataset, tmp_path):
+    cfg = small_config(dataset, max_steps=6, lambda_agnostic=0.5, prior_z_rate=0.5)
+    full = Trainer(cfg, str(tmp_path / "full"), quiet=True)
+    full.fit()
+    assert "agnostic" in full.last_losses and "adversary_acc" in full.last_losses
+    part = Trainer(cfg, str(tmp_path / "part"), quiet=True)
+    part.fit(stop_at_step=3)
+    resumed = Trainer(cfg, str(tmp_path / "part"), resume=True, quiet=True)
+    resumed.fit()
+    for name, p in full.adversary.state_dict().items():
+        assert torch.allclose(p, resumed.adversary.state_dict()[name], atol=1e-6), name
+    for name, p in full.model.state_dict().items():
+        assert torch.allclose(p, resumed.model.state_dict()[name], atol=1e-5), name
+    rel = torch.load(str(tmp_path / "full" / "checkpoint.pt"), weights_only=False)
+    assert "adversary" in rel  # in the run checkpoint, for --resume; not in the release
+    from umcvae.train import release_dict
+    assert "adversary" not in release_dict(rel)

@@ -22,6 +22,7 @@ import {
 import { CSS2DObject } from 'three/examples/jsm/renderers/CSS2DRenderer.js';
 import type { BodyInstance, BodyTemplate } from './bodyTemplate';
 import { groundShift, jointPaths, sampleClip, type MotionClip } from './motionClip';
+import { radialGradientTexture } from './gradientTexture';
 
 /** Joints whose paths the trails draw (by SMPL name; absent names are skipped). */
 const TRAIL_JOINTS = ['left_wrist', 'right_wrist', 'left_foot', 'right_foot'];
@@ -29,20 +30,7 @@ const TRAIL_COLORS = ['#7fb0ff', '#7fb0ff', '#f2a65a', '#f2a65a'];
 
 let shadowTexture: CanvasTexture | null = null;
 function contactShadowTexture(): CanvasTexture {
-  if (shadowTexture) return shadowTexture;
-  const size = 128;
-  const c = document.createElement('canvas');
-  c.width = c.height = size;
-  const ctx = c.getContext('2d');
-  if (ctx) {
-    const g = ctx.createRadialGradient(size / 2, size / 2, 0, size / 2, size / 2, size / 2);
-    g.addColorStop(0, 'rgba(0,0,0,0.75)');
-    g.addColorStop(0.45, 'rgba(0,0,0,0.35)');
-    g.addColorStop(1, 'rgba(0,0,0,0)');
-    ctx.fillStyle = g;
-    ctx.fillRect(0, 0, size, size);
-  }
-  shadowTexture = new CanvasTexture(c);
+  shadowTexture ??= radialGradientTexture(128, [[0, 'rgba(0,0,0,0.75)'], [0.45, 'rgba(0,0,0,0.35)'], [1, 'rgba(0,0,0,0)']]);
   return shadowTexture;
 }
 
@@ -247,6 +235,32 @@ export class Performer {
     (this.contact.material as MeshBasicMaterial).opacity = Math.max(0.15, 0.8 - lift * 1.2);
     const headY = (this.body.restJoints[this.headIndex] ?? this.body.restRoot).y;
     this.label.position.set(this.rootPos.x, Math.max(headY, pelvisY) + 0.42, this.rootPos.z);
+  }
+
+  /**
+   * The lowest point of the skinned surface (world y, metres) at each of `frames` frames spread
+   * over the clip, from every `stride`-th vertex through three.js's own skinning
+   * (SkinnedMesh.getVertexPosition). For checks of the feet on the ground; leaves the body posed
+   * at `restoreFrame`.
+   */
+  lowestSurface(frames: number, stride: number, restoreFrame: number): number[] {
+    const mesh = this.body.mesh;
+    const count = mesh.geometry.getAttribute('position').count;
+    const v = new Vector3();
+    const out: number[] = [];
+    const T = this.frames;
+    for (let k = 0; k < frames; k++) {
+      this.update(frames > 1 ? (k * (T - 1)) / (frames - 1) : 0);
+      this.group.updateMatrixWorld(true);
+      let lowest = Infinity;
+      for (let i = 0; i < count; i += stride) {
+        mesh.getVertexPosition(i, v).applyMatrix4(mesh.matrixWorld);
+        if (v.y < lowest) lowest = v.y;
+      }
+      out.push(lowest);
+    }
+    this.update(restoreFrame);
+    return out;
   }
 
   dispose(): void {

@@ -21,6 +21,7 @@ import {
   Vector3,
   WebGLRenderer,
 } from 'three';
+import { radialGradientTexture, verticalGradientTexture } from './gradientTexture';
 
 export interface StageOptions {
   /** Keep the drawing buffer so tests can read pixels back (costs a little speed). */
@@ -37,38 +38,14 @@ const BACKGROUND = new Color('#14171d');
 
 /** A studio backdrop: darker at the top, lighter towards the horizon (screen-space texture). */
 function backdrop(): CanvasTexture {
-  const c = document.createElement('canvas');
-  c.width = 4;
-  c.height = 256;
-  const ctx = c.getContext('2d');
-  if (ctx) {
-    const g = ctx.createLinearGradient(0, 0, 0, 256);
-    g.addColorStop(0, '#0c0e12');
-    g.addColorStop(0.62, '#181b22');
-    g.addColorStop(1, '#14171d');
-    ctx.fillStyle = g;
-    ctx.fillRect(0, 0, 4, 256);
-  }
-  const tex = new CanvasTexture(c);
+  const tex = verticalGradientTexture(4, 256, [[0, '#0c0e12'], [0.62, '#181b22'], [1, '#14171d']]);
   tex.colorSpace = SRGBColorSpace;
   return tex;
 }
 
 /** A subtle radial vignette on a large disc, so the floor fades into the background. */
 function groundMaterial(): MeshStandardMaterial {
-  const size = 512;
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = size;
-  const ctx = canvas.getContext('2d');
-  if (ctx) {
-    const g = ctx.createRadialGradient(size / 2, size / 2, 0, size / 2, size / 2, size / 2);
-    g.addColorStop(0, '#3a3f4a');
-    g.addColorStop(0.55, '#262a32');
-    g.addColorStop(1, '#14171d');
-    ctx.fillStyle = g;
-    ctx.fillRect(0, 0, size, size);
-  }
-  const tex = new CanvasTexture(canvas);
+  const tex = radialGradientTexture(512, [[0, '#3a3f4a'], [0.55, '#262a32'], [1, '#14171d']]);
   tex.colorSpace = SRGBColorSpace;
   return new MeshStandardMaterial({ map: tex, roughness: 0.95, metalness: 0 });
 }

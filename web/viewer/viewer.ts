@@ -124,6 +124,20 @@ export class Viewer {
     this.camera.update(this.performers.length > 0 ? this.followPoint : null);
   }
 
+  /** For the browser tests: the camera, the followed point and each body's lowest surface point per frame. */
+  probe(groundFrames = 0, stride = 4): { camera: number[]; target: number[]; follow: number[]; mode: CameraMode; lowest: number[][] } {
+    const cam = this.stage.camera.position;
+    const target = this.camera.controls.target;
+    const frame = this.clock.frame;
+    return {
+      camera: [cam.x, cam.y, cam.z],
+      target: [target.x, target.y, target.z],
+      follow: [this.followPoint.x, this.followPoint.y, this.followPoint.z],
+      mode: this.camera.mode,
+      lowest: groundFrames > 0 ? this.performers.map((p) => p.lowestSurface(groundFrames, stride, frame)) : [],
+    };
+  }
+
   render(): void {
     this.stage.render();
     this.labels.render(this.stage.scene, this.stage.camera);

@@ -12,7 +12,7 @@ import torch
 from torch.utils.data import DistributedSampler
 
 from umcvae.body.rotation import matrix_to_rot6d, rot6d_to_matrix
-from umcvae.skeleton import NUM_JOINTS, SMPL_MIRROR, TRANSLATION_SLICE
+from umcvae.skeleton import TRANSLATION_SLICE
 
 
 @dataclass
@@ -32,18 +32,6 @@ class Clips:
 
     def __len__(self) -> int:
         return len(self.start)
-
-
-def mirror_frames_fallback(frames: torch.Tensor) -> torch.Tensor:
-    """Left/right mirror [..., 147] poses (X -> -X): R' = M R M with M = diag(-1, 1, 1), joints
-    swapped with their partners, translation x negated. Used only when umcvae.data.mirror lacks
-    a function for it."""
-    shape = frames.shape
-    rot = rot6d_to_matrix(frames[..., : 6 * NUM_JOINTS].reshape(*shape[:-1], NUM_JOINTS, 6))
-    m = torch.diag(torch.tensor([-1.0, 1.0, 1.0], dtype=frames.dtype))
-    rot = (m @ rot @ m)[..., list(SMPL_MIRROR), :, :]
-    trans = frames[..., TRANSLATION_SLICE] * torch.tensor([-1.0, 1.0, 1.0], dtype=frames.dtype)
-    return torch.cat((matrix_to_rot6d(rot).reshape(*shape[:-1], 6 * NUM_JOINTS), trans), dim=-1)
 
 
 def canonicalize(windows: torch.Tensor) -> torch.Tensor:
