@@ -12,8 +12,9 @@ if $py -c "import anny" 2>/dev/null; then                          # the body ne
 else
   echo "anny not installed: keeping the committed public/models/body.glb (pip install -r export/requirements-body.txt to rebuild it)"
 fi
-step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1
-step $py -m umcvae.train --config export/configs/bandai10.json --name bandai10_final      # phase 2, writes export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1 (stopped by hand at 1,315 steps in session 1)
+step $py -m umcvae.train --config export/configs/bandai10_phase2.json                        # phase 2 -> export/checkpoints/phases/
+step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 3 -> export/checkpoints/umcvae_bandai10.pt
 step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --per-group 28
 step $py -m umcvae.export
 step $py -m umcvae.parity

@@ -123,7 +123,8 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
 
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
+    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "smoke.json",
+             "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
     assert names <= set(os.listdir(folder))
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -133,8 +134,10 @@ def test_shipped_configs_parse():
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
     rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    assert recipe(cfgs["bandai10_equal_budget.json"].train) == recipe(cfgs["bandai10.json"].train)
-    assert cfgs["bandai10.json"].train.init_from is None  # one run from scratch: reproducible
+    # the shipped model's phases chain through files: phase 3 starts from phase 2's committed release
+    assert cfgs["bandai10_phase2.json"].train.release_checkpoint == cfgs["bandai10.json"].train.init_from
+    assert os.path.exists(os.path.join(REPO, cfgs["bandai10.json"].train.init_from))
+    assert cfgs["bandai10.json"].train.lambda_agnostic > 0 and cfgs["bandai10.json"].train.prior_z_rate > 0
     with pytest.raises(ValueError, match="prior_z_rate"):
         Config.from_dict({"train": {"prior_z_rate": 1.5}})
 

@@ -51,6 +51,9 @@ def main(argv=None) -> int:
     p.add_argument("--no-figures", action="store_true")
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt",
                    help="the shipped model's torch checkpoint (its encoders draw the latent-space figure)")
+    p.add_argument("--compliance", nargs="*", default=["export/checkpoints/umcvae_bandai10.pt",
+                                                        "export/checkpoints/phases/umcvae_bandai10_phase2.pt"],
+                   help="torch checkpoints whose label compliance is decomposed (umcvae.evaluate.compliance)")
     p.add_argument("--aug-steps", type=int, default=1500,
                    help="training steps of each recognizer of the augmentation figure")
     args = p.parse_args(argv)
@@ -68,9 +71,9 @@ def main(argv=None) -> int:
         real = subset(real, 12, np.random.default_rng(0))
     rows, missing = [], []
 
-    def add(name, generator, minutes):
+    def add(name, generator, minutes, steps=None):
         t = time.time()
-        row = {"name": name, "train_minutes": minutes,
+        row = {"name": name, "train_minutes": minutes, "train_steps": steps,
                **evaluate_row(generator, real, recognizer, joints_fn, reps, args.length)}
         rows.append(row)
         print(json.dumps({"row": name, "seconds": round(time.time() - t, 1),
@@ -78,7 +81,8 @@ def main(argv=None) -> int:
 
     add("real", None, None)
     shipped = OnnxGenerator(args.models)
-    add("umcvae", shipped, (shipped.manifest.get("model") or {}).get("train_minutes"))
+    shipped_model = shipped.manifest.get("model") or {}
+    add("umcvae", shipped, shipped_model.get("train_minutes"), shipped_model.get("steps"))
     for name in ABLATIONS:
         ckpt = os.path.join(args.ablations, f"{name}.pt")
         if not os.path.exists(ckpt):
@@ -86,7 +90,7 @@ def main(argv=None) -> int:
             continue
         bank = os.path.join(args.ablations, f"{name}_bank.npz")
         gen = TorchGenerator(ckpt, bank if os.path.exists(bank) else None)
-        add(name, gen, gen.ckpt.get("train_minutes"))
+        add(name, gen, gen.ckpt.get("train_minutes"), gen.ckpt.get("steps"))
 
     result = {
         "dataset": os.path.splitext(os.path.basename(args.data))[0],
@@ -97,6 +101,10 @@ def main(argv=None) -> int:
         "recognizer": {"acc_real_test": rec_blob["acc_real_test"], "file": os.path.basename(args.recognizer)},
         "rows": rows, "missing_rows": missing,
     }
+    if not args.quick:
+        from umcvae.evaluate.compliance import compliance
+        result["compliance"] = [compliance(c, args.data, args.recognizer, os.path.join(args.models, "body.glb"),
+                                           args.length) for c in args.compliance if os.path.exists(c)]
     if not args.quick and not args.no_figures:
         from umcvae.evaluate.figures import all_figures
         result["figures"] = all_figures(shipped, real, recognizer, joints_fn, names, args, rec_blob)

@@ -22,15 +22,27 @@ def markdown_table(result: dict) -> str:
         f"{result['protocol']['repetitions']} repetitions, mean ± 1.96 std / sqrt(n); "
         f"windows of {result['protocol']['length_frames']} frames.",
         "",
-        "| model | train min | FID_tr ↓ | FID_te ↓ | Acc % ↑ | Div → | MM → |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| model | train min | steps | FID_tr ↓ | FID_te ↓ | Acc % ↑ | Div → | MM → |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for row in result["rows"]:
         minutes = "" if row.get("train_minutes") is None else f"{row['train_minutes']:.0f}"
-        lines.append(f"| {ROW_TITLES.get(row['name'], row['name'])} | {minutes} | {fmt(row['fid_tr'])} | "
+        steps = "" if row.get("train_steps") is None else f"{row['train_steps']:,}"
+        lines.append(f"| {ROW_TITLES.get(row['name'], row['name'])} | {minutes} | {steps} | {fmt(row['fid_tr'])} | "
                      f"{fmt(row['fid_te'])} | {fmt(row['acc'], 100, 1)} | {fmt(row['div'])} | {fmt(row['mm'])} |")
     for missing in result.get("missing_rows", []):
-        lines.append(f"| {ROW_TITLES.get(missing, missing)} | not trained yet | | | | | |")
+        lines.append(f"| {ROW_TITLES.get(missing, missing)} | not trained yet | | | | | | |")
+    if result.get("compliance"):
+        lines += ["", "Where the action comes from (`python -m umcvae.evaluate.compliance`): recognizer accuracy on "
+                  "decodings of one real training window x per clip, FiLM(x) with z = mu(x) (recon), z ~ N(0, I) "
+                  "(prior: the inference path), z = 0, or z = mu(y) of a window y of another action (swap, scored "
+                  "against x's action and against y's).", "",
+                  "| checkpoint | steps | recon % | prior % | z = 0 % | swap: FiLM's action % | swap: z's action % |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
+        for c in result["compliance"]:
+            pct = lambda k: f"{c[k] * 100:.1f}"  # noqa: E731
+            lines.append(f"| {c['checkpoint']} | {c['steps']:,} | {pct('acc_recon')} | {pct('acc_prior')} | "
+                         f"{pct('acc_zero')} | {pct('acc_swap')} | {pct('acc_swap_vs_z_source')} |")
     return "\n".join(lines)
 
 
