@@ -20,6 +20,11 @@ for _ in $(seq 1 50); do
   if node -e "fetch('http://127.0.0.1:$PORT/').then(r=>process.exit(r.ok?0:1)).catch(()=>process.exit(1))"; then break; fi
   sleep 0.2
 done
+if ! kill -0 "$SERVER" 2>/dev/null; then
+  echo "e2e: vite preview did not start on 127.0.0.1:$PORT (set E2E_PORT to another port); its log:" >&2
+  cat test-results/preview.log >&2
+  exit 1
+fi
 status=0
 E2E_URL="http://127.0.0.1:$PORT/" node tests/e2e/studio.e2e.mjs || status=1
 # Issue 8's checks (sharing, downloads, sub-path, phone) serve dist/ themselves.

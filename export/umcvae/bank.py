@@ -83,7 +83,31 @@ def farthest_point_order(x: np.ndarray, count: int) -> np.ndarray:
     return np.asarray(chosen, dtype=np.int64)
 
 
-def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16) -> dict:
+def kmeans_medoids(x: np.ndarray, count: int, iterations: int = 25) -> np.ndarray:
+    """Indices of `count` rows of x [n, d]: for each cluster of a k-means (started from the
+    farthest-point rows, deterministic), the row nearest its centre. Typical members of the
+    group's modes, where farthest-point sampling picks its extremes first."""
+    x = x.astype(np.float64)
+    count = min(count, len(x))
+    centres = x[farthest_point_order(x, count)]
+    for _ in range(iterations):
+        assign = np.argmin(((x[:, None, :] - centres[None]) ** 2).sum(-1), axis=1)
+        moved = np.array([x[assign == k].mean(0) if np.any(assign == k) else centres[k] for k in range(count)])
+        if np.allclose(moved, centres):
+            break
+        centres = moved
+    d = ((x[:, None, :] - centres[None]) ** 2).sum(-1)  # [n, k]
+    chosen = []
+    for k in np.argsort(d.min(0)):  # each centre's nearest row, no row twice
+        order = np.argsort(d[:, k])
+        chosen.append(next(int(i) for i in order if int(i) not in chosen))
+    return np.asarray(chosen, dtype=np.int64)
+
+
+SELECTIONS = {"fps": farthest_point_order, "kmeans": kmeans_medoids}
+
+
+def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16, select: str = "fps") -> dict:
     if not model.cfg.uses_aawe:  # "w/o FiLM": the modulation does not depend on motion
         a = torch.arange(model.cfg.num_actions)
         gamma, beta = model.modulation(None, a)
@@ -100,7 +124,7 @@ def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 1
         for s in range(len(clips.style_names)):
             members = np.flatnonzero((actions == a) & (styles == s))
             if len(members):
-                keep.append(members[farthest_point_order(film[members], per_group)])
+                keep.append(members[SELECTIONS[select](film[members], per_group)])
     keep = np.concatenate(keep)
     return {"film": film[keep], "action": actions[keep].astype(np.int64), "style": styles[keep].astype(np.int64),
             "clip": clips.name[clip_idx[keep]].astype(str), "window_start": starts[keep].astype(np.int64),
@@ -129,6 +153,8 @@ def main(argv=None) -> int:
     p.add_argument("--dataset", help="dataset file (default: the checkpoint's training set)")
     p.add_argument("--per-group", type=int, default=48, help="max entries per (action, style)")
     p.add_argument("--stride", type=int, default=16, help="frames between windows of a clip")
+    p.add_argument("--select", choices=sorted(SELECTIONS), default="fps",
+                   help="which entries of a group: fps (farthest-point: its spread) or kmeans (medoids of its modes)")
     p.add_argument("--copy-to", help="also write the bank here (e.g. export/checkpoints/film_bank_bandai10.npz)")
     args = p.parse_args(argv)
     if args.per_group < 1 or args.stride < 1:
@@ -143,7 +169,7 @@ def main(argv=None) -> int:
     if len(clips.action_names) != model.cfg.num_actions:
         print(f"error: {dataset} has {len(clips.action_names)} actions, the model {model.cfg.num_actions}", file=sys.stderr)
         return 2
-    bank = build_bank(model, clips, args.per_group, args.stride)
+    bank = build_bank(model, clips, args.per_group, args.stride, args.select)
     for path in filter(None, (args.out, args.copy_to)):
         save_bank(bank, path)
     counts = np.bincount(bank["action"], minlength=model.cfg.num_actions)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import torch
 
-from umcvae.bank import BANK_KEYS, build_bank, farthest_point_order, load_bank, main, save_bank, window_starts
+from umcvae.bank import BANK_KEYS, build_bank, farthest_point_order, kmeans_medoids, load_bank, main, save_bank, window_starts
 from umcvae.model import ModelConfig, UMCVAE
 from umcvae.train_utils.data import load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
@@ -36,6 +36,19 @@ def test_farthest_point_order_starts_at_the_medoid_and_spreads():
     assert order[0] in (0, 1, 4)
     assert set(order[1:]) == {2, 3}
     assert len(farthest_point_order(x, 10)) == 5
+
+
+def test_kmeans_medoids_pick_one_typical_row_per_mode():
+    rng = np.random.default_rng(0)
+    modes = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0]])
+    x = np.concatenate([m + rng.normal(0, 0.3, (40, 2)) for m in modes] + [np.array([[30.0, 30.0]])])
+    picked = kmeans_medoids(x, 4)
+    assert len(set(picked.tolist())) == 4
+    near = [np.linalg.norm(x[picked] - m, axis=1).min() for m in modes]
+    assert max(near) < 0.5  # one row close to the centre of each mode...
+    fps = farthest_point_order(x, 4)
+    assert 120 in fps.tolist()  # ...where farthest-point sampling takes the outlier early
+    assert len(kmeans_medoids(x[:3], 10)) == 3
 
 
 def test_bank_per_group_limit_and_labels(clips, tmp_path):

@@ -35,3 +35,18 @@ def test_decode_paths_differ_only_where_z_differs():
     assert np.allclose(out["recon"], recon.numpy(), atol=1e-5)
     assert np.allclose(out["swap"], swap.numpy(), atol=1e-5)
     assert not np.allclose(out["prior"], out["zero"])
+
+
+def test_the_table_shows_steps_and_the_compliance_decomposition():
+    from umcvae.evaluate.table import markdown_table
+    cell = {"mean": 0.5, "ci95": 0.01}
+    result = {"recognizer": {"acc_real_test": 0.98}, "protocol": {"repetitions": 20, "length_frames": 64},
+              "rows": [{"name": "umcvae", "train_minutes": 124.2, "train_steps": 10441,
+                        **{k: cell for k in ("fid_tr", "fid_te", "acc", "div", "mm")}}],
+              "missing_rows": ["wo_lr"],
+              "compliance": [{"checkpoint": "a.pt", "steps": 6553, "acc_recon": 0.6773, "acc_prior": 0.5842,
+                              "acc_zero": 0.5972, "acc_swap": 0.5804, "acc_swap_vs_z_source": 0.0698}]}
+    text = markdown_table(result)
+    assert "| UM-CVAE (shipped model: ONNX decoder + FiLM bank) | 124 | 10,441 | 0.500 ± 0.010 |" in text
+    assert "| w/o LR, equal budget | not trained yet | | | | | | |" in text
+    assert "| a.pt | 6,553 | 67.7 | 58.4 | 59.7 | 58.0 | 7.0 |" in text
