@@ -47,6 +47,8 @@ interface StudioHook {
   lastDecodeMs: number | null;
   /** start-up phases, ms after navigation: manifest read, model ready (worker), body parsed */
   timings: Record<string, number>;
+  /** true when the page shows the user's own SMPL body (public/models/user/body.glb) */
+  userBody: boolean;
   /** true when no regeneration is scheduled or running and the latest motion is on screen */
   settled: () => boolean;
   state: () => StudioState;
@@ -67,6 +69,7 @@ const hook: StudioHook = {
   lastLatencyMs: null,
   lastDecodeMs: null,
   timings: {},
+  userBody: false,
   settled: () => false,
   state: () => {
     throw new Error('not ready');
@@ -203,7 +206,7 @@ async function start(): Promise<void> {
   hook.timings.manifest = performance.now();
   const base = new URL('./', MANIFEST_URL).href;
   const body = chooseBody(manifest.body.file, manifest.files, __USER_BODY__);
-  hook.timings.userBody = body.user ? 1 : 0;
+  hook.userBody = body.user;
   for (const f of [manifest.decoder.file, manifest.film_bank.file]) loading.expect(f, manifest.files[f]?.bytes ?? 0);
   loading.expect(body.file, body.info?.bytes ?? 0);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);

@@ -345,26 +345,24 @@ class Trainer:
         self.net.train()
         motion, action = self.next_batch()
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
-        for g in self.optimizer.param_groups:
-            g["lr"] = lr
+        optimizers = [o for o in (self.optimizer, self.adversary_optimizer) if o is not None]
+        for o in optimizers:
+            for g in o.param_groups:
+                g["lr"] = lr
         out = self.net(motion, action, tc.prior_z_rate)
         losses = compute_losses(out, motion, tc, self.vertex_body)
         backward = losses["total"]
         if self.adversary is not None:
-            for g in self.adversary_optimizer.param_groups:
-                g["lr"] = lr
             adv = self.adversary.losses(out["mu"], action)
             backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
             losses.update(adv)
-        self.optimizer.zero_grad(set_to_none=True)
-        if self.adversary is not None:
-            self.adversary_optimizer.zero_grad(set_to_none=True)
+        for o in optimizers:
+            o.zero_grad(set_to_none=True)
         backward.backward()
         if tc.grad_clip > 0:
             torch.nn.utils.clip_grad_norm_(self.model.parameters(), tc.grad_clip)
-        self.optimizer.step()
-        if self.adversary is not None:
-            self.adversary_optimizer.step()
+        for o in optimizers:
+            o.step()
         self.step += 1
         rec = {k: float(v.detach()) for k, v in losses.items()}
         rec["lr"] = lr

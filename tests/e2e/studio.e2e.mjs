@@ -346,40 +346,37 @@ test('a phone viewport keeps every control reachable', async () => {
   await context.close();
 });
 
-test('a corrupt decoder.onnx shows the error panel', async () => {
+/** Serves `file` through `serve(route)` instead, opens the studio and returns the error panel's text. */
+async function errorPanelWith(file, serve, screenshot) {
   const { context, page } = await newPage({
     expectErrors: true,
     route: async (r, url) => {
-      if (!url.pathname.endsWith('/decoder.onnx')) return false;
-      const res = await r.fetch();
-      const body = Buffer.from(await res.body());
-      for (let i = 0; i < body.length; i += 97) body[i] ^= 0x5a; // same size, wrong bytes
-      await r.fulfill({ response: res, body });
+      if (!url.pathname.endsWith(`/${file}`)) return false;
+      await serve(r);
       return true;
     },
   });
   await page.goto(BASE);
   await page.waitForSelector('[data-testid="error-panel"]:not([hidden])', { timeout: READY_MS });
   const text = await page.locator('[data-testid="error-panel"]').innerText();
-  assert(/corrupt/i.test(text) && /decoder\.onnx/.test(text), `error panel text: ${text}`);
-  await shoot(page, 'error-corrupt.png');
+  if (screenshot) await shoot(page, screenshot);
   await context.close();
+  return text;
+}
+
+test('a corrupt decoder.onnx shows the error panel', async () => {
+  const text = await errorPanelWith('decoder.onnx', async (r) => {
+    const res = await r.fetch();
+    const body = Buffer.from(await res.body());
+    for (let i = 0; i < body.length; i += 97) body[i] ^= 0x5a; // same size, wrong bytes
+    await r.fulfill({ response: res, body });
+  }, 'error-corrupt.png');
+  assert(/corrupt/i.test(text) && /decoder\.onnx/.test(text), `error panel text: ${text}`);
 });
 
 test('a missing manifest shows the error panel', async () => {
-  const { context, page } = await newPage({
-    expectErrors: true,
-    route: async (r, url) => {
-      if (!url.pathname.endsWith('/manifest.json')) return false;
-      await r.fulfill({ status: 404, body: 'not found' });
-      return true;
-    },
-  });
-  await page.goto(BASE);
-  await page.waitForSelector('[data-testid="error-panel"]:not([hidden])', { timeout: READY_MS });
-  const text = await page.locator('[data-testid="error-panel"]').innerText();
+  const text = await errorPanelWith('manifest.json', (r) => r.fulfill({ status: 404, body: 'not found' }));
   assert(/missing/i.test(text), `error panel text: ${text}`);
-  await context.close();
 });
 
 test('no WebGL and no WebAssembly each show the error panel', async () => {

@@ -30,6 +30,22 @@ export function crc32(bytes: Uint8Array): number {
 const DOS_DATE = (0 << 9) | (1 << 5) | 1; // 1980-01-01
 const DOS_TIME = 0;
 
+/**
+ * The fields a local header (at its offset 4) and a central directory entry (at its offset 6)
+ * share: version needed 2.0, UTF-8 names, method "stored", time, date, CRC, both sizes, name length.
+ */
+function writeEntryFields(v: DataView, at: number, f: { crc: number; data: Uint8Array; name: Uint8Array }): void {
+  v.setUint16(at, 20, true);
+  v.setUint16(at + 2, 0x0800, true);
+  v.setUint16(at + 4, 0, true);
+  v.setUint16(at + 6, DOS_TIME, true);
+  v.setUint16(at + 8, DOS_DATE, true);
+  v.setUint32(at + 10, f.crc, true);
+  v.setUint32(at + 14, f.data.length, true);
+  v.setUint32(at + 18, f.data.length, true);
+  v.setUint16(at + 22, f.name.length, true);
+}
+
 export function zipStore(entries: readonly ZipEntry[]): Uint8Array<ArrayBuffer> {
   const enc = new TextEncoder();
   const files = entries.map((e) => {
@@ -48,15 +64,7 @@ export function zipStore(entries: readonly ZipEntry[]): Uint8Array<ArrayBuffer> 
   for (const f of files) {
     offsets.push(p);
     v.setUint32(p, 0x04034b50, true);
-    v.setUint16(p + 4, 20, true); // version needed: 2.0
-    v.setUint16(p + 6, 0x0800, true); // UTF-8 names
-    v.setUint16(p + 8, 0, true); // stored
-    v.setUint16(p + 10, DOS_TIME, true);
-    v.setUint16(p + 12, DOS_DATE, true);
-    v.setUint32(p + 14, f.crc, true);
-    v.setUint32(p + 18, f.data.length, true);
-    v.setUint32(p + 22, f.data.length, true);
-    v.setUint16(p + 26, f.name.length, true);
+    writeEntryFields(v, p + 4, f);
     v.setUint16(p + 28, 0, true);
     out.set(f.name, p + 30);
     out.set(f.data, p + 30 + f.name.length);
@@ -66,15 +74,7 @@ export function zipStore(entries: readonly ZipEntry[]): Uint8Array<ArrayBuffer> 
   files.forEach((f, i) => {
     v.setUint32(p, 0x02014b50, true);
     v.setUint16(p + 4, 20, true); // made by
-    v.setUint16(p + 6, 20, true);
-    v.setUint16(p + 8, 0x0800, true);
-    v.setUint16(p + 10, 0, true);
-    v.setUint16(p + 12, DOS_TIME, true);
-    v.setUint16(p + 14, DOS_DATE, true);
-    v.setUint32(p + 16, f.crc, true);
-    v.setUint32(p + 20, f.data.length, true);
-    v.setUint32(p + 24, f.data.length, true);
-    v.setUint16(p + 28, f.name.length, true);
+    writeEntryFields(v, p + 6, f);
     // extra, comment, disk, internal attrs, external attrs: 0
     v.setUint32(p + 42, offsets[i] as number, true);
     out.set(f.name, p + 46);

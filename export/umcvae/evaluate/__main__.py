@@ -103,8 +103,8 @@ def main(argv=None) -> int:
     }
     if not args.quick:
         from umcvae.evaluate.compliance import compliance
-        result["compliance"] = [compliance(c, args.data, args.recognizer, os.path.join(args.models, "body.glb"),
-                                           args.length) for c in args.compliance if os.path.exists(c)]
+        result["compliance"] = [compliance(c, real, recognizer, joints_fn, args.length)
+                                for c in args.compliance if os.path.exists(c)]
     if not args.quick and not args.no_figures:
         from umcvae.evaluate.figures import all_figures
         result["figures"] = all_figures(shipped, real, recognizer, joints_fn, names, args, rec_blob)

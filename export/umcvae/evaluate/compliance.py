@@ -59,14 +59,9 @@ def decode_paths(model, windows: torch.Tensor, actions: torch.Tensor, partner: t
     return {k: torch.cat(v).numpy() for k, v in out.items()}
 
 
-def compliance(checkpoint: str, data: str, recognizer_path: str, body: str, length: int = 64,
-               seed: int = 0) -> dict:
-    from umcvae.motion_joints import JointsFromPoses
-
+def compliance(checkpoint: str, real, recognizer, joints_fn, length: int = 64, seed: int = 0) -> dict:
+    """The four accuracies of one checkpoint, on the data, recognizer and FK the caller has loaded."""
     model, ckpt = model_from_checkpoint(checkpoint)
-    real, _ = load_real(data)
-    recognizer, _ = load_recognizer(recognizer_path)
-    joints_fn = JointsFromPoses(body)
     rng = np.random.default_rng(seed)
     clips = real.train
     windows = canonicalize(torch.from_numpy(real_windows(real.frames, real.clip_start, real.clip_length,
@@ -94,7 +89,10 @@ def main(argv=None) -> int:
     p.add_argument("--length", type=int, default=64)
     args = p.parse_args(argv)
     torch.set_num_threads(os.cpu_count() or 1)
-    print(json.dumps(compliance(args.checkpoint, args.data, args.recognizer, args.body, args.length)))
+    from umcvae.motion_joints import JointsFromPoses
+    real, _ = load_real(args.data)
+    recognizer, _ = load_recognizer(args.recognizer)
+    print(json.dumps(compliance(args.checkpoint, real, recognizer, JointsFromPoses(args.body), args.length)))
     return 0
 
 

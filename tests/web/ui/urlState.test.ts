@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { mulberry32 } from '../io/syntheticMotion';
 import {
   CAMERA_MODES,
   OVERLAYS,
@@ -24,17 +25,6 @@ const ctx: UrlStateContext = {
   ],
   modelId: '0123456789ab',
 };
-
-function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /** Every invariant a parsed state must satisfy, whatever the input: the list of violations (plain
  * checks, not expect(), so that thousands of fuzz cases stay fast on a busy machine). */
