@@ -4,13 +4,16 @@
 
 The action-aware encoder reads labelled training windows (label + motion, cut and canonicalised
 as in training, every `--stride` frames of every train clip) and the FiLM generator turns each
-into (gamma, beta). Per (action, style) at most `--per-group` entries are kept, chosen by
-farthest-point sampling on (gamma, beta) from the group's medoid, so the kept entries cover the
-group's spread instead of crowding around its mode. At generation a bank entry of the requested
-action is drawn at random (paper 3.1) or several are blended (paper 4.4).
+into (gamma, beta). An entry is one window (`--entry window`) or one training sequence
+(`--entry sequence`, paper 3.1: the mean (gamma, beta) of the clip's windows; the FiLM generator
+pools over time, so this is the clip's pooled code). Per (action, style) at most `--per-group`
+entries are kept (0: all), chosen by farthest-point sampling on (gamma, beta) from the group's
+medoid (`--select fps`: the group's spread) or as k-means medoids (`--select kmeans`: its modes).
+At generation a bank entry of the requested action is drawn at random (paper 3.1) or several are
+blended (paper 4.4).
 
 npz keys: film [N, 2*D] float32 (gamma then beta), action [N] int64, style [N] int64,
-clip [N] str, window_start [N] int64, action_names [A] str, style_names [S] str.
+clip [N] str, window_start [N] int64 (-1: a sequence entry, the whole clip), action_names [A] str, style_names [S] str.
 For the "w/o FiLM" ablation the bank holds one row per action: gamma = 1, beta = b_action.
 """
 from __future__ import annotations
@@ -105,9 +108,21 @@ def kmeans_medoids(x: np.ndarray, count: int, iterations: int = 25) -> np.ndarra
 
 
 SELECTIONS = {"fps": farthest_point_order, "kmeans": kmeans_medoids}
+ENTRIES = ("window", "sequence")
 
 
-def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16, select: str = "fps") -> dict:
+def sequence_means(film: np.ndarray, clip_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Window rows -> one row per clip (in clip order): the mean of its windows' (gamma, beta).
+    -> (film [C, 2D], clip index [C])."""
+    clips_in = np.unique(clip_idx)
+    sums = np.zeros((len(clips_in), film.shape[1]), dtype=np.float64)
+    row = np.searchsorted(clips_in, clip_idx)
+    np.add.at(sums, row, film.astype(np.float64))
+    return (sums / np.bincount(row)[:, None]).astype(np.float32), clips_in
+
+
+def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16, select: str = "fps",
+               entry: str = "window") -> dict:
     if not model.cfg.uses_aawe:  # "w/o FiLM": the modulation does not depend on motion
         a = torch.arange(model.cfg.num_actions)
         gamma, beta = model.modulation(None, a)
@@ -116,15 +131,21 @@ def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 1
         return {"film": film, "action": a.numpy().astype(np.int64), "style": np.full(n, -1, np.int64),
                 "clip": np.asarray([""] * n), "window_start": np.zeros(n, np.int64),
                 "action_names": np.asarray(clips.action_names), "style_names": np.asarray(clips.style_names)}
+    if entry not in ENTRIES:
+        raise ValueError(f"entry must be one of {ENTRIES}, got {entry!r}")
     clip_idx, starts = cut_windows(clips, model.cfg.window_frames, stride)
     film = film_parameters(model, clips, clip_idx, starts)
+    if entry == "sequence":
+        film, clip_idx = sequence_means(film, clip_idx)
+        starts = np.full(len(clip_idx), -1, np.int64)
     keep = []
     actions, styles = clips.action[clip_idx], clips.style[clip_idx]
     for a in range(model.cfg.num_actions):
         for s in range(len(clips.style_names)):
             members = np.flatnonzero((actions == a) & (styles == s))
             if len(members):
-                keep.append(members[SELECTIONS[select](film[members], per_group)])
+                keep.append(members if per_group == 0 or len(members) <= per_group
+                            else members[SELECTIONS[select](film[members], per_group)])
     keep = np.concatenate(keep)
     return {"film": film[keep], "action": actions[keep].astype(np.int64), "style": styles[keep].astype(np.int64),
             "clip": clips.name[clip_idx[keep]].astype(str), "window_start": starts[keep].astype(np.int64),
@@ -151,14 +172,16 @@ def main(argv=None) -> int:
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
     p.add_argument("--out", default="runs/bandai10/film_bank.npz")
     p.add_argument("--dataset", help="dataset file (default: the checkpoint's training set)")
-    p.add_argument("--per-group", type=int, default=48, help="max entries per (action, style)")
+    p.add_argument("--per-group", type=int, default=48, help="max entries per (action, style); 0: all")
+    p.add_argument("--entry", choices=ENTRIES, default="window",
+                   help="what an entry is: one window, or one training sequence (its windows' mean, paper 3.1)")
     p.add_argument("--stride", type=int, default=16, help="frames between windows of a clip")
     p.add_argument("--select", choices=sorted(SELECTIONS), default="fps",
                    help="which entries of a group: fps (farthest-point: its spread) or kmeans (medoids of its modes)")
     p.add_argument("--copy-to", help="also write the bank here (e.g. export/checkpoints/film_bank_bandai10.npz)")
     args = p.parse_args(argv)
-    if args.per_group < 1 or args.stride < 1:
-        p.error("--per-group and --stride must be >= 1")
+    if args.per_group < 0 or args.stride < 1:
+        p.error("--per-group must be >= 0 (0: all) and --stride >= 1")
     if not os.path.exists(args.checkpoint):
         print(f"error: checkpoint {args.checkpoint} not found (train with `python -m umcvae.train`)", file=sys.stderr)
         return 2
@@ -169,7 +192,7 @@ def main(argv=None) -> int:
     if len(clips.action_names) != model.cfg.num_actions:
         print(f"error: {dataset} has {len(clips.action_names)} actions, the model {model.cfg.num_actions}", file=sys.stderr)
         return 2
-    bank = build_bank(model, clips, args.per_group, args.stride, args.select)
+    bank = build_bank(model, clips, args.per_group, args.stride, args.select, args.entry)
     for path in filter(None, (args.out, args.copy_to)):
         save_bank(bank, path)
     counts = np.bincount(bank["action"], minlength=model.cfg.num_actions)

@@ -376,12 +376,14 @@ class UMCVAE(nn.Module):
         """
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
+        from_prior = None
         if self.training and prior_z_rate > 0:
-            from_prior = torch.rand(z.shape[0], 1) < prior_z_rate
-            z = torch.where(from_prior, torch.randn_like(z), z)
+            from_prior = torch.rand(z.shape[0]) < prior_z_rate
+            z = torch.where(from_prior[:, None], torch.randn_like(z), z)
         gamma, beta = self.modulation(motion, action)
         recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
-        return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta}
+        return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
+                "from_prior": from_prior}
 
     @torch.no_grad()
     def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,

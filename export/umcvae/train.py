@@ -61,6 +61,10 @@ class TrainConfig:
     # it (session 1) the decoder read the action from z: 93% recognizer accuracy on reconstructions
     # but ~51% on generations from z ~ N(0, I) + a bank entry.
     prior_z_rate: float = 0.0
+    # The loss of those windows: "l2" (pose and vertex L2 to the window, as the others) or
+    # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
+    # phase that a prior z cannot know; no vertex loss on them).
+    prior_loss: str = "l2"
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
     lambda_agnostic: float = 0.0
@@ -88,6 +92,8 @@ class TrainConfig:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:
             raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
+        if self.prior_loss not in ("l2", "spectrum"):
+            raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
         if not 0 <= self.min_lr_ratio <= 1:
             raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
         if self.minutes is not None and not self.minutes > 0:
@@ -143,11 +149,27 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
 
 def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None) -> dict:
     """Pose L2 on the 147 channels, vertex L2 through the body's skinning, KL; mean squared errors
-    as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels)."""
-    losses = {"pose": torch.mean((out["recon"] - motion) ** 2), "kl": kl_divergence(out["mu"], out["logvar"])}
+    as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
+    tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
+    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
+    recon = out["recon"]
+    keep = None  # rows under pose / vertex L2 (None: all)
+    if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
+        from umcvae.train_utils.prior_loss import shift_invariant_loss
+        prior = out["from_prior"]
+        keep = ~prior
+        spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
+    if keep is None:
+        pose = torch.mean((recon - motion) ** 2)
+    else:
+        pose = ((recon[keep] - motion[keep]) ** 2).mean((1, 2)).sum() / len(keep)
+        recon, motion = recon[keep], motion[keep]
+    losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
     total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
-    if vertex_body is not None and tc.lambda_vertex > 0:
-        recon = out["recon"]
+    if keep is not None:
+        losses["prior_spectrum"] = spectrum
+        total = total + tc.lambda_pose * spectrum
+    if vertex_body is not None and tc.lambda_vertex > 0 and len(motion):
         if 0 < tc.vertex_frames < motion.shape[1]:
             # Skinning every frame costs more than the rest of the step on 2 cores (measured
             # 0.66 s of LBS for 32 x 64 frames); a random subset of frames per window is an
@@ -158,6 +180,8 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
         with torch.no_grad():
             target = vertex_body(motion)
         losses["vertex"] = torch.mean((vertex_body(recon) - target) ** 2)
+        if keep is not None:
+            losses["vertex"] = losses["vertex"] * len(motion) / len(keep)
         total = total + tc.lambda_vertex * losses["vertex"]
     losses["total"] = total
     return losses

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 import torch
 
-from umcvae.bank import BANK_KEYS, build_bank, farthest_point_order, kmeans_medoids, load_bank, main, save_bank, window_starts
+from umcvae.bank import (BANK_KEYS, build_bank, cut_windows, farthest_point_order, film_parameters, kmeans_medoids,
+                         load_bank, main, save_bank, sequence_means, window_starts)
 from umcvae.model import ModelConfig, UMCVAE
 from umcvae.train_utils.data import load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
@@ -66,6 +67,33 @@ def test_bank_per_group_limit_and_labels(clips, tmp_path):
     save_bank(bank, path)
     loaded = load_bank(path)
     assert set(BANK_KEYS) <= set(loaded) and np.array_equal(loaded["film"], bank["film"])
+
+
+def test_sequence_means_average_each_clips_windows():
+    film = np.array([[1.0, 2.0], [3.0, 4.0], [10.0, 0.0], [5.0, 5.0], [7.0, 9.0]], np.float32)
+    clip_idx = np.array([4, 4, 7, 9, 9])
+    means, which = sequence_means(film, clip_idx)
+    assert which.tolist() == [4, 7, 9]
+    assert np.allclose(means, [[2.0, 3.0], [10.0, 0.0], [6.0, 7.0]])
+
+
+def test_sequence_bank_has_one_entry_per_training_clip(clips):
+    model = small_model()
+    bank = build_bank(model, clips, per_group=0, stride=16, entry="sequence")
+    assert sorted(bank["clip"].tolist()) == sorted(np.asarray(clips.name).astype(str).tolist())
+    assert (bank["window_start"] == -1).all()
+    by_name = {str(n): (a, s) for n, a, s in zip(clips.name, clips.action, clips.style)}
+    assert all(by_name[c] == (a, s) for c, a, s in zip(bank["clip"], bank["action"], bank["style"]))
+    # the entry of a clip is the mean of its windows' FiLM parameters, recomputed independently
+    c = int(np.argmax(clips.length))
+    idx, starts = cut_windows(clips, model.cfg.window_frames, 16)
+    own = film_parameters(model, clips, idx[idx == c], starts[idx == c]).mean(0)
+    row = bank["clip"].tolist().index(str(clips.name[c]))
+    assert np.allclose(bank["film"][row], own, atol=1e-5)
+    capped = build_bank(model, clips, per_group=1, stride=16, entry="sequence")
+    assert len(capped["film"]) == len({(a, s) for a, s in zip(clips.action, clips.style)})
+    with pytest.raises(ValueError, match="entry"):
+        build_bank(model, clips, entry="frame")
 
 
 def test_bias_ablation_bank_has_gamma_one(clips):

@@ -1,5 +1,6 @@
 """umcvae.train: overfitting, exact resume, config errors, windows, DDP under torchrun."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -208,3 +209,11 @@ def test_agnostic_adversary_trains_and_resumes_exactly(dataset, tmp_path):
     assert "adversary" in rel  # in the run checkpoint, for --resume; not in the release
     from umcvae.train import release_dict
     assert "adversary" not in release_dict(rel)
+
+
+def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
+    cfg = small_config(dataset, max_steps=3, prior_z_rate=0.5, prior_loss="spectrum")
+    trainer = Trainer(cfg, str(tmp_path / "spec"), quiet=True)
+    trainer.fit()
+    assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
+    assert "prior_spectrum" in trainer.last_losses
