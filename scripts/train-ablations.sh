@@ -15,11 +15,14 @@ all=(umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_film wo_lr
 for pair in "${all[@]}"; do
   name=${pair%%:*}; config=${pair##*:}
   if [[ $# -gt 0 && " $* " != *" $name "* ]]; then continue; fi
-  if [[ -f "$out/$name.pt" ]]; then echo "$name: released already, skipping"; continue; fi
-  resume=""; [[ -f "runs/$name/checkpoint.pt" ]] && resume="--resume"
-  $py -m umcvae.train --config "export/configs/$config.json" --name "$name" "${budget[@]}" $resume
-  $py -m umcvae.train --release "runs/$name" --out "$out/$name.pt"
-  if [[ $name != wo_film ]]; then  # ACTOR's action bias needs no bank
-    $py -m umcvae.bank --checkpoint "$out/$name.pt" --out "$out/${name}_bank.npz" --per-group 8
+  if [[ -f "$out/$name.pt" ]]; then
+    echo "$name: released already, not retrained (its bank is rebuilt)"
+  else
+    resume=""; [[ -f "runs/$name/checkpoint.pt" ]] && resume="--resume"
+    $py -m umcvae.train --config "export/configs/$config.json" --name "$name" "${budget[@]}" $resume
+    $py -m umcvae.train --release "runs/$name" --out "$out/$name.pt"
+  fi
+  if [[ $name != wo_film ]]; then  # ACTOR's action bias needs no bank; the others: as the shipped one
+    $py -m umcvae.bank --checkpoint "$out/$name.pt" --out "$out/${name}_bank.npz" --entry sequence --per-group 0
   fi
 done

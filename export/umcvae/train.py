@@ -65,6 +65,10 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
+    # > 0: the other windows' pose loss compares temporal spectrum bins at or above this frequency
+    # by magnitude only (train_utils.prior_loss.spectral_pose_loss): z fixes the phase of the slow
+    # motion but not of a wave's oscillation, whose L2 optimum is no oscillation. 0: pose L2.
+    phase_blind_hz: float = 0.0
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
     lambda_agnostic: float = 0.0
@@ -87,7 +91,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows", "phase_blind_hz"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:
@@ -153,16 +157,23 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
     recon = out["recon"]
-    keep = None  # rows under pose / vertex L2 (None: all)
+    if tc.phase_blind_hz > 0:
+        from umcvae.skeleton import DEFAULT_FPS
+        from umcvae.train_utils.prior_loss import phase_bins_for, spectral_pose_loss
+        bins = phase_bins_for(tc.phase_blind_hz, motion.shape[1], DEFAULT_FPS)
+        row_pose = lambda r, m: spectral_pose_loss(r, m, bins)  # noqa: E731
+    else:
+        row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
+    keep = None  # rows under the pose loss and vertex L2 (None: all)
     if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
         from umcvae.train_utils.prior_loss import shift_invariant_loss
         prior = out["from_prior"]
         keep = ~prior
         spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
     if keep is None:
-        pose = torch.mean((recon - motion) ** 2)
+        pose = row_pose(recon, motion).mean()
     else:
-        pose = ((recon[keep] - motion[keep]) ** 2).mean((1, 2)).sum() / len(keep)
+        pose = row_pose(recon[keep], motion[keep]).sum() / len(keep)
         recon, motion = recon[keep], motion[keep]
     losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
     total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
