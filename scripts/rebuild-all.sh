@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rebuilds every artifact of the project from the raw motion capture, in order (about 2.5 hours on
+# Rebuilds every artifact of the project from the raw motion capture, in order (about 4 hours on
 # 2 CPU cores; each step can also be run alone, see README "Rebuilding every artifact").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,8 +14,9 @@ else
 fi
 step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1 (stopped by hand at 1,315 steps in session 1)
 step $py -m umcvae.train --config export/configs/bandai10_phase2.json                        # phase 2 -> export/checkpoints/phases/
-step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 3 -> export/checkpoints/umcvae_bandai10.pt
-step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --per-group 28
+step $py -m umcvae.train --config export/configs/bandai10_phase3.json                        # phase 3 -> export/checkpoints/phases/
+step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 4 -> export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --entry sequence --per-group 0
 step $py -m umcvae.export
 step $py -m umcvae.parity
 step $py -m umcvae.evaluate.train_recognizer

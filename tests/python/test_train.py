@@ -124,7 +124,7 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
 
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "smoke.json",
+    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "bandai10_phase3.json", "smoke.json",
              "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
     assert names <= set(os.listdir(folder))
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
@@ -135,9 +135,11 @@ def test_shipped_configs_parse():
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
     rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    # the shipped model's phases chain through files: phase 3 starts from phase 2's committed release
-    assert cfgs["bandai10_phase2.json"].train.release_checkpoint == cfgs["bandai10.json"].train.init_from
-    assert os.path.exists(os.path.join(REPO, cfgs["bandai10.json"].train.init_from))
+    # the shipped model's phases chain through files: phases 3 and 4 start from committed releases
+    assert cfgs["bandai10_phase2.json"].train.release_checkpoint == cfgs["bandai10_phase3.json"].train.init_from
+    assert cfgs["bandai10_phase3.json"].train.release_checkpoint == cfgs["bandai10.json"].train.init_from
+    for n in ("bandai10_phase3.json", "bandai10.json"):
+        assert os.path.exists(os.path.join(REPO, cfgs[n].train.init_from)), n
     assert cfgs["bandai10.json"].train.lambda_agnostic > 0 and cfgs["bandai10.json"].train.prior_z_rate > 0
     with pytest.raises(ValueError, match="prior_z_rate"):
         Config.from_dict({"train": {"prior_z_rate": 1.5}})
