@@ -124,7 +124,8 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
 
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "bandai10_phase3.json", "smoke.json",
+    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "bandai10_phase3.json",
+             "bandai10_phase4_l2.json", "smoke.json",
              "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
     assert names <= set(os.listdir(folder))
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}

@@ -59,18 +59,26 @@ def decode_paths(model, windows: torch.Tensor, actions: torch.Tensor, partner: t
     return {k: torch.cat(v).numpy() for k, v in out.items()}
 
 
-def compliance(checkpoint: str, real, recognizer, joints_fn, length: int = 64, seed: int = 0) -> dict:
-    """The four accuracies of one checkpoint, on the data, recognizer and FK the caller has loaded."""
+def decoded_training_windows(checkpoint: str, real, length: int = 64, seed: int = 0) -> dict:
+    """One canonical real training window per clip and its four decodings (decode_paths), the same
+    windows and draws for every caller with the same seed.
+    -> {ckpt, windows [N, T, 147] tensor, actions [N], partner [N], motions {path: [N, T, 147]}}."""
     model, ckpt = model_from_checkpoint(checkpoint)
     rng = np.random.default_rng(seed)
-    clips = real.train
     windows = canonicalize(torch.from_numpy(real_windows(real.frames, real.clip_start, real.clip_length,
-                                                         clips, length, rng)))
-    actions = real.action[clips]
+                                                         real.train, length, rng)))
+    actions = real.action[real.train]
     partner = swap_partners(actions, rng)
     motions = decode_paths(model, windows, torch.from_numpy(actions), torch.from_numpy(partner),
                            torch.Generator().manual_seed(seed))
-    result = {"checkpoint": os.path.basename(checkpoint), "steps": ckpt.get("steps"), "windows": len(clips)}
+    return {"ckpt": ckpt, "windows": windows, "actions": actions, "partner": partner, "motions": motions}
+
+
+def compliance(checkpoint: str, real, recognizer, joints_fn, length: int = 64, seed: int = 0) -> dict:
+    """The four accuracies of one checkpoint, on the data, recognizer and FK the caller has loaded."""
+    d = decoded_training_windows(checkpoint, real, length, seed)
+    ckpt, actions, partner, motions = d["ckpt"], d["actions"], d["partner"], d["motions"]
+    result = {"checkpoint": os.path.basename(checkpoint), "steps": ckpt.get("steps"), "windows": len(actions)}
     for path, m in motions.items():
         logits, _ = features_of(m, recognizer, joints_fn)
         pred = logits.argmax(1)

@@ -69,7 +69,8 @@ class OnnxGenerator(BankGenerator):
 class TorchGenerator(BankGenerator):
     """A checkpoint's decoder with a FiLM bank built in memory (ablation rows)."""
 
-    def __init__(self, checkpoint: str, bank_path: str | None = None, batch: int = 64):
+    def __init__(self, checkpoint: str, bank_path: str | None = None, batch: int = 64, bank_later: bool = False):
+        """bank_later: the caller sets self.film and self.bank_action itself (umcvae.evaluate.bank_choices)."""
         import torch
 
         from umcvae.model import model_from_checkpoint
@@ -77,6 +78,8 @@ class TorchGenerator(BankGenerator):
         self.model, self.ckpt = model_from_checkpoint(checkpoint)
         self.latent_dim = self.model.cfg.latent_dim
         self.batch = batch
+        if bank_later:
+            return
         if self.model.cfg.uses_aawe:
             if bank_path is None:
                 raise ValueError(f"{checkpoint}: a FiLM model needs a bank (python -m umcvae.bank)")
