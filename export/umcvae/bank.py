@@ -121,6 +121,20 @@ def sequence_means(film: np.ndarray, clip_idx: np.ndarray) -> tuple[np.ndarray, 
     return (sums / np.bincount(row)[:, None]).astype(np.float32), clips_in
 
 
+def keep_per_group(film: np.ndarray, actions: np.ndarray, styles: np.ndarray, per_group: int,
+                   select: str = "fps") -> np.ndarray:
+    """Row indices kept: per (action, style), in sorted order, all rows when there are at most
+    per_group (or per_group == 0), else per_group of them chosen by SELECTIONS[select]."""
+    keep = []
+    for a in np.unique(actions):
+        for s in np.unique(styles):
+            members = np.flatnonzero((actions == a) & (styles == s))
+            if len(members):
+                keep.append(members if per_group == 0 or len(members) <= per_group
+                            else members[SELECTIONS[select](film[members], per_group)])
+    return np.concatenate(keep)
+
+
 def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 16, select: str = "fps",
                entry: str = "window") -> dict:
     if not model.cfg.uses_aawe:  # "w/o FiLM": the modulation does not depend on motion
@@ -138,15 +152,8 @@ def build_bank(model: UMCVAE, clips: Clips, per_group: int = 48, stride: int = 1
     if entry == "sequence":
         film, clip_idx = sequence_means(film, clip_idx)
         starts = np.full(len(clip_idx), -1, np.int64)
-    keep = []
     actions, styles = clips.action[clip_idx], clips.style[clip_idx]
-    for a in range(model.cfg.num_actions):
-        for s in range(len(clips.style_names)):
-            members = np.flatnonzero((actions == a) & (styles == s))
-            if len(members):
-                keep.append(members if per_group == 0 or len(members) <= per_group
-                            else members[SELECTIONS[select](film[members], per_group)])
-    keep = np.concatenate(keep)
+    keep = keep_per_group(film, actions, styles, per_group, select)
     return {"film": film[keep], "action": actions[keep].astype(np.int64), "style": styles[keep].astype(np.int64),
             "clip": clips.name[clip_idx[keep]].astype(str), "window_start": starts[keep].astype(np.int64),
             "action_names": np.asarray(clips.action_names), "style_names": np.asarray(clips.style_names)}

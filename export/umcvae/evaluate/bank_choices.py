@@ -18,7 +18,7 @@ import time
 import numpy as np
 import torch
 
-from umcvae.bank import SELECTIONS, cut_windows, film_parameters, sequence_means
+from umcvae.bank import cut_windows, film_parameters, keep_per_group, sequence_means
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.generators import TorchGenerator
 from umcvae.evaluate.protocol import evaluate_row
@@ -35,17 +35,10 @@ def bank_rows(choice: str, film: np.ndarray, action: np.ndarray, style: np.ndarr
     if choice == "window-all":
         return film, action
     if choice == "sequence":
-        means, clips = sequence_means(film, clip_idx)
-        first = np.array([np.flatnonzero(clip_idx == c)[0] for c in clips])
+        means, _ = sequence_means(film, clip_idx)
+        _, first = np.unique(clip_idx, return_index=True)  # the clips in sequence_means' order
         return means, action[first]
-    select = SELECTIONS[choice.split("-")[1]]
-    keep = []
-    for a in np.unique(action):
-        for s in np.unique(style):
-            m = np.flatnonzero((action == a) & (style == s))
-            if len(m):
-                keep.append(m[select(film[m], per_group)])
-    keep = np.concatenate(keep)
+    keep = keep_per_group(film, action, style, per_group, choice.split("-")[1])
     return film[keep], action[keep]
 
 
