@@ -15,7 +15,8 @@ fi
 step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1 (stopped by hand at 1,315 steps in session 1)
 step $py -m umcvae.train --config export/configs/bandai10_phase2.json                        # phase 2 -> export/checkpoints/phases/
 step $py -m umcvae.train --config export/configs/bandai10_phase3.json                        # phase 3 -> export/checkpoints/phases/
-step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 4 -> export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.train --config export/configs/bandai10_phase4.json                        # phase 4 -> export/checkpoints/phases/
+step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 5 -> export/checkpoints/umcvae_bandai10.pt
 step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --entry sequence --per-group 0
 step $py -m umcvae.export
 step $py -m umcvae.parity

@@ -28,8 +28,13 @@ def decoder_flops(cfg, batch: int, frames: int) -> float:
     """Multiply-adds x 2 of one decoder call."""
     h, d, p = cfg.decoder_hidden, cfg.latent_dim, cfg.pose_channels
     gru_step = 3 * 2 * (h * h + h * h)  # input and hidden matmuls of the three gates
-    per_frame = cfg.decoder_gru_layers * gru_step + 2 * cfg.time_encoding_dim * h + 2 * h * p
-    return batch * (frames * per_frame + 2 * d * h)
+    e = cfg.time_encoding_dim
+    per_frame = cfg.decoder_gru_layers * gru_step + 2 * e * h + 2 * h * p
+    per_call = 2 * d * h
+    if getattr(cfg, "latent_time_modulation", False):  # z' -> E scales once, then [T, E] x E -> H
+        per_frame += e + 2 * e * h
+        per_call += 2 * d * e
+    return batch * (frames * per_frame + per_call)
 
 
 def median_ms(fn, repeats: int) -> float:

@@ -8,8 +8,10 @@ The classes map onto the boxes of Fig. 2:
     FiLMGenerator        (Phi)    f_st -> gamma, beta        one Linear to 2 * latent_dim
     ActionBias                    the "w/o FiLM" ablation: ACTOR's per-action bias (gamma = 1)
     TemporalDecoder               z, gamma, beta, T -> motion   time encoding, Linear, 4 GRUs,
-                                  latent reinforcement (z ADDED to the inputs of GRUs 2..4)
+                                  latent reinforcement (z ADDED to the inputs of GRUs 2..4),
+                                  optionally the latent time modulation (ours)
     UMCVAE                        the whole CVAE used for training
+    model_config_of               a checkpoint's model config, with the defaults of older files
 
 Shapes: B batch, T frames, 147 pose channels (see umcvae.skeleton: 24 x 6D + root translation).
 """
@@ -73,6 +75,10 @@ class ModelConfig:
     time_encoding_dim: int = 256
     time_encoding_max_period: float = 10000.0
     latent_reinforcement: bool = True  # ablation "w/o LR" sets False
+    # Ours, not the paper's (off by default; on from phase 5 of the shipped model): the time
+    # encoding is also scaled per channel by a Linear of z', so z' picks the amplitude and phase of
+    # each sin/cos pair (a*sin + b*cos) instead of only adding a constant to it; see TemporalDecoder.
+    latent_time_modulation: bool = False
 
     def __post_init__(self):
         for name in ("aage_channels", "aage_kernels", "aawe_node_channels"):
@@ -294,6 +300,11 @@ class TemporalDecoder(nn.Module):
     reinforcement ADDS the unmodulated z to the inputs of GRU layers 2, 3 and 4, keeping the
     decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
     so that a traced/ONNX graph keeps T dynamic.
+
+    Latent time modulation (cfg.latent_time_modulation, ours): the first GRU's input also gets
+    W_m (s(z') * TE(t)), s a Linear of z'. Without it z' only adds a constant to the sinusoids, the
+    same for every sample; with it z' weights each sin/cos pair, i.e. chooses per frequency an
+    amplitude and a phase. W_m starts at zero.
     """
 
     def __init__(self, cfg: ModelConfig):
@@ -304,6 +315,14 @@ class TemporalDecoder(nn.Module):
         self.register_buffer("inv_freq", inv_freq, persistent=False)
         self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
         self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
+        self.latent_time_modulation = cfg.latent_time_modulation
+        if cfg.latent_time_modulation:
+            # z' -> one weight per time-encoding channel; the product is projected like the time
+            # encoding. The projection starts at zero, so a model grown from a checkpoint without
+            # it computes the same function at its first step.
+            self.z_to_time_scale = nn.Linear(cfg.latent_dim, cfg.time_encoding_dim)
+            self.modulated_time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
+            nn.init.zeros_(self.modulated_time_to_input.weight)
         self.grus = nn.ModuleList(
             nn.GRU(cfg.decoder_hidden, cfg.decoder_hidden, batch_first=True)
             for _ in range(cfg.decoder_gru_layers)
@@ -323,7 +342,10 @@ class TemporalDecoder(nn.Module):
     def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor) -> torch.Tensor:
         """The decoder after FiLM: z' [B, D] (modulated), z [B, D] (for latent reinforcement)."""
         # Linear([z'; TE(t)]) written as two Linears so z' is broadcast over T without a repeat
-        h = self.z_to_input(z_mod)[:, None, :] + self.time_to_input(self.time_encoding(length))[None, :, :]
+        te = self.time_encoding(length)
+        h = self.z_to_input(z_mod)[:, None, :] + self.time_to_input(te)[None, :, :]
+        if self.latent_time_modulation:  # [B, 1, E] * [1, T, E]: z' sets each sin/cos pair's weights
+            h = h + self.modulated_time_to_input(self.z_to_time_scale(z_mod)[:, None, :] * te[None, :, :])
         for i, gru in enumerate(self.grus):
             if i > 0 and self.latent_reinforcement:
                 h = h + z[:, None, :]
@@ -397,13 +419,25 @@ def count_parameters(module: nn.Module) -> int:
     return sum(p.numel() for p in module.parameters())
 
 
+# Fields added after checkpoints were committed, with the value those checkpoints were trained with.
+_OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False, "latent_time_modulation": False}
+# Fields a training run may switch on when it starts from a checkpoint without them (train.init_from):
+# their modules start as the identity, so the grown model computes the checkpoint's function.
+GROWABLE_FIELDS = ("latent_time_modulation",)
+
+
+def model_config_of(ckpt: dict) -> ModelConfig:
+    """The ModelConfig a release or run checkpoint was trained with (older files lack newer fields)."""
+    cfg_dict = dict(ckpt["config"]["model"] if "model" in ckpt["config"] else ckpt["config"])
+    for key, value in _OLDER_CHECKPOINT_DEFAULTS.items():
+        cfg_dict.setdefault(key, value)
+    return ModelConfig.from_dict(cfg_dict)
+
+
 def model_from_checkpoint(path, map_location="cpu") -> tuple[UMCVAE, dict]:
     """Load a release or training checkpoint -> (model in eval mode, checkpoint dict)."""
     ckpt = torch.load(path, map_location=map_location, weights_only=False)
-    cfg_dict = dict(ckpt["config"]["model"] if "model" in ckpt["config"] else ckpt["config"])
-    # checkpoints saved before aawe_output_norm existed were trained without that LayerNorm
-    cfg_dict.setdefault("aawe_output_norm", False)
-    model = UMCVAE(ModelConfig.from_dict(cfg_dict))
+    model = UMCVAE(model_config_of(ckpt))
     model.load_state_dict(ckpt["model"])
     model.eval()
     return model, ckpt

@@ -27,7 +27,7 @@ import torch.distributed as dist
 from tqdm import tqdm
 
 from umcvae.io_utils import atomic_torch_save, atomic_write_json, sha256_file
-from umcvae.model import ModelConfig, UMCVAE, count_parameters
+from umcvae.model import GROWABLE_FIELDS, ModelConfig, UMCVAE, count_parameters, model_config_of
 
 REPO_ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -302,10 +302,8 @@ class Trainer:
         self.phases = []  # earlier phases (init_from): [{name, steps, minutes}]
         if tc.init_from and not resume:
             init = torch.load(repo_path(tc.init_from), map_location="cpu", weights_only=False)
-            if init["config"]["model"] != cfg.model.to_dict():
-                raise ValueError(f"train.init_from: {tc.init_from} has another model config")
-            self.model.load_state_dict(init["model"])
-            if "optimizer" in init:
+            grown = self._load_init_weights(init, tc.init_from)
+            if "optimizer" in init and not grown:
                 self.optimizer.load_state_dict(init["optimizer"])
             if "step" in init:  # a run checkpoint
                 self.phases = init.get("phases", []) + [{"name": init["config"]["name"], "steps": init["step"],
@@ -322,6 +320,19 @@ class Trainer:
                     os.remove(os.path.join(run_dir, f))
 
     # -- state ---------------------------------------------------------------------------------
+    def _load_init_weights(self, init: dict, path: str) -> bool:
+        """train.init_from: load a checkpoint's weights; True when the model grew (model.GROWABLE_FIELDS
+        switched on here and off there: the new modules keep their identity initialisation)."""
+        theirs, ours = model_config_of(init).to_dict(), self.cfg.model.to_dict()
+        differ = sorted(k for k in ours if theirs[k] != ours[k])
+        if any(k not in GROWABLE_FIELDS or theirs[k] or not ours[k] for k in differ):
+            raise ValueError(f"train.init_from: {path} has another model config (differs in {differ}; "
+                             f"only {list(GROWABLE_FIELDS)} may be switched on when starting from it)")
+        result = self.model.load_state_dict(init["model"], strict=not differ)
+        if result.unexpected_keys:
+            raise ValueError(f"train.init_from: {path} has weights this model lacks: {result.unexpected_keys[:5]}")
+        return bool(differ)
+
     def state(self) -> dict:
         return {"config": self.cfg.to_dict(), "model": self.model.state_dict(),
                 "optimizer": self.optimizer.state_dict(), "step": self.step, "epoch": self.epoch,
@@ -337,7 +348,7 @@ class Trainer:
         if not os.path.exists(path):
             raise FileNotFoundError(f"--resume: no checkpoint at {path}")
         s = torch.load(path, map_location="cpu", weights_only=False)
-        if s["config"]["model"] != self.cfg.model.to_dict():
+        if model_config_of(s).to_dict() != self.cfg.model.to_dict():
             raise ValueError(f"--resume: {path} was trained with another model config")
         self.model.load_state_dict(s["model"])
         self.optimizer.load_state_dict(s["optimizer"])

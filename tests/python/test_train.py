@@ -1,4 +1,5 @@
 """umcvae.train: overfitting, exact resume, config errors, windows, DDP under torchrun."""
+import dataclasses
 import json
 import math
 import os
@@ -125,7 +126,7 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "bandai10_phase3.json",
-             "bandai10_phase4_l2.json", "smoke.json",
+             "bandai10_phase4.json", "bandai10_phase4_l2.json", "smoke.json",
              "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
     assert names <= set(os.listdir(folder))
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
@@ -136,10 +137,11 @@ def test_shipped_configs_parse():
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
     rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    # the shipped model's phases chain through files: phases 3 and 4 start from committed releases
-    assert cfgs["bandai10_phase2.json"].train.release_checkpoint == cfgs["bandai10_phase3.json"].train.init_from
-    assert cfgs["bandai10_phase3.json"].train.release_checkpoint == cfgs["bandai10.json"].train.init_from
-    for n in ("bandai10_phase3.json", "bandai10.json"):
+    # the shipped model's phases chain through files: phases 3, 4 and 5 start from committed releases
+    chain = ("bandai10_phase2.json", "bandai10_phase3.json", "bandai10_phase4.json", "bandai10.json")
+    for earlier, later in zip(chain, chain[1:]):
+        assert cfgs[earlier].train.release_checkpoint == cfgs[later].train.init_from, later
+    for n in chain[1:]:
         assert os.path.exists(os.path.join(REPO, cfgs[n].train.init_from)), n
     assert cfgs["bandai10.json"].train.lambda_agnostic > 0 and cfgs["bandai10.json"].train.prior_z_rate > 0
     with pytest.raises(ValueError, match="prior_z_rate"):
@@ -220,3 +222,20 @@ def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
     trainer.fit()
     assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
     assert "prior_spectrum" in trainer.last_losses
+
+
+def test_init_from_may_switch_on_a_growable_field_and_nothing_else(dataset, tmp_path):
+    first = Trainer(small_config(dataset, max_steps=2), str(tmp_path / "p1"), quiet=True)
+    first.fit()
+    ckpt = str(tmp_path / "p1" / "checkpoint.pt")
+    grown_cfg = small_config(dataset, max_steps=1, init_from=ckpt)
+    grown_cfg.model = dataclasses.replace(grown_cfg.model, latent_time_modulation=True)
+    grown = Trainer(grown_cfg, str(tmp_path / "p2"), quiet=True)
+    for k, v in first.model.state_dict().items():
+        assert torch.equal(v, grown.model.state_dict()[k])
+    assert not grown.model.decoder.modulated_time_to_input.weight.any()
+    grown.fit()
+    other = small_config(dataset, max_steps=1, init_from=ckpt)
+    other.model = dataclasses.replace(other.model, latent_dim=128, decoder_hidden=128)
+    with pytest.raises(ValueError, match=r"another model config \(differs in \['decoder_hidden', 'latent_dim'\]"):
+        Trainer(other, str(tmp_path / "p3"), quiet=True)
