@@ -31,7 +31,7 @@ def decoder_flops(cfg, batch: int, frames: int) -> float:
     e = cfg.time_encoding_dim
     per_frame = cfg.decoder_gru_layers * gru_step + 2 * e * h + 2 * h * p
     per_call = 2 * d * h
-    if getattr(cfg, "latent_time_modulation", False):  # z' -> E scales once, then [T, E] x E -> H
+    if cfg.latent_time_modulation:  # z' -> E scales once, then [T, E] x E -> H
         per_frame += e + 2 * e * h
         per_call += 2 * d * e
     return batch * (frames * per_frame + per_call)

@@ -316,10 +316,7 @@ class TemporalDecoder(nn.Module):
         self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
         self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
         self.latent_time_modulation = cfg.latent_time_modulation
-        if cfg.latent_time_modulation:
-            # z' -> one weight per time-encoding channel; the product is projected like the time
-            # encoding. The projection starts at zero, so a model grown from a checkpoint without
-            # it computes the same function at its first step.
+        if cfg.latent_time_modulation:  # see the class docstring; W_m = 0 keeps a grown model's function
             self.z_to_time_scale = nn.Linear(cfg.latent_dim, cfg.time_encoding_dim)
             self.modulated_time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
             nn.init.zeros_(self.modulated_time_to_input.weight)
