@@ -74,6 +74,12 @@ class TrainConfig:
     lambda_agnostic: float = 0.0
     vertex_subset: int = 384  # fixed vertices (farthest-point sampled on the rest body)
     vertex_frames: int = 8  # frames per window the vertex loss skins (random each step); 0 = all
+    # "l2": vertex positions compared frame by frame. "spectrum": the vertex trajectories compared
+    # as the pose loss is with phase_blind_hz (train_utils.prior_loss.spectral_pose_loss): the slow
+    # bins exactly, the bins from phase_blind_hz up by magnitude, so a step or a swing of the right
+    # size is not pulled toward the phase average. Needs consecutive frames (vertex_frames 0) and
+    # phase_blind_hz > 0; pay for all frames with a smaller vertex_subset.
+    vertex_loss: str = "l2"
     log_every: int = 10
     checkpoint_minutes: float = 3.0
     num_threads: int = 0  # 0: os.cpu_count() (shared among torchrun processes)
@@ -98,6 +104,12 @@ class TrainConfig:
             raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
         if self.prior_loss not in ("l2", "spectrum"):
             raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
+        if self.vertex_loss not in ("l2", "spectrum"):
+            raise ValueError(f"train.vertex_loss must be \"l2\" or \"spectrum\", got {self.vertex_loss!r}")
+        if self.vertex_loss == "spectrum" and (self.vertex_frames != 0 or not self.phase_blind_hz > 0):
+            raise ValueError("train.vertex_loss \"spectrum\" compares whole trajectories: it needs "
+                             f"train.vertex_frames 0 (got {self.vertex_frames}) and train.phase_blind_hz > 0 "
+                             f"(got {self.phase_blind_hz})")
         if not 0 <= self.min_lr_ratio <= 1:
             raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
         if self.minutes is not None and not self.minutes > 0:
@@ -190,7 +202,10 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
             motion, recon = pick(motion), pick(recon)
         with torch.no_grad():
             target = vertex_body(motion)
-        losses["vertex"] = torch.mean((vertex_body(recon) - target) ** 2)
+        if tc.vertex_loss == "spectrum":  # [B, T, V', 3] -> [B, T, 3V'] trajectories
+            losses["vertex"] = row_pose(vertex_body(recon).flatten(2), target.flatten(2)).mean()
+        else:
+            losses["vertex"] = torch.mean((vertex_body(recon) - target) ** 2)
         if keep is not None:
             losses["vertex"] = losses["vertex"] * len(motion) / len(keep)
         total = total + tc.lambda_vertex * losses["vertex"]

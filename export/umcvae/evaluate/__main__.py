@@ -12,29 +12,43 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-import torch
-
-from umcvae.evaluate.data import load_real
-from umcvae.evaluate.generators import OnnxGenerator, TorchGenerator
-from umcvae.evaluate.protocol import evaluate_row
+from umcvae.evaluate.figures import VARIABLE_LENGTHS
+from umcvae.evaluate.protocol import METRICS, summarise
 from umcvae.evaluate.recognizer import load_recognizer
+from umcvae.evaluate.tasks import Settings, ablation_files, run_tasks
 from umcvae.evaluate.table import markdown_table, replace_between_markers
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json
 
 ABLATIONS = ("umcvae_equal_budget", "wo_in", "wo_film", "wo_lr")
 
 
-def subset(real, per_class: int, rng):
-    """Keep at most per_class train clips (and per_class // 2 test clips) of each action."""
-    def pick(clips, n):
-        keep = []
-        for a in np.unique(real.action[clips]):
-            members = clips[real.action[clips] == a]
-            keep.extend(rng.choice(members, size=min(n, len(members)), replace=False))
-        return np.sort(np.array(keep))
-    real.train, real.test = pick(real.train, per_class), pick(real.test, max(2, per_class // 2))
-    return real
+def train_record(name: str, manifest: dict, ablations: str) -> tuple:
+    """(train_minutes, steps) of a row's model: the manifest's for the shipped one, the checkpoint's
+    for an ablation, none for the real data."""
+    if name == "real":
+        return None, None
+    if name == "umcvae":
+        model = manifest.get("model") or {}
+        return model.get("train_minutes"), model.get("steps")
+    import torch
+    ckpt = torch.load(ablation_files(ablations, name)[0], map_location="cpu", weights_only=False)
+    return ckpt.get("train_minutes"), ckpt.get("steps")
+
+
+def table_rows(done: dict, row_names: tuple, reps: int, manifest_path: str, ablations: str) -> list[dict]:
+    """The rows of metrics.json from the "rep" tasks' per-repetition values, in repetition order."""
+    with open(manifest_path) as f:
+        manifest = json.load(f)
+    rows = []
+    for name in row_names:
+        per_rep = [done[("rep", s, row_names)] for s in range(reps)]
+        minutes, steps = train_record(name, manifest, ablations)
+        rows.append({"name": name, "train_minutes": minutes, "train_steps": steps,
+                     **summarise([r["rows"][name] for r in per_rep]),
+                     "seconds": round(sum(r["seconds"][name] for r in per_rep), 1)})
+        print(json.dumps({"row": name, "seconds": rows[-1]["seconds"],
+                          **{k: round(rows[-1][k]["mean"], 4) for k in METRICS}}), flush=True)
+    return rows
 
 
 def main(argv=None) -> int:
@@ -57,58 +71,60 @@ def main(argv=None) -> int:
                    help="torch checkpoints whose label compliance is decomposed (umcvae.evaluate.compliance)")
     p.add_argument("--aug-steps", type=int, default=1500,
                    help="training steps of each recognizer of the augmentation figure")
+    p.add_argument("--docs", default="docs", help="folder of the three figures")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                   help="worker processes of one thread each (umcvae.evaluate.tasks); 1: this process, every core")
     args = p.parse_args(argv)
-    torch.set_num_threads(os.cpu_count() or 1)
     t0 = time.time()
-    from umcvae.motion_joints import JointsFromPoses
     if not os.path.exists(args.data):
         print(f"error: {args.data} not found: run `python -m umcvae.data.prepare` first", file=sys.stderr)
         return 2
-    real, names = load_real(args.data)
-    recognizer, rec_blob = load_recognizer(args.recognizer)
-    joints_fn = JointsFromPoses(os.path.join(args.models, "body.glb"))
+    if args.workers < 1:
+        print(f"error: --workers must be >= 1, got {args.workers}", file=sys.stderr)
+        return 2
     reps = 2 if args.quick else args.reps
-    if args.quick:
-        real = subset(real, 12, np.random.default_rng(0))
-    rows, missing = [], []
+    cores = os.cpu_count() or 1
+    settings = Settings(data=args.data, models=args.models, recognizer=args.recognizer, ablations=args.ablations,
+                        checkpoint=args.checkpoint, length=args.length, aug_steps=args.aug_steps, quick=args.quick,
+                        threads=cores if args.workers == 1 else max(1, cores // args.workers))
+    present = [n for n in ABLATIONS if os.path.exists(ablation_files(args.ablations, n)[0])]
+    missing = [n for n in ABLATIONS if n not in present]
+    row_names = ("real", "umcvae", *present)
+    tasks = [("rep", s, row_names) for s in range(reps)]
+    compliance_ckpts = [] if args.quick else [c for c in args.compliance if os.path.exists(c)]
+    tasks += [("compliance", c) for c in compliance_ckpts]
+    figures = not args.quick and not args.no_figures
+    docs = args.docs
+    if figures:
+        os.makedirs(docs, exist_ok=True)
+        tasks += [("varlen", n) for n in VARIABLE_LENGTHS]
+        tasks += [("aug", False), ("aug", True), ("latent", os.path.join(docs, "latent_space.png"))]
+    done = run_tasks(tasks, settings, min(args.workers, len(tasks)))
 
-    def add(name, generator, minutes, steps=None):
-        t = time.time()
-        row = {"name": name, "train_minutes": minutes, "train_steps": steps,
-               **evaluate_row(generator, real, recognizer, joints_fn, reps, args.length)}
-        rows.append(row)
-        print(json.dumps({"row": name, "seconds": round(time.time() - t, 1),
-                          **{k: round(row[k]["mean"], 4) for k in ("fid_tr", "fid_te", "acc", "div", "mm")}}), flush=True)
-
-    add("real", None, None)
-    shipped = OnnxGenerator(args.models)
-    shipped_model = shipped.manifest.get("model") or {}
-    add("umcvae", shipped, shipped_model.get("train_minutes"), shipped_model.get("steps"))
-    for name in ABLATIONS:
-        ckpt = os.path.join(args.ablations, f"{name}.pt")
-        if not os.path.exists(ckpt):
-            missing.append(name)
-            continue
-        bank = os.path.join(args.ablations, f"{name}_bank.npz")
-        gen = TorchGenerator(ckpt, bank if os.path.exists(bank) else None)
-        add(name, gen, gen.ckpt.get("train_minutes"), gen.ckpt.get("steps"))
-
+    rows = table_rows(done, row_names, reps, os.path.join(args.models, "manifest.json"), args.ablations)
+    _, rec_blob = load_recognizer(args.recognizer)
     result = {
         "dataset": os.path.splitext(os.path.basename(args.data))[0],
         "protocol": {"repetitions": reps, "length_frames": args.length, "diversity_pairs": 200,
                      "multimodality_pairs_per_action": 20, "samples": "one per real training sequence",
                      "quick": args.quick, "ci95": "1.96 * std / sqrt(repetitions)",
-                     "command": "python -m umcvae.evaluate" + (" --quick" if args.quick else "")},
+                     "command": "python -m umcvae.evaluate" + (" --quick" if args.quick else ""),
+                     "workers": min(args.workers, len(tasks)), "threads_per_worker": settings.threads},
         "recognizer": {"acc_real_test": rec_blob["acc_real_test"], "file": os.path.basename(args.recognizer)},
         "rows": rows, "missing_rows": missing,
     }
-    if not args.quick:
-        from umcvae.evaluate.compliance import compliance
-        result["compliance"] = [compliance(c, real, recognizer, joints_fn, args.length)
-                                for c in args.compliance if os.path.exists(c)]
-    if not args.quick and not args.no_figures:
-        from umcvae.evaluate.figures import all_figures
-        result["figures"] = all_figures(shipped, real, recognizer, joints_fn, names, args, rec_blob)
+    if compliance_ckpts:
+        result["compliance"] = [done[("compliance", c)] for c in compliance_ckpts]
+    if figures:
+        from umcvae.evaluate.figures import plot_augmentation, plot_variable_length
+        result["figures"] = {
+            "variable_length": plot_variable_length({n: done[("varlen", n)] for n in VARIABLE_LENGTHS},
+                                                    os.path.join(docs, "variable_length.png")),
+            "latent": done[("latent", os.path.join(docs, "latent_space.png"))],
+            "augmentation": plot_augmentation(done[("aug", False)]["acc"], done[("aug", True)]["acc"],
+                                              done[("aug", True)]["generated"], args.aug_steps,
+                                              os.path.join(docs, "augmentation.png")),
+        }
     result["seconds"] = round(time.time() - t0, 1)
     out = args.out or (os.path.join(tempfile.mkdtemp(), "metrics.json") if args.quick
                        else os.path.join(args.models, "metrics.json"))

@@ -13,21 +13,27 @@ from umcvae.evaluate.protocol import features_of, real_features  # noqa: E402
 from umcvae.evaluate.windows import real_windows  # noqa: E402
 
 
-def variable_length(generator, real, recognizer, joints_fn, out_png, lengths=range(40, 121, 4), reps=3, seed=5):
-    """Fig. 6: accuracy and FID_te of samples of 40..120 frames from the model trained on 64."""
-    acc, fid = [], []
-    for length in lengths:
-        a_s, f_s = [], []
-        for s in range(reps):
-            ref = real_features(real, recognizer, joints_fn, s, length, seed, needed=("test",))["test"][1]
-            labels = real.action[real.test]
-            logits, feats = features_of(generator.generate(labels, length, np.random.default_rng([seed, s, length])),
-                                        recognizer, joints_fn)
-            a_s.append(metrics.accuracy(logits, labels))
-            f_s.append(metrics.frechet_distance(feats, ref))
-        acc.append(metrics.mean_ci95(a_s))
-        fid.append(metrics.mean_ci95(f_s))
-    lengths = list(lengths)
+VARIABLE_LENGTHS = tuple(range(40, 121, 4))  # the paper's 40..100 in steps of 4, and beyond
+
+
+def variable_length_point(generator, real, recognizer, joints_fn, length: int, reps: int = 3, seed: int = 5) -> dict:
+    """Fig. 6 at one length: accuracy and FID_te of `reps` sample sets (one per test clip, test labels)
+    of `length` frames from the model trained on 64 -> {"acc": mean_ci95, "fid_te": mean_ci95}."""
+    a_s, f_s = [], []
+    for s in range(reps):
+        ref = real_features(real, recognizer, joints_fn, s, length, seed, needed=("test",))["test"][1]
+        labels = real.action[real.test]
+        logits, feats = features_of(generator.generate(labels, length, np.random.default_rng([seed, s, length])),
+                                    recognizer, joints_fn)
+        a_s.append(metrics.accuracy(logits, labels))
+        f_s.append(metrics.frechet_distance(feats, ref))
+    return {"acc": metrics.mean_ci95(a_s), "fid_te": metrics.mean_ci95(f_s), "reps": reps}
+
+
+def plot_variable_length(points: dict, out_png: str) -> dict:
+    """points {length: variable_length_point(...)} -> the figure, and its data for metrics.json."""
+    lengths = sorted(points)
+    acc, fid = [points[n]["acc"] for n in lengths], [points[n]["fid_te"] for n in lengths]
     fig, ax1 = plt.subplots(figsize=(7, 3.6), dpi=120)
     ax1.errorbar(lengths, [a["mean"] * 100 for a in acc], [a["ci95"] * 100 for a in acc], color="tab:blue",
                  marker="o", ms=3, capsize=2, label="accuracy")
@@ -42,7 +48,7 @@ def variable_length(generator, real, recognizer, joints_fn, out_png, lengths=ran
     fig.tight_layout()
     fig.savefig(out_png)
     plt.close(fig)
-    return {"lengths": lengths, "acc": acc, "fid_te": fid, "reps": reps, "file": out_png}
+    return {"lengths": lengths, "acc": acc, "fid_te": fid, "reps": points[lengths[0]]["reps"], "file": out_png}
 
 
 def embed_2d(x: np.ndarray, seed: int = 0) -> tuple[np.ndarray, str]:
@@ -81,17 +87,27 @@ def latent_space(model, real, names, out_png, length=64, seed=0):
     return {"method": method, "file": out_png, "samples": int(len(z))}
 
 
-def augmentation(generator, real, joints_fn, names, steps, out_png, fraction=0.1, seed=0):
-    """Table 2: recognizer on real + ~10% generated vs real only, test accuracy of each."""
+def augmentation_count(real, num_classes: int, fraction: float = 0.1) -> int:
+    """How many generated windows make about `fraction` of the real training set."""
+    return max(num_classes, int(round(fraction * len(real.train))))
+
+
+def augmentation_accuracy(generator, real, joints_fn, num_classes: int, steps: int, with_generated: bool,
+                          fraction: float = 0.1, seed: int = 0) -> float:
+    """Table 2, one side: test accuracy of a recognizer trained on real data, or on real data plus
+    augmentation_count(...) generated windows of labels drawn from the training labels."""
     from umcvae.evaluate.train_recognizer import test_accuracy, train_recognizer
-    rng = np.random.default_rng(seed)
-    n = max(len(names), int(round(fraction * len(real.train))))
-    labels = rng.choice(real.action[real.train], size=n)
-    generated = generator.generate(labels, 64, rng)
-    base = train_recognizer(real, joints_fn, len(names), steps=steps, seed=seed, log=lambda *_: None)
-    aug = train_recognizer(real, joints_fn, len(names), steps=steps, seed=seed, extra=(generated, labels),
-                           log=lambda *_: None)
-    acc_real, acc_aug = test_accuracy(base, real, joints_fn), test_accuracy(aug, real, joints_fn)
+    extra = None
+    if with_generated:
+        rng = np.random.default_rng(seed)
+        labels = rng.choice(real.action[real.train], size=augmentation_count(real, num_classes, fraction))
+        extra = (generator.generate(labels, 64, rng), labels)
+    model = train_recognizer(real, joints_fn, num_classes, steps=steps, seed=seed, extra=extra, log=lambda *_: None)
+    return test_accuracy(model, real, joints_fn)
+
+
+def plot_augmentation(acc_real: float, acc_aug: float, generated: int, steps: int, out_png: str,
+                      fraction: float = 0.1) -> dict:
     fig, ax = plt.subplots(figsize=(4.5, 3.2), dpi=120)
     ax.bar(["real only", f"real + {fraction:.0%} generated"], [acc_real * 100, acc_aug * 100],
            color=["tab:grey", "tab:green"])
@@ -103,17 +119,5 @@ def augmentation(generator, real, joints_fn, names, steps, out_png, fraction=0.1
     fig.tight_layout()
     fig.savefig(out_png)
     plt.close(fig)
-    return {"acc_real_only": acc_real, "acc_real_plus_generated": acc_aug, "generated": int(n),
+    return {"acc_real_only": acc_real, "acc_real_plus_generated": acc_aug, "generated": generated,
             "steps": steps, "file": out_png}
-
-
-def all_figures(generator, real, recognizer, joints_fn, names, args, rec_blob, docs="docs") -> dict:
-    from umcvae.model import model_from_checkpoint
-    os.makedirs(docs, exist_ok=True)
-    out = {"variable_length": variable_length(generator, real, recognizer, joints_fn,
-                                              os.path.join(docs, "variable_length.png"))}
-    model, _ = model_from_checkpoint(args.checkpoint)
-    out["latent"] = latent_space(model, real, names, os.path.join(docs, "latent_space.png"))
-    out["augmentation"] = augmentation(generator, real, joints_fn, names, args.aug_steps,
-                                       os.path.join(docs, "augmentation.png"))
-    return out

@@ -37,7 +37,8 @@ class BankGenerator:
 class OnnxGenerator(BankGenerator):
     """Decodes with public/models/decoder.onnx and the film_bank.bin the manifest describes."""
 
-    def __init__(self, models_dir: str, batch: int = 64):
+    def __init__(self, models_dir: str, batch: int = 64, threads: int | None = None):
+        """threads: onnxruntime's intra-op threads (default: every core)."""
         import onnxruntime as ort
         with open(os.path.join(models_dir, "manifest.json")) as f:
             self.manifest = json.load(f)
@@ -50,7 +51,7 @@ class OnnxGenerator(BankGenerator):
         self.bank_action = np.array([e["action"] for e in bank["entries"]])
         self.latent_dim = self.manifest["decoder"]["latent_dim"]
         opts = ort.SessionOptions()
-        opts.intra_op_num_threads = os.cpu_count() or 1
+        opts.intra_op_num_threads = threads or os.cpu_count() or 1
         self.session = ort.InferenceSession(os.path.join(models_dir, self.manifest["decoder"]["file"]), opts,
                                             providers=["CPUExecutionProvider"])
         self.batch = batch

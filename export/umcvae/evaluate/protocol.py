@@ -15,7 +15,7 @@ import numpy as np
 
 from umcvae.evaluate import metrics
 from umcvae.evaluate.recognizer import extract
-from umcvae.evaluate.windows import real_windows
+from umcvae.evaluate.windows import real_window_joints, window_frames
 
 
 @dataclass
@@ -27,6 +27,14 @@ class RealData:
     train: np.ndarray  # clip indices
     test: np.ndarray
     cache: dict = field(default_factory=dict, repr=False)
+    joints: np.ndarray | None = field(default=None, repr=False)  # [F, 24, 3], see joints_of_every_frame
+
+
+def joints_of_every_frame(real: RealData, joints_fn) -> np.ndarray:
+    """Forward kinematics of every real frame, once (windows.real_window_joints cuts from it)."""
+    if real.joints is None:
+        real.joints = joints_fn(real.frames[None])[0]
+    return real.joints
 
 
 def features_of(poses: np.ndarray, recognizer, joints_fn) -> tuple[np.ndarray, np.ndarray]:
@@ -50,28 +58,46 @@ def real_features(real: RealData, recognizer, joints_fn, rep: int, length: int, 
         rng = np.random.default_rng([seed, rep, 0])
         for name in CUTS:
             clips = real.train if name == "train" else real.test
-            poses = real_windows(real.frames, real.clip_start, real.clip_length, clips, length, rng)
             if name in needed and name not in cached:
-                cached[name] = features_of(poses, recognizer, joints_fn)
+                joints = real_window_joints(joints_of_every_frame(real, joints_fn), real.frames, real.clip_start,
+                                            real.clip_length, clips, length, rng)
+                cached[name] = extract(recognizer, joints)
+            else:  # the same draws, so the later cuts do not depend on what is needed
+                window_frames(real.clip_start, real.clip_length, clips, length, rng)
     return cached
 
 
+METRICS = ("fid_tr", "fid_te", "acc", "div", "mm")
+
+
+def evaluate_rep(generator, real: RealData, recognizer, joints_fn, rep: int, length: int, seed: int = 0,
+                 div_pairs: int = 200, mm_pairs: int = 20, labels_from: str = "train") -> dict:
+    """Repetition `rep` of one row -> {metric: value}. Every draw is keyed by (seed, rep), so the
+    repetitions of a row can run in any order and in any process.
+
+    generator: object with generate(actions [N], length, rng) -> [N, length, 147]; None = real row."""
+    feats_real = real_features(real, recognizer, joints_fn, rep, length, seed)
+    rng = np.random.default_rng([seed, rep, 1])
+    if generator is None:
+        labels = real.action[real.test]
+        logits, feats = feats_real["test2"]
+    else:
+        labels = real.action[real.train if labels_from == "train" else real.test]
+        logits, feats = features_of(generator.generate(labels, length, rng), recognizer, joints_fn)
+    return {"fid_tr": metrics.frechet_distance(feats, feats_real["train"][1]),
+            "fid_te": metrics.frechet_distance(feats, feats_real["test"][1]),
+            "acc": metrics.accuracy(logits, labels),
+            "div": metrics.diversity(feats, rng, div_pairs),
+            "mm": metrics.multimodality(feats, labels, rng, mm_pairs)}
+
+
+def summarise(per_rep: list[dict]) -> dict:
+    """[{metric: value}] of the repetitions (in repetition order) -> {metric: {mean, ci95}}."""
+    return {k: metrics.mean_ci95([r[k] for r in per_rep]) for k in METRICS}
+
+
 def evaluate_row(generator, real: RealData, recognizer, joints_fn, reps: int, length: int,
-                 seed: int = 0, div_pairs: int = 200, mm_pairs: int = 20, labels_from: str = "train") -> dict:
-    """generator: object with generate(actions [N], length, rng) -> [N, length, 147]; None = real row."""
-    per_metric = {k: [] for k in ("fid_tr", "fid_te", "acc", "div", "mm")}
-    for s in range(reps):
-        feats_real = real_features(real, recognizer, joints_fn, s, length, seed)
-        rng = np.random.default_rng([seed, s, 1])
-        if generator is None:
-            labels = real.action[real.test]
-            logits, feats = feats_real["test2"]
-        else:
-            labels = real.action[real.train if labels_from == "train" else real.test]
-            logits, feats = features_of(generator.generate(labels, length, rng), recognizer, joints_fn)
-        per_metric["fid_tr"].append(metrics.frechet_distance(feats, feats_real["train"][1]))
-        per_metric["fid_te"].append(metrics.frechet_distance(feats, feats_real["test"][1]))
-        per_metric["acc"].append(metrics.accuracy(logits, labels))
-        per_metric["div"].append(metrics.diversity(feats, rng, div_pairs))
-        per_metric["mm"].append(metrics.multimodality(feats, labels, rng, mm_pairs))
-    return {k: metrics.mean_ci95(v) for k, v in per_metric.items()}
+                 seed: int = 0, **kw) -> dict:
+    """Repetitions 0..reps-1 of one row, in this process -> {metric: {mean, ci95}}."""
+    return summarise([evaluate_rep(generator, real, recognizer, joints_fn, s, length, seed, **kw)
+                      for s in range(reps)])

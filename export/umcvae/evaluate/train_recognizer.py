@@ -10,8 +10,9 @@ import time
 import numpy as np
 import torch
 
+from umcvae.evaluate.protocol import joints_of_every_frame
 from umcvae.evaluate.recognizer import ActionRecognizer, RecognizerConfig, extract, save_recognizer
-from umcvae.evaluate.windows import real_windows
+from umcvae.evaluate.windows import real_window_joints
 
 
 def train_recognizer(real, joints_fn, num_classes: int, steps: int = 3000, batch: int = 64,
@@ -23,15 +24,17 @@ def train_recognizer(real, joints_fn, num_classes: int, steps: int = 3000, batch
     opt = torch.optim.Adam(model.parameters(), lr=lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, steps)
     t0 = time.time()
+    every_frame = joints_of_every_frame(real, joints_fn)
+    extra_joints = None if extra is None else joints_fn(extra[0])
     for step in range(steps):
         length = int(rng.integers(lengths[0] // 4, lengths[1] // 4 + 1)) * 4
         clips = rng.choice(real.train, size=batch)
-        poses, labels = real_windows(real.frames, real.clip_start, real.clip_length, clips, length, rng), real.action[clips]
+        joints = real_window_joints(every_frame, real.frames, real.clip_start, real.clip_length, clips, length, rng)
+        labels = real.action[clips]
         if extra is not None and rng.random() < len(extra[1]) / (len(extra[1]) + len(real.train)):
             pick = rng.integers(0, len(extra[1]), size=batch)
-            ex_len = extra[0].shape[1]
-            poses, labels, length = extra[0][pick], extra[1][pick], ex_len
-        joints = torch.as_tensor(joints_fn(poses), dtype=torch.float32)
+            joints, labels = extra_joints[pick], extra[1][pick]
+        joints = torch.as_tensor(joints, dtype=torch.float32)
         logits, _ = model(joints)
         loss = torch.nn.functional.cross_entropy(logits, torch.as_tensor(labels))
         opt.zero_grad()
@@ -46,8 +49,9 @@ def train_recognizer(real, joints_fn, num_classes: int, steps: int = 3000, batch
 
 def test_accuracy(model, real, joints_fn, length: int = 64, seed: int = 123) -> float:
     rng = np.random.default_rng(seed)
-    poses = real_windows(real.frames, real.clip_start, real.clip_length, real.test, length, rng)
-    logits, _ = extract(model, joints_fn(poses))
+    joints = real_window_joints(joints_of_every_frame(real, joints_fn), real.frames, real.clip_start,
+                                real.clip_length, real.test, length, rng)
+    logits, _ = extract(model, joints)
     return float((logits.argmax(1) == real.action[real.test]).mean())
 
 
