@@ -123,9 +123,11 @@ function movement(m) {
   return out;
 }
 
-/** Fraction of sampled canvas pixels that differ between two moments `ms` apart. */
-async function pixelChange(page, ms = 350) {
-  return page.evaluate(async (wait) => {
+/** Fraction of sampled canvas pixels that differ between two moments `ms` apart, the largest of
+ * `pairs` consecutive pairs: a slow action can sit near a turning point for one interval (a left-hand
+ * wave once changed 0.18% of the pixels in 350 ms), a canvas that does not animate changes in none. */
+async function pixelChange(page, ms = 350, pairs = 3) {
+  return page.evaluate(async ([wait, count]) => {
     const canvas = document.querySelector('canvas.stage-canvas');
     const w = 160;
     const h = Math.max(1, Math.round((canvas.height / canvas.width) * w));
@@ -137,13 +139,18 @@ async function pixelChange(page, ms = 350) {
       ctx.drawImage(canvas, 0, 0, w, h);
       return ctx.getImageData(0, 0, w, h).data;
     };
-    const a = grab();
-    await new Promise((r) => setTimeout(r, wait));
-    const b = grab();
-    let changed = 0;
-    for (let i = 0; i < a.length; i += 4) if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 12) changed++;
-    return changed / (w * h);
-  }, ms);
+    let best = 0;
+    let a = grab();
+    for (let p = 0; p < count; p++) {
+      await new Promise((r) => setTimeout(r, wait));
+      const b = grab();
+      let changed = 0;
+      for (let i = 0; i < a.length; i += 4) if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 12) changed++;
+      best = Math.max(best, changed / (w * h));
+      a = b;
+    }
+    return best;
+  }, [ms, pairs]);
 }
 
 const tests = [];
