@@ -1,6 +1,4 @@
 """The paper's three applications as figures under docs/ (Fig. 6, Fig. 5, Table 2)."""
-import os
-
 import matplotlib
 
 matplotlib.use("Agg")
