@@ -193,3 +193,65 @@ def test_latent_time_modulation_starts_as_the_plain_decoder_and_lets_z_pick_the_
         te = grown.time_encoding(length_tensor(48))
         delta = grown.modulated_time_to_input(grown.z_to_time_scale(z)[:, None, :] * te[None])
     assert (delta[0] - delta[1]).std(dim=0).mean() > 1e-3
+
+
+DYNAMICS_SWITCHES = {"aage_readout": "all_steps", "aage_window_skip": True, "decoder_input": "mlp",
+                     "decoder_residual": True, "decoder_initial_state": True, "decoder_gru_layers": 2}
+
+
+def test_the_papers_configuration_keeps_its_weights_when_the_switches_are_off():
+    """Checkpoints trained before the switches existed load strictly into the default config."""
+    keys = set(UMCVAE(ModelConfig()).state_dict())
+    assert not any(k.startswith(("decoder.input_mlp", "decoder.norms", "decoder.initial_state",
+                                 "action_agnostic_encoder.window_skip")) for k in keys)
+    assert UMCVAE(ModelConfig()).action_agnostic_encoder.to_mu.in_features == 256
+
+
+@pytest.mark.parametrize("switch", sorted(DYNAMICS_SWITCHES))
+def test_each_dynamics_switch_trains_and_decodes_any_length(switch):
+    torch.manual_seed(0)
+    m = UMCVAE(ModelConfig(**{switch: DYNAMICS_SWITCHES[switch]}))
+    x, a = torch.randn(3, 64, 147), torch.tensor([0, 1, 2])
+    out = m(x, a, prior_z_rate=0.5)
+    (out["recon"] - x).pow(2).mean().backward()
+    assert out["recon"].shape == (3, 64, 147)
+    assert all(p.grad is not None for n, p in m.named_parameters() if switch.split("_")[0] in n and p.requires_grad)
+    m.eval()
+    with torch.no_grad():
+        assert m.generate(torch.ones(2, D), torch.zeros(2, D), 150).shape == (2, 150, 147)
+        if switch.startswith("aage"):  # other window lengths are pooled to the 64-frame readout
+            assert m.encode(torch.randn(2, 48, 147), a[:2])[0].shape == (2, D)
+
+
+def test_all_steps_readout_sees_the_end_of_the_window():
+    """first_step (the paper's) reads step 0 of the 4th conv, whose receptive field ends at frame 57:
+    a change in the last frames reaches mu only through the instance norm's statistics (off here);
+    all_steps reads every step."""
+    torch.manual_seed(0)
+    x = torch.randn(2, 64, 147)
+    y = x.clone()
+    y[:, 60:] += 1.0
+    for readout, reaches in (("first_step", False), ("all_steps", True)):
+        enc = UMCVAE(ModelConfig(aage_readout=readout, instance_norm=False)).eval()
+        with torch.no_grad():
+            moved = (enc.encode(x, torch.tensor([0, 1]))[0] - enc.encode(y, torch.tensor([0, 1]))[0]).abs().max()
+        assert (moved > 1e-6) == reaches, readout
+
+
+def test_initial_state_and_residual_decoder_export_to_onnx(tmp_path):
+    ort = pytest.importorskip("onnxruntime")
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig(**{k: v for k, v in DYNAMICS_SWITCHES.items()
+                                         if not k.startswith("aage")})).eval()
+    path = str(tmp_path / "decoder.onnx")
+    torch.onnx.export(dec, (torch.zeros(1, D), torch.ones(1, D), torch.zeros(1, D), length_tensor(60)), path,
+                      dynamo=False, opset_version=17, input_names=["z", "gamma", "beta", "length"],
+                      output_names=["motion"],
+                      dynamic_axes={"z": {0: "B"}, "gamma": {0: "B"}, "beta": {0: "B"}, "motion": {0: "B", 1: "T"}})
+    sess = ort.InferenceSession(path, providers=["CPUExecutionProvider"])
+    z, gamma, beta = torch.randn(3, D), 1 + 0.2 * torch.randn(3, D), 0.2 * torch.randn(3, D)
+    with torch.no_grad():
+        ref = dec(z, gamma, beta, length_tensor(90)).numpy()
+    out = sess.run(None, {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
+                          "length": length_tensor(90).numpy()})[0]
+    assert abs(out - ref).max() < 1e-4

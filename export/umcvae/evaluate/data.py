@@ -10,5 +10,6 @@ def load_real(path: str) -> tuple[RealData, list]:
     split = np.asarray(ds.split)
     real = RealData(frames=np.asarray(ds.frames, dtype=np.float32), clip_start=np.asarray(ds.clip_start),
                     clip_length=np.asarray(ds.clip_length), action=np.asarray(ds.action),
-                    train=np.flatnonzero(split == 0), test=np.flatnonzero(split == 1))
-    return real, [str(a) for a in ds.action_names]
+                    train=np.flatnonzero(split == 0), test=np.flatnonzero(split == 1),
+                    names=tuple(str(a) for a in ds.action_names))
+    return real, list(real.names)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from umcvae.evaluate import metrics
+from umcvae.evaluate.dynamics import dynamics, mean_over_reps
 from umcvae.evaluate.recognizer import extract
 from umcvae.evaluate.windows import real_window_joints, window_frames
 
@@ -28,6 +29,7 @@ class RealData:
     test: np.ndarray
     cache: dict = field(default_factory=dict, repr=False)
     joints: np.ndarray | None = field(default=None, repr=False)  # [F, 24, 3], see joints_of_every_frame
+    names: tuple = ()  # action names, by label
 
 
 def joints_of_every_frame(real: RealData, joints_fn) -> np.ndarray:
@@ -40,6 +42,11 @@ def joints_of_every_frame(real: RealData, joints_fn) -> np.ndarray:
 def features_of(poses: np.ndarray, recognizer, joints_fn) -> tuple[np.ndarray, np.ndarray]:
     """poses [N, T, 147] -> (logits, features) through forward kinematics and the recognizer."""
     return extract(recognizer, joints_fn(poses))
+
+
+def real_cut_joints(real: RealData, joints_fn, clips: np.ndarray, length: int, rng) -> np.ndarray:
+    return real_window_joints(joints_of_every_frame(real, joints_fn), real.frames, real.clip_start,
+                              real.clip_length, clips, length, rng)
 
 
 CUTS = ("train", "test", "test2")  # drawn in this order from one generator per repetition
@@ -59,9 +66,10 @@ def real_features(real: RealData, recognizer, joints_fn, rep: int, length: int, 
         for name in CUTS:
             clips = real.train if name == "train" else real.test
             if name in needed and name not in cached:
-                joints = real_window_joints(joints_of_every_frame(real, joints_fn), real.frames, real.clip_start,
-                                            real.clip_length, clips, length, rng)
+                joints = real_cut_joints(real, joints_fn, clips, length, rng)
                 cached[name] = extract(recognizer, joints)
+                if name == "test2":  # the real row's dynamics (umcvae.evaluate.dynamics)
+                    cached["test2_dynamics"] = dynamics(joints, real.action[clips], real.names)
             else:  # the same draws, so the later cuts do not depend on what is needed
                 window_frames(real.clip_start, real.clip_length, clips, length, rng)
     return cached
@@ -81,10 +89,13 @@ def evaluate_rep(generator, real: RealData, recognizer, joints_fn, rep: int, len
     if generator is None:
         labels = real.action[real.test]
         logits, feats = feats_real["test2"]
+        dyn = feats_real["test2_dynamics"]
     else:
         labels = real.action[real.train if labels_from == "train" else real.test]
-        logits, feats = features_of(generator.generate(labels, length, rng), recognizer, joints_fn)
-    return {"fid_tr": metrics.frechet_distance(feats, feats_real["train"][1]),
+        joints = joints_fn(generator.generate(labels, length, rng))
+        logits, feats = extract(recognizer, joints)
+        dyn = dynamics(joints, labels, real.names)
+    return {"dynamics": dyn, "fid_tr": metrics.frechet_distance(feats, feats_real["train"][1]),
             "fid_te": metrics.frechet_distance(feats, feats_real["test"][1]),
             "acc": metrics.accuracy(logits, labels),
             "div": metrics.diversity(feats, rng, div_pairs),
@@ -92,8 +103,12 @@ def evaluate_rep(generator, real: RealData, recognizer, joints_fn, rep: int, len
 
 
 def summarise(per_rep: list[dict]) -> dict:
-    """[{metric: value}] of the repetitions (in repetition order) -> {metric: {mean, ci95}}."""
-    return {k: metrics.mean_ci95([r[k] for r in per_rep]) for k in METRICS}
+    """[{metric: value}] of the repetitions (in repetition order) -> {metric: {mean, ci95}}, and
+    "dynamics": the per-action dynamics averaged over the repetitions."""
+    out = {k: metrics.mean_ci95([r[k] for r in per_rep]) for k in METRICS}
+    if all("dynamics" in r for r in per_rep):
+        out["dynamics"] = mean_over_reps([r["dynamics"] for r in per_rep])
+    return out
 
 
 def evaluate_row(generator, real: RealData, recognizer, joints_fn, reps: int, length: int,

@@ -32,6 +32,7 @@ def markdown_table(result: dict) -> str:
                      f"{fmt(row['fid_te'])} | {fmt(row['acc'], 100, 1)} | {fmt(row['div'])} | {fmt(row['mm'])} |")
     for missing in result.get("missing_rows", []):
         lines.append(f"| {ROW_TITLES.get(missing, missing)} | not trained yet | | | | | | |")
+    lines += dynamics_table(result["rows"])
     if result.get("compliance"):
         lines += ["", "Where the action comes from (`python -m umcvae.evaluate.compliance`): recognizer accuracy on "
                   "decodings of one real training window x per clip, FiLM(x) with z = mu(x) (recon), z ~ N(0, I) "
@@ -44,6 +45,41 @@ def markdown_table(result: dict) -> str:
             lines.append(f"| {c['checkpoint']} | {c['steps']:,} | {pct('acc_recon')} | {pct('acc_prior')} | "
                          f"{pct('acc_zero')} | {pct('acc_swap')} | {pct('acc_swap_vs_z_source')} |")
     return "\n".join(lines)
+
+
+DYNAMICS_GROUPS = (("walks, turns, run: ankles", ("walk", "walk-turn-left", "walk-turn-right", "run"), "ankles"),
+                   ("waves: wrists", ("wave-both-hands", "wave-left-hand", "wave-right-hand"), "wrists"),
+                   ("raise-ups: wrists", ("raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand"), "wrists"),
+                   ("locomotion: steps/s", ("walk", "walk-turn-left", "walk-turn-right", "run"), "steps_per_s"))
+
+
+def dynamics_table(rows: list[dict]) -> list[str]:
+    """Each row's dynamics (umcvae.evaluate.dynamics): group means of limb speed (cm/frame) and steps
+    per second, the foot skating ratio, and each value's ratio to the real row's in parentheses."""
+    real = next((r["dynamics"] for r in rows if r["name"] == "real" and "dynamics" in r), None)
+    if real is None:
+        return []
+
+    def group(dyn: dict, actions, key) -> float | None:
+        vals = [dyn[a][key] for a in actions if a in dyn and key in dyn[a]]
+        return sum(vals) / len(vals) if vals else None
+
+    lines = ["", "Dynamics (`umcvae.evaluate.dynamics`; ratio to real data in parentheses): limb speed relative to "
+             "the pelvis in cm per frame, alternating steps per second, foot skating ratio.", "",
+             "| model | " + " | ".join(g[0] for g in DYNAMICS_GROUPS) + " | foot skating % |",
+             "| --- |" + " --- |" * (len(DYNAMICS_GROUPS) + 1)]
+    for row in rows:
+        if "dynamics" not in row:
+            continue
+        dyn, cells = row["dynamics"], []
+        for _, actions, key in DYNAMICS_GROUPS:
+            value, ref = group(dyn, actions, key), group(real, actions, key)
+            cells.append("" if value is None else f"{value:.2f}" if row["name"] == "real" or not ref
+                         else f"{value:.2f} ({value / ref:.2f}x)")
+        skate, ref = dyn["all"]["skating"], real["all"]["skating"]
+        cells.append(f"{skate * 100:.1f}" if row["name"] == "real" or not ref else f"{skate * 100:.1f} ({skate / ref:.2f}x)")
+        lines.append(f"| {ROW_TITLES.get(row['name'], row['name'])} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def replace_between_markers(text: str, body: str) -> str:

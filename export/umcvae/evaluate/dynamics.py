@@ -1,0 +1,122 @@
+"""Motion dynamics: do the hands and feet move as a person's do? (the recognizer cannot tell)
+
+Three measures of joint positions [N, T, 24, 3] (metres, Y up, 20 fps), for real windows and for
+every generated row of the evaluation:
+
+- limb speed: mean frame-to-frame step of the wrists and of the ankles relative to the pelvis
+  (`umcvae.evaluate.limb_speed`'s formula), cm per frame;
+- alternating steps per second (locomotion): the fore-aft separation of the two ankles along the
+  body's heading (the hips' left-right axis crossed with up) changes sign, counted with a dead band
+  (a step counts once the separation has passed the band on the other side);
+- foot skating ratio (GMD / OmniControl's definition): the fraction of frame pairs in which a foot
+  joint is below 5 cm in both frames and its horizontal speed, and that speed's 5-frame moving
+  average, both exceed 0.5 m/s; either foot counts.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from umcvae.skeleton import SMPL_JOINTS
+
+FPS = 20.0
+LOCOMOTION = ("walk", "walk-turn-left", "walk-turn-right", "run")
+STEP_DEAD_BAND_M = 0.05
+SKATE_HEIGHT_M, SKATE_SPEED_MS, SKATE_WINDOW = 0.05, 0.5, 5
+_J = {name: i for i, name in enumerate(SMPL_JOINTS)}
+LIMBS = {"wrists": ("left_wrist", "right_wrist"), "ankles": ("left_ankle", "right_ankle")}
+
+
+def limb_speed(joints: np.ndarray, names=LIMBS["wrists"]) -> np.ndarray:
+    """joints [N, T, 24, 3] in m -> [N]: mean |frame-to-frame step| of the named joints relative
+    to the pelvis (joint 0), in cm per frame."""
+    if joints.ndim != 4 or joints.shape[2] != len(SMPL_JOINTS) or joints.shape[1] < 2:
+        raise ValueError(f"expected joints [N, T >= 2, {len(SMPL_JOINTS)}, 3], got {joints.shape}")
+    rel = joints[:, :, [SMPL_JOINTS.index(n) for n in names]] - joints[:, :, :1]
+    return np.linalg.norm(np.diff(rel, axis=1), axis=-1).mean((1, 2)) * 100
+
+
+def _check(joints: np.ndarray) -> np.ndarray:
+    joints = np.asarray(joints, dtype=np.float64)
+    if joints.ndim != 4 or joints.shape[2] != len(SMPL_JOINTS) or joints.shape[3] != 3 or joints.shape[1] < 2:
+        raise ValueError(f"expected joints [N, T >= 2, {len(SMPL_JOINTS)}, 3], got {joints.shape}")
+    return joints
+
+
+def ankle_separation(joints: np.ndarray) -> np.ndarray:
+    """[N, T, 24, 3] -> [N, T]: left ankle minus right ankle along the body's heading, metres."""
+    joints = _check(joints)
+    lateral = joints[:, :, _J["left_hip"]] - joints[:, :, _J["right_hip"]]
+    forward = np.cross(lateral, np.array([0.0, 1.0, 0.0]))
+    forward[..., 1] = 0.0
+    forward /= np.maximum(np.linalg.norm(forward, axis=-1, keepdims=True), 1e-9)
+    diff = joints[:, :, _J["left_ankle"]] - joints[:, :, _J["right_ankle"]]
+    return (diff * forward).sum(-1)
+
+
+def alternating_steps(joints: np.ndarray, fps: float = FPS, dead_band: float = STEP_DEAD_BAND_M) -> np.ndarray:
+    """[N, T, 24, 3] -> [N]: steps per second (sign changes of the ankle separation past +-dead_band)."""
+    sep = ankle_separation(joints)
+    steps = np.zeros(len(sep))
+    for n, row in enumerate(sep):
+        state = 0  # which foot is ahead once past the band: +1 left, -1 right, 0 not yet known
+        for v in row:
+            side = 1 if v > dead_band else -1 if v < -dead_band else 0
+            if side and side != state:
+                steps[n] += state != 0
+                state = side
+    return steps / ((sep.shape[1] - 1) / fps)
+
+
+def skating_ratio(joints: np.ndarray, fps: float = FPS, height: float = SKATE_HEIGHT_M,
+                  speed: float = SKATE_SPEED_MS, window: int = SKATE_WINDOW) -> np.ndarray:
+    """[N, T, 24, 3] -> [N]: fraction of the T - 1 frame pairs in which a foot skates."""
+    feet = _check(joints)[:, :, [_J["left_foot"], _J["right_foot"]]]  # [N, T, 2, 3]
+    horizontal = np.linalg.norm(np.diff(feet[..., [0, 2]], axis=1), axis=-1) * fps  # [N, T-1, 2]
+    kernel = np.ones(window) / window
+    average = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="same"), 1, horizontal)
+    low = feet[..., 1] < height
+    contact = low[:, :-1] & low[:, 1:]
+    skating = contact & (horizontal > speed) & (average > speed)
+    return skating.any(axis=2).mean(axis=1)
+
+
+def dynamics(joints: np.ndarray, labels: np.ndarray, names) -> dict:
+    """Per action: {"wrists", "ankles" (cm/frame), "skating" (ratio), "steps_per_s" (locomotion)}
+    means over that action's samples, plus "all" for the skating ratio over every sample."""
+    joints = _check(joints)
+    labels = np.asarray(labels)
+    speed = {limb: limb_speed(joints, js) for limb, js in LIMBS.items()}
+    skate = skating_ratio(joints)
+    out = {}
+    for a in np.unique(labels):
+        m = labels == a
+        name = str(names[a])
+        row = {limb: float(speed[limb][m].mean()) for limb in LIMBS}
+        row["skating"] = float(skate[m].mean())
+        if name in LOCOMOTION:
+            row["steps_per_s"] = float(alternating_steps(joints[m]).mean())
+        out[name] = row
+    out["all"] = {"skating": float(skate.mean())}
+    return out
+
+
+def mean_over_reps(per_rep: list[dict]) -> dict:
+    """[dynamics()] of the repetitions -> the same nesting with the mean of each value."""
+    keys = per_rep[0].keys()
+    return {a: {k: float(np.mean([r[a][k] for r in per_rep if a in r])) for k in per_rep[0][a]} for a in keys}
+
+
+def ratios_to_real(row: dict, real: dict) -> dict:
+    """The shipped targets' view: each action's limb (ankles for locomotion, wrists for the rest)
+    and steps per second as a ratio to the real row, and the skating ratio over all to real's."""
+    out = {}
+    for action, values in row.items():
+        if action == "all" or action not in real:
+            continue
+        limb = "ankles" if action in LOCOMOTION else "wrists"
+        r = {limb: values[limb] / max(real[action][limb], 1e-9)}
+        if "steps_per_s" in values:
+            r["steps_per_s"] = values["steps_per_s"] / max(real[action]["steps_per_s"], 1e-9)
+        out[action] = r
+    out["skating"] = row["all"]["skating"] / max(real["all"]["skating"], 1e-9)
+    return out
