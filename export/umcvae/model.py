@@ -29,6 +29,8 @@ import torch.nn.functional as F
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
 
 MODULATIONS = ("film", "bias")
+AAGE_READOUTS = ("first_step", "all_steps")
+DECODER_INPUTS = ("linear", "mlp")
 
 
 @dataclass
@@ -50,6 +52,16 @@ class ModelConfig:
     aage_kernels: tuple = (15, 15, 7, 7, 1, 1)
     aage_stride: int = 2
     instance_norm: bool = True  # ablation "w/o IN" sets False
+    # How mu, logvar are read from the conv stack. "first_step" (the paper and the authors' code):
+    # the two kernel-1 stride-2 convs keep output step 0 of the 4th layer, whose reflect-padded
+    # receptive field sees the window unevenly. "all_steps" (ours): the last two convs keep the
+    # time resolution (stride 1) and the heads read every step of it, flattened (adaptively pooled
+    # to 4 steps for windows other than 64 frames), so z can say where in the window each swing is.
+    aage_readout: str = "first_step"
+    # Ours: mu and logvar also get a Linear of the window itself, instance-normalised (each channel
+    # minus its mean over the window, over its std) and averaged over pairs of frames: a path that
+    # carries the phase of each step and swing to z from the first step of training.
+    aage_window_skip: bool = False
 
     # Modulation: "film" (the paper) or "bias" (ablation "w/o FiLM": ACTOR's action bias,
     # no AAWE, the label is given to the AAGE, no instance norm)
@@ -79,12 +91,25 @@ class ModelConfig:
     # encoding is also scaled per channel by a Linear of z', so z' picks the amplitude and phase of
     # each sin/cos pair (a*sin + b*cos) instead of only adding a constant to it; see TemporalDecoder.
     latent_time_modulation: bool = False
+    # Ours, off for the paper's decoder (docs/experiments.md has the measured effect of each):
+    # "mlp": the GRUs' input is a per-frame MLP (two GELU layers) of [z'; TE(t)], not one Linear,
+    # so z' and t interact nonlinearly before the recurrence (the fast-learning per-frame path).
+    decoder_input: str = "linear"
+    # Each GRU adds to a residual stream (h = h + GRU(LayerNorm(h) [+ z])) instead of replacing it,
+    # so the input's temporal detail reaches the output through no recurrence at all at the start.
+    decoder_residual: bool = False
+    # Each GRU's initial hidden state is tanh(Linear(z')) instead of zeros.
+    decoder_initial_state: bool = False
 
     def __post_init__(self):
         for name in ("aage_channels", "aage_kernels", "aawe_node_channels"):
             setattr(self, name, tuple(int(v) for v in getattr(self, name)))
         if self.modulation not in MODULATIONS:
             raise ValueError(f"model.modulation must be one of {MODULATIONS}, got {self.modulation!r}")
+        if self.aage_readout not in AAGE_READOUTS:
+            raise ValueError(f"model.aage_readout must be one of {AAGE_READOUTS}, got {self.aage_readout!r}")
+        if self.decoder_input not in DECODER_INPUTS:
+            raise ValueError(f"model.decoder_input must be one of {DECODER_INPUTS}, got {self.decoder_input!r}")
         if len(self.aage_channels) != 6 or len(self.aage_kernels) != 6:
             raise ValueError("the AAGE has 6 temporal conv layers: aage_channels and aage_kernels need 6 values")
         if any(k < 1 or k % 2 == 0 for k in self.aage_kernels):
@@ -145,22 +170,42 @@ class ActionAgnosticEncoder(nn.Module):
     def __init__(self, cfg: ModelConfig, extra_in_channels: int = 0):
         super().__init__()
         widths = (cfg.pose_channels + extra_in_channels,) + cfg.aage_channels
+        self.all_steps = cfg.aage_readout == "all_steps"
+        strides = [cfg.aage_stride] * 6
+        if self.all_steps:
+            strides[4:] = [1, 1]
         self.convs = nn.ModuleList(
-            nn.Conv1d(widths[i], widths[i + 1], cfg.aage_kernels[i], stride=cfg.aage_stride,
+            nn.Conv1d(widths[i], widths[i + 1], cfg.aage_kernels[i], stride=strides[i],
                       padding=cfg.aage_kernels[i] // 2, padding_mode="reflect")
             for i in range(6)
         )
         self.instance_norm = nn.InstanceNorm1d(widths[3], affine=False) if cfg.uses_instance_norm else nn.Identity()
-        self.to_mu = nn.Linear(widths[-1], cfg.latent_dim)
-        self.to_logvar = nn.Linear(widths[-1], cfg.latent_dim)
+        # "all_steps": the 64-frame window leaves 64 / stride^4 steps; other lengths are pooled to that
+        self.readout_steps = max(1, cfg.window_frames // cfg.aage_stride ** 4) if self.all_steps else 1
+        head_in = widths[-1] * self.readout_steps
+        self.to_mu = nn.Linear(head_in, cfg.latent_dim)
+        self.to_logvar = nn.Linear(head_in, cfg.latent_dim)
+        self.window_steps = cfg.window_frames // 2
+        self.window_skip = nn.Linear(widths[0] * self.window_steps, 2 * cfg.latent_dim) if cfg.aage_window_skip else None
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         h = x.transpose(1, 2)  # [B, C, T]
+        skip = None
+        if self.window_skip is not None:
+            w = F.adaptive_avg_pool1d(F.instance_norm(h), self.window_steps).flatten(1)
+            skip = self.window_skip(w).chunk(2, dim=1)
         for i, conv in enumerate(self.convs):
             if i == 3:
                 h = self.instance_norm(h)  # between layers 3 and 4
             h = F.gelu(conv(h))
-        h = h.mean(dim=2)  # 1 frame left for T = 64; pooled for other lengths
+        if self.all_steps:
+            if h.shape[2] != self.readout_steps:
+                h = F.adaptive_avg_pool1d(h, self.readout_steps)
+            h = h.flatten(1)
+        else:
+            h = h.mean(dim=2)  # 1 frame left for T = 64; pooled for other lengths
+        if skip is not None:
+            return self.to_mu(h) + skip[0], self.to_logvar(h) + skip[1]
         return self.to_mu(h), self.to_logvar(h)
 
 
@@ -315,6 +360,15 @@ class TemporalDecoder(nn.Module):
         self.register_buffer("inv_freq", inv_freq, persistent=False)
         self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
         self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
+        self.input_mlp = None
+        if cfg.decoder_input == "mlp":  # the first Linear is z_to_input + time_to_input, as above
+            self.input_mlp = nn.Sequential(nn.GELU(), nn.Linear(cfg.decoder_hidden, cfg.decoder_hidden), nn.GELU(),
+                                           nn.Linear(cfg.decoder_hidden, cfg.decoder_hidden))
+        self.residual = cfg.decoder_residual
+        self.norms = nn.ModuleList(nn.LayerNorm(cfg.decoder_hidden) for _ in range(cfg.decoder_gru_layers)) \
+            if cfg.decoder_residual else None
+        self.initial_state = nn.Linear(cfg.latent_dim, cfg.decoder_hidden * cfg.decoder_gru_layers) \
+            if cfg.decoder_initial_state else None
         self.latent_time_modulation = cfg.latent_time_modulation
         if cfg.latent_time_modulation:  # see the class docstring; W_m = 0 keeps a grown model's function
             self.z_to_time_scale = nn.Linear(cfg.latent_dim, cfg.time_encoding_dim)
@@ -343,10 +397,17 @@ class TemporalDecoder(nn.Module):
         h = self.z_to_input(z_mod)[:, None, :] + self.time_to_input(te)[None, :, :]
         if self.latent_time_modulation:  # [B, 1, E] * [1, T, E]: z' sets each sin/cos pair's weights
             h = h + self.modulated_time_to_input(self.z_to_time_scale(z_mod)[:, None, :] * te[None, :, :])
+        if self.input_mlp is not None:
+            h = self.input_mlp(h)
+        h0 = None
+        if self.initial_state is not None:  # [layers, B, H]
+            h0 = torch.tanh(self.initial_state(z_mod)).reshape(z.shape[0], len(self.grus), -1).transpose(0, 1)
         for i, gru in enumerate(self.grus):
+            x = self.norms[i](h) if self.residual else h
             if i > 0 and self.latent_reinforcement:
-                h = h + z[:, None, :]
-            h, _ = gru(h)
+                x = x + z[:, None, :]
+            y, _ = gru(x, None if h0 is None else h0[i:i + 1].contiguous())
+            h = h + y if self.residual else y
         return self.to_pose(h)
 
 
@@ -432,10 +493,16 @@ def model_config_of(ckpt: dict) -> ModelConfig:
 
 
 def model_from_checkpoint(path, map_location="cpu") -> tuple[UMCVAE, dict]:
-    """Load a release or training checkpoint -> (model in eval mode, checkpoint dict)."""
-    ckpt = torch.load(path, map_location=map_location, weights_only=False)
-    model = UMCVAE(model_config_of(ckpt))
-    model.load_state_dict(ckpt["model"])
+    """Load a release or training checkpoint -> (model in eval mode, checkpoint dict), weights
+    only; CheckpointError naming the file when it is damaged or another kind of checkpoint."""
+    from umcvae.errors import first_line
+    from umcvae.io_utils import CheckpointError, load_checkpoint
+    ckpt = load_checkpoint(path, "a UM-CVAE model checkpoint", map_location=map_location)
+    try:
+        model = UMCVAE(model_config_of(ckpt))
+        model.load_state_dict(ckpt["model"])
+    except (AttributeError, KeyError, TypeError, ValueError, RuntimeError) as e:
+        raise CheckpointError(path, f"is not a UM-CVAE model checkpoint ({type(e).__name__}: {first_line(e)})") from e
     model.eval()
     return model, ckpt
 
