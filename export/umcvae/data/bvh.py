@@ -8,7 +8,9 @@ MOTION block (frame count, frame time, one line of numbers per frame). This read
   * rotations in degrees, composed in the order the channels are listed: for
     "Zrotation Xrotation Yrotation" the local matrix is Rz @ Rx @ Ry (column vectors).
 
-Every problem raises BVHError with "file:line: what was expected, what was found".
+Every problem raises BVHError with "file:line: what was expected, what was found" (just
+"file: ..." for problems of the whole file, such as an empty one). A leading UTF-8 byte-order
+mark is accepted.
 """
 from __future__ import annotations
 
@@ -17,15 +19,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from umcvae.errors import InputError
+
 CHANNEL_NAMES = ("Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation")
 
 
-class BVHError(ValueError):
-    """Malformed BVH input; the message names the file, the line and what was expected."""
+class BVHError(InputError):
+    """Malformed BVH input; the message names the file, the line (None: the whole file) and what
+    was expected. Picklable, so a worker process can report it (umcvae.data.prepare)."""
 
-    def __init__(self, path: str, line: int, message: str):
-        super().__init__(f"{path}:{line}: {message}")
-        self.path, self.line = path, line
+    def __init__(self, path: str, line: int | None, message: str):
+        super().__init__(path if line is None else f"{path}:{line}", message)
+        self.path, self.line, self.message = str(path), line, message
+
+    def __reduce__(self):
+        return type(self), (self.path, self.line, self.message)
 
 
 @dataclass
@@ -278,6 +286,9 @@ def _motion_values(path: str, lines: list[str], first: int, n: int, width: int) 
 
 def parse_bvh_text(text: str, path: str = "<string>") -> BVHMotion:
     """Parse BVH text; path is only used in error messages and stored on the result."""
+    text = text.removeprefix("\ufeff")  # a byte-order mark some editors write
+    if not text.strip():
+        raise BVHError(path, None, "the file is empty, expected a BVH file starting with 'HIERARCHY'")
     lines = text.splitlines()
     motion_at = next((k for k, ln in enumerate(lines) if ln.strip() == "MOTION"), None)
     if motion_at is None:
@@ -321,9 +332,11 @@ def parse_bvh_text(text: str, path: str = "<string>") -> BVHMotion:
 def read_bvh(path) -> BVHMotion:
     """Read a BVH file (see parse_bvh_text)."""
     path = str(path)
+    with open(path, "rb") as f:
+        raw = f.read()
     try:
-        with open(path, "r", encoding="utf-8", errors="strict") as f:
-            text = f.read()
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise BVHError(path, 0, f"expected UTF-8/ASCII text: {e}") from None
+        line = raw.count(b"\n", 0, e.start) + 1
+        raise BVHError(path, line, f"expected UTF-8/ASCII text, found byte 0x{raw[e.start]:02x}") from None
     return parse_bvh_text(text, path)

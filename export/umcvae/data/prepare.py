@@ -30,6 +30,8 @@ from umcvae.data.mirror import mirror_action_table
 from umcvae.data.split import TEST_FRACTION, stratified_split
 from umcvae.data.retarget import build_skeleton_retarget, retarget_clip
 from umcvae.data.target_body import load_target_body
+from umcvae.cli import command
+from umcvae.errors import InputError
 from umcvae.skeleton import DEFAULT_FPS, POSE_CHANNELS
 
 REPO = Path(__file__).resolve().parents[3]
@@ -99,7 +101,7 @@ def locate_part(part: int, source: Path, cache: Path) -> Path:
     if archive.is_file():
         return _unpack(archive, cache, folder)
     raise SourceMissing(
-        f"Bandai Namco motion data not found: expected {archive} (or its unpacked folder "
+        f"{source}: Bandai Namco motion data not found: expected {archive} (or its unpacked folder "
         f"{source / folder}) and found neither. Get the data by cloning {DATA_URL} and pass "
         f"the folder holding {folder}.tar.gz or {folder}/ with --source DIR.")
 
@@ -156,8 +158,19 @@ def split_clips(clips: list[ClipRef], fraction: float = TEST_FRACTION) -> np.nda
 
 
 def _work(args):
-    """Worker: parse and retarget one clip -> (frames, stats) (top level for multiprocessing)."""
-    path, fps, body_path = args
+    """Worker: parse and retarget one clip -> (frames, stats) (top level for multiprocessing).
+    Every failure leaves as an InputError naming the file: it survives the trip back to the
+    parent process, where an exception that cannot be unpickled would hang pool.map."""
+    path = args[0]
+    try:
+        return _retarget_one(*args)
+    except InputError:
+        raise
+    except Exception as e:
+        raise InputError(path, f"could not be retargeted ({type(e).__name__}: {e})") from e
+
+
+def _retarget_one(path, fps, body_path):
     motion = read_bvh(path)
     skel = build_skeleton_retarget(motion, BANDAI, _target(body_path))
     r = retarget_clip(skel, motion, fps)
@@ -251,6 +264,7 @@ def print_table(name, arrays):
         print(f"  {n:22s} {int(m.sum()):6d} {int(arrays['clip_length'][m].sum()):8d}")
 
 
+@command
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m umcvae.data.prepare", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -267,15 +281,11 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     t0 = time.time()
     names = args.only or ["bandai10", "bandai18"]
-    try:
-        roots = {2: locate_part(2, args.source, args.cache)}
-        if "bandai18" in names:
-            roots[1] = locate_part(1, args.source, args.cache)
-        part2 = list_clips(roots[2])
-        part1 = list_clips(roots[1]) if 1 in roots else []
-    except SourceMissing as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    roots = {2: locate_part(2, args.source, args.cache)}
+    if "bandai18" in names:
+        roots[1] = locate_part(1, args.source, args.cache)
+    part2 = list_clips(roots[2])
+    part1 = list_clips(roots[1]) if 1 in roots else []
     from umcvae.data.target_body import DEFAULT_BODY_PATH
     body_path = args.body or DEFAULT_BODY_PATH
     target = load_target_body(body_path)

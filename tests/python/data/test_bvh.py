@@ -159,3 +159,33 @@ def test_other_problems():
     _broken("dt.bvh", CHAIN.replace("Frame Time: 0.05", "Frame Time: -1"), "positive frame time")
     _broken("frames.bvh", CHAIN.replace("Frames: 2", "Frames: two"), "integer frame count")
     _broken("root.bvh", CHAIN.replace("ROOT A", "JOINT A"), "expected 'ROOT'")
+
+
+def test_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.bvh"
+    path.write_bytes(b"\xef\xbb\xbf" + CHAIN.encode())
+    assert read_bvh(path).names == ["A", "B", "C", "D"]
+    assert parse_bvh_text("\ufeff" + CHAIN).num_frames == 2
+
+
+def test_empty_file_says_so(tmp_path):
+    for text in ("", "\n  \n"):
+        (tmp_path / "empty.bvh").write_text(text)
+        with pytest.raises(BVHError) as e:
+            read_bvh(tmp_path / "empty.bvh")
+        assert str(e.value) == f"{tmp_path / 'empty.bvh'}: the file is empty, expected a BVH file starting with 'HIERARCHY'"
+        assert e.value.line is None
+
+
+def test_non_utf8_byte_names_its_line(tmp_path):
+    (tmp_path / "latin1.bvh").write_bytes(CHAIN.replace("JOINT D", "JOINT D\xe9").encode("latin-1"))
+    with pytest.raises(BVHError, match=r"latin1\.bvh:20: expected UTF-8/ASCII text, found byte 0xe9"):
+        read_bvh(tmp_path / "latin1.bvh")
+
+
+def test_error_survives_pickling():
+    """A worker process sends its exception back by pickle (umcvae.data.prepare --workers 2)."""
+    import pickle
+    err = _broken("t.bvh", CHAIN.rsplit("\n", 2)[0] + "\n", "truncated MOTION")
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is BVHError and str(back) == str(err) and (back.path, back.line) == ("t.bvh", 32)
