@@ -26,7 +26,9 @@ import torch
 import torch.distributed as dist
 from tqdm import tqdm
 
-from umcvae.io_utils import atomic_torch_save, atomic_write_json, sha256_file
+from umcvae.cli import command
+from umcvae.errors import InputError
+from umcvae.io_utils import atomic_torch_save, atomic_write_json, load_checkpoint, sha256_file
 from umcvae.model import GROWABLE_FIELDS, ModelConfig, UMCVAE, count_parameters, model_config_of
 
 REPO_ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -240,12 +242,15 @@ def seed_everything(seed: int) -> None:
 
 
 def rng_state() -> dict:
-    return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
+    """Tensors and plain containers only (a weights-only load reads them): numpy's key array as a list."""
+    kind, keys, pos, has_gauss, gauss = np.random.get_state()
+    return {"torch": torch.get_rng_state(), "numpy": (kind, keys.tolist(), int(pos), int(has_gauss), float(gauss)),
+            "python": random.getstate()}
 
 
 def set_rng_state(s: dict) -> None:
     torch.set_rng_state(s["torch"])
-    np.random.set_state(s["numpy"])
+    np.random.set_state(tuple(s["numpy"]))  # older run checkpoints hold np.random.get_state() itself
     random.setstate(s["python"])
 
 
@@ -262,7 +267,8 @@ def release_dict(state: dict) -> dict:
 
 
 def write_release(run_dir: str, out: str) -> dict:
-    state = torch.load(os.path.join(run_dir, "checkpoint.pt"), map_location="cpu", weights_only=False)
+    state = load_checkpoint(os.path.join(run_dir, "checkpoint.pt"), "a training run checkpoint (--release RUN_DIR)",
+                            keys=("config", "model", "step", "elapsed_s"))
     rel = release_dict(state)
     atomic_torch_save(rel, out)
     return rel
@@ -316,7 +322,7 @@ class Trainer:
         self.last_losses = None
         self.phases = []  # earlier phases (init_from): [{name, steps, minutes}]
         if tc.init_from and not resume:
-            init = torch.load(repo_path(tc.init_from), map_location="cpu", weights_only=False)
+            init = load_checkpoint(repo_path(tc.init_from), "a UM-CVAE checkpoint to start from (train.init_from)")
             grown = self._load_init_weights(init, tc.init_from)
             if "optimizer" in init and not grown:
                 self.optimizer.load_state_dict(init["optimizer"])
@@ -360,11 +366,10 @@ class Trainer:
                    if self.adversary is not None else {})}
 
     def _load(self, path: str) -> None:
-        if not os.path.exists(path):
-            raise FileNotFoundError(f"--resume: no checkpoint at {path}")
-        s = torch.load(path, map_location="cpu", weights_only=False)
+        s = load_checkpoint(path, "a training run checkpoint (--resume continues runs/<name>/checkpoint.pt)",
+                            keys=("config", "model", "optimizer", "step", "epoch", "batch_index", "rng"))
         if model_config_of(s).to_dict() != self.cfg.model.to_dict():
-            raise ValueError(f"--resume: {path} was trained with another model config")
+            raise InputError(path, "was trained with another model config than --config gives (--resume needs the same)")
         self.model.load_state_dict(s["model"])
         self.optimizer.load_state_dict(s["optimizer"])
         self.step, self.epoch, self.batch_index = s["step"], s["epoch"], s["batch_index"]
@@ -508,6 +513,7 @@ class Trainer:
         return summary
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--config", help="JSON config (export/configs/*.json)")
@@ -526,11 +532,7 @@ def main(argv=None) -> int:
         return 0
     if not args.config:
         p.error("--config is required")
-    try:
-        cfg = load_config(args.config)
-    except (OSError, ValueError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    cfg = load_config(args.config)
     if args.name:
         cfg.name = args.name
     if args.minutes is not None:

@@ -89,7 +89,7 @@ def test_second_phase_starts_from_a_checkpoint_and_adds_up(dataset, tmp_path):
     for k, v in first.model.state_dict().items():
         assert torch.equal(v, second.model.state_dict()[k])
     second.fit()
-    rel = torch.load(release, weights_only=False)
+    rel = torch.load(release, weights_only=True)
     assert rel["steps"] == 5 and [p["steps"] for p in rel["phases"]] == [3, 2]
     assert set(rel) >= {"config", "model", "train_minutes", "final_losses", "dataset"}
 
@@ -210,7 +210,7 @@ def test_agnostic_adversary_trains_and_resumes_exactly(dataset, tmp_path):
         assert torch.allclose(p, resumed.adversary.state_dict()[name], atol=1e-6), name
     for name, p in full.model.state_dict().items():
         assert torch.allclose(p, resumed.model.state_dict()[name], atol=1e-5), name
-    rel = torch.load(str(tmp_path / "full" / "checkpoint.pt"), weights_only=False)
+    rel = torch.load(str(tmp_path / "full" / "checkpoint.pt"), weights_only=True)
     assert "adversary" in rel  # in the run checkpoint, for --resume; not in the release
     from umcvae.train import release_dict
     assert "adversary" not in release_dict(rel)

@@ -56,12 +56,15 @@ def save_recognizer(model: ActionRecognizer, path: str, extra: dict) -> None:
 
 
 def load_recognizer(path: str) -> tuple[ActionRecognizer, dict]:
-    blob = torch.load(path, map_location="cpu", weights_only=False)
-    for key in ("config", "model"):
-        if key not in blob:
-            raise ValueError(f"{path}: not a recognizer checkpoint (missing key '{key}')")
-    model = ActionRecognizer(RecognizerConfig(**blob["config"]))
-    model.load_state_dict(blob["model"])
+    """Weights only; CheckpointError naming the file when it is damaged or not a recognizer's."""
+    from umcvae.errors import first_line
+    from umcvae.io_utils import CheckpointError, load_checkpoint
+    blob = load_checkpoint(path, "an action recognizer checkpoint")
+    try:
+        model = ActionRecognizer(RecognizerConfig(**blob["config"]))
+        model.load_state_dict(blob["model"])
+    except (TypeError, ValueError, RuntimeError) as e:
+        raise CheckpointError(path, f"is not an action recognizer checkpoint ({type(e).__name__}: {first_line(e)})") from e
     model.eval()
     return model, blob
 
