@@ -23,10 +23,13 @@ import io
 import json
 import os
 import sys
+import zipfile
 
 import numpy as np
 import torch
 
+from umcvae.cli import command
+from umcvae.errors import InputError, first_line
 from umcvae.io_utils import atomic_write_bytes
 from umcvae.model import UMCVAE, model_from_checkpoint
 from umcvae.train import repo_path
@@ -166,14 +169,19 @@ def save_bank(bank: dict, path: str) -> None:
 
 
 def load_bank(path: str) -> dict:
-    with np.load(path, allow_pickle=False) as f:
-        bank = {k: f[k] for k in f.files}
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            bank = {k: f[k] for k in f.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise InputError(path, f"cannot be read as a FiLM bank .npz file ({first_line(e)}); rebuild it "
+                         f"with `python -m umcvae.bank`") from None
     missing = [k for k in BANK_KEYS if k not in bank]
     if missing:
         raise ValueError(f"{path}: FiLM bank lacks {missing}; rebuild it with `python -m umcvae.bank`")
     return bank
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
@@ -190,14 +198,14 @@ def main(argv=None) -> int:
     if args.per_group < 0 or args.stride < 1:
         p.error("--per-group must be >= 0 (0: all) and --stride >= 1")
     if not os.path.exists(args.checkpoint):
-        print(f"error: checkpoint {args.checkpoint} not found (train with `python -m umcvae.train`)", file=sys.stderr)
+        print(f"error: {args.checkpoint}: no such file, expected a UM-CVAE checkpoint (train with `python -m umcvae.train`)", file=sys.stderr)
         return 2
     torch.set_num_threads(os.cpu_count() or 1)
     model, ckpt = model_from_checkpoint(args.checkpoint)
     dataset = args.dataset or ckpt["config"]["train"]["dataset"]
     clips = load_clips(repo_path(dataset), "train")
     if len(clips.action_names) != model.cfg.num_actions:
-        print(f"error: {dataset} has {len(clips.action_names)} actions, the model {model.cfg.num_actions}", file=sys.stderr)
+        print(f"error: {dataset}: has {len(clips.action_names)} actions, expected the model's {model.cfg.num_actions}", file=sys.stderr)
         return 2
     bank = build_bank(model, clips, args.per_group, args.stride, args.select, args.entry)
     for path in filter(None, (args.out, args.copy_to)):

@@ -19,6 +19,7 @@ import time
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.model import length_tensor, model_from_checkpoint
 
 CASES = ((1, 60), (8, 60), (1, 120), (8, 120))
@@ -64,6 +65,7 @@ def run_web(decoder: str, repeats: int) -> dict:
     return {}
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description="decoder latency benchmark")
     p.add_argument("--decoder", default="public/models/decoder.onnx")

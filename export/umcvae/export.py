@@ -19,6 +19,7 @@ import onnx
 import torch
 
 from umcvae import skeleton
+from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.model import length_tensor, model_from_checkpoint
 
@@ -183,6 +184,7 @@ def export(checkpoint: str, bank_path: str, out: str, body_file: str = "body.glb
             "decoder_bytes": len(onnx_bytes), "bank_bytes": len(bank_bytes), "bank_count": len(bank["film"])}
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
@@ -191,7 +193,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     for path in (args.checkpoint, args.bank):
         if not os.path.exists(path):
-            print(f"error: {path} not found (train with `python -m umcvae.train`, then build the bank "
+            print(f"error: {path}: no such file (train with `python -m umcvae.train`, then build the bank "
                   f"with `python -m umcvae.bank`)", file=sys.stderr)
             return 2
     report = export(args.checkpoint, args.bank, args.out)

@@ -13,6 +13,7 @@ import os
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.model import length_tensor, model_from_checkpoint
@@ -43,6 +44,7 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, seed: in
     return index
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description="write decoder parity fixtures")
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")

@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from umcvae.bank import load_bank
+from umcvae.cli import command
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 from umcvae.train import repo_path
@@ -107,6 +108,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels)
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
@@ -126,7 +128,7 @@ def main(argv=None) -> int:
         p.error("give --action and --out, or --all")
     for path in (args.checkpoint, args.bank):
         if not os.path.exists(path):
-            print(f"error: {path} not found (python -m umcvae.train, then python -m umcvae.bank)", file=sys.stderr)
+            print(f"error: {path}: no such file (python -m umcvae.train, then python -m umcvae.bank)", file=sys.stderr)
             return 2
     model, _ = model_from_checkpoint(args.checkpoint)
     bank = load_bank(args.bank)

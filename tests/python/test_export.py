@@ -105,4 +105,4 @@ def test_reexport_gives_identical_files(tmp_path):
 def test_export_refuses_a_missing_checkpoint(tmp_path, capsys):
     from umcvae.export import main
     assert main(["--checkpoint", str(tmp_path / "nope.pt"), "--out", str(tmp_path)]) == 2
-    assert "nope.pt not found" in capsys.readouterr().err
+    assert "nope.pt: no such file" in capsys.readouterr().err

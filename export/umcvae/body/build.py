@@ -13,6 +13,7 @@ import numpy as np
 
 from umcvae.body.asset import BodyAsset, leg_length_m, pelvis_height_m, write_body
 from umcvae.body.rig import JOINT_HEADS, anny_to_smpl_tpose, smpl_joint_of_bone, top_k_weights
+from umcvae.cli import command
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -100,6 +101,7 @@ def build_asset(model=None):
     return asset, stats
 
 
+@command
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", default=DEFAULT_OUT)
@@ -115,4 +117,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -15,6 +15,7 @@ import torch
 
 from umcvae.body.model import BodyModel
 from umcvae.body.rotation import matrix_to_rot6d
+from umcvae.cli import command
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -60,6 +61,7 @@ def make_fixture(body_path=BODY, seed=SEED):
     }
 
 
+@command
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--body", default=BODY)
@@ -74,4 +76,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

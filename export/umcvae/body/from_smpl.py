@@ -19,6 +19,7 @@ import numpy as np
 
 from umcvae.body.asset import BodyAsset, write_body
 from umcvae.body.rig import top_k_weights
+from umcvae.cli import command
 from umcvae.skeleton import NUM_JOINTS, SMPL_PARENTS
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -74,6 +75,7 @@ def smpl_to_asset(npz, num_betas=4):
     )
 
 
+@command
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("path", help="SMPL model .npz (v_template, f, weights, J_regressor, kintree_table, shapedirs)")
@@ -90,4 +92,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -13,6 +13,7 @@ import torch
 
 from umcvae.body.model import BodyModel
 from umcvae.body.rotation import matrix_to_rot6d
+from umcvae.cli import command
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS, SMPL_JOINTS
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -109,6 +110,7 @@ def render(body_path, out_path):
     plt.close(fig)
 
 
+@command
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--body", default=os.path.join(REPO, "public/models/body.glb"))
@@ -119,4 +121,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

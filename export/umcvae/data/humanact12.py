@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from umcvae.cli import command
 from umcvae.data.mirror import mirror_action_table
 from umcvae.data.prepare import write_npz_atomic
 from umcvae.data.retarget import canonicalize, pack_frames, resample_linear, resample_rotations
@@ -107,6 +108,7 @@ def convert(path, y_down: bool = True, src_fps: float = 20.0, dst_fps: float = D
     )
 
 
+@command
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m umcvae.data.humanact12", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -117,8 +119,8 @@ def main(argv=None) -> int:
     ap.add_argument("--y-up", action="store_true", help="the file is already Y up, +Z forward")
     args = ap.parse_args(argv)
     if not args.pickle.is_file():
-        print(f"error: {args.pickle} not found (ACTOR's humanact12poses.pkl, see "
-              f"https://github.com/Mathux/ACTOR)", file=sys.stderr)
+        print(f"error: {args.pickle}: no such file, expected ACTOR's humanact12poses.pkl, see "
+              f"https://github.com/Mathux/ACTOR", file=sys.stderr)
         return 2
     arrays = convert(args.pickle, not args.y_up, args.src_fps, args.fps)
     write_npz_atomic(args.out, **arrays)

@@ -18,6 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from umcvae.cli import command  # noqa: E402
 from umcvae.data.bvh import forward_kinematics, read_bvh  # noqa: E402
 from umcvae.data.joint_maps import BANDAI  # noqa: E402
 from umcvae.data.retarget import (build_skeleton_retarget, canonicalize,  # noqa: E402
@@ -100,6 +101,7 @@ def render(clips, out: Path, n_frames: int = 4, fps: float = DEFAULT_FPS, body=D
     plt.close(fig)
 
 
+@command
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m umcvae.data.preview", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)

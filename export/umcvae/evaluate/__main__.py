@@ -12,6 +12,7 @@ import sys
 import tempfile
 import time
 
+from umcvae.cli import command
 from umcvae.evaluate.figures import VARIABLE_LENGTHS
 from umcvae.evaluate.protocol import METRICS, summarise
 from umcvae.evaluate.recognizer import load_recognizer
@@ -30,8 +31,8 @@ def train_record(name: str, manifest: dict, ablations: str) -> tuple:
     if name == "umcvae":
         model = manifest.get("model") or {}
         return model.get("train_minutes"), model.get("steps")
-    import torch
-    ckpt = torch.load(ablation_files(ablations, name)[0], map_location="cpu", weights_only=False)
+    from umcvae.io_utils import load_checkpoint
+    ckpt = load_checkpoint(ablation_files(ablations, name)[0], "an ablation's UM-CVAE checkpoint")
     return ckpt.get("train_minutes"), ckpt.get("steps")
 
 
@@ -51,6 +52,7 @@ def table_rows(done: dict, row_names: tuple, reps: int, manifest_path: str, abla
     return rows
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--data", default="data/bandai10.npz")
@@ -77,7 +79,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     t0 = time.time()
     if not os.path.exists(args.data):
-        print(f"error: {args.data} not found: run `python -m umcvae.data.prepare` first", file=sys.stderr)
+        print(f"error: {args.data}: no such file: run `python -m umcvae.data.prepare` first", file=sys.stderr)
         return 2
     if args.workers < 1:
         print(f"error: --workers must be >= 1, got {args.workers}", file=sys.stderr)

@@ -19,6 +19,7 @@ import numpy as np
 import torch
 
 from umcvae.bank import cut_windows, film_parameters, keep_per_group, sequence_means
+from umcvae.cli import command
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.generators import TorchGenerator
 from umcvae.evaluate.protocol import evaluate_row
@@ -42,6 +43,7 @@ def bank_rows(choice: str, film: np.ndarray, action: np.ndarray, style: np.ndarr
     return film[keep], action[keep]
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("checkpoint", nargs="?", default="export/checkpoints/umcvae_bandai10.pt")

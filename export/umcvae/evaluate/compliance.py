@@ -21,6 +21,7 @@ import os
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.protocol import features_of
 from umcvae.evaluate.recognizer import load_recognizer
@@ -88,6 +89,7 @@ def compliance(checkpoint: str, real, recognizer, joints_fn, length: int = 64, s
     return result
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("checkpoint", nargs="?", default="export/checkpoints/umcvae_bandai10.pt")

@@ -84,8 +84,9 @@ class TorchGenerator(BankGenerator):
         if self.model.cfg.uses_aawe:
             if bank_path is None:
                 raise ValueError(f"{checkpoint}: a FiLM model needs a bank (python -m umcvae.bank)")
-            with np.load(bank_path) as f:
-                self.film, self.bank_action = f["film"].astype(np.float32), f["action"]
+            from umcvae.bank import load_bank
+            bank = load_bank(bank_path)
+            self.film, self.bank_action = bank["film"].astype(np.float32), bank["action"]
         else:  # ACTOR's action bias: gamma = 1, beta = b_action, one entry per action
             with torch.no_grad():
                 acts = torch.arange(self.model.cfg.num_actions)

@@ -16,6 +16,7 @@ import os
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.evaluate.compliance import decoded_training_windows
 from umcvae.evaluate.data import load_real
 from umcvae.skeleton import SMPL_JOINTS
@@ -58,6 +59,7 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("checkpoint", nargs="?", default="export/checkpoints/umcvae_bandai10.pt")

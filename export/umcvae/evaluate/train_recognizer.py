@@ -10,6 +10,7 @@ import time
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.evaluate.protocol import joints_of_every_frame
 from umcvae.evaluate.recognizer import ActionRecognizer, RecognizerConfig, extract, save_recognizer
 from umcvae.evaluate.windows import real_window_joints
@@ -55,6 +56,7 @@ def test_accuracy(model, real, joints_fn, length: int = 64, seed: int = 123) -> 
     return float((logits.argmax(1) == real.action[real.test]).mean())
 
 
+@command
 def main(argv=None) -> int:
     from umcvae.evaluate.data import load_real
     from umcvae.motion_joints import JointsFromPoses
