@@ -28,6 +28,7 @@ import time
 import numpy as np
 import torch
 
+from umcvae.cli import command
 from umcvae.evaluate.limb_speed import LIMBS, limb_speed
 from umcvae.model import ModelConfig, UMCVAE
 from umcvae.train_utils.windows import canonicalize
@@ -164,6 +165,7 @@ def run(rung: str, model_overrides: dict, minutes: float, max_steps: int, lr: fl
     return report
 
 
+@command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("rung", choices=sorted(RUNGS))
