@@ -5,10 +5,10 @@
  */
 import './styles.css';
 import './ui/about.css';
-import { MotionGenerator, type GeneratedMotions } from './generator/client';
+import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { displayName, validateManifest, type Manifest } from './generator/manifest';
+import { validateManifest, type Manifest } from './generator/manifest';
 import { randomSeed } from './generator/prng';
 import { h, ICONS } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
@@ -16,71 +16,24 @@ import { bindKeyboard } from './ui/keyboard';
 import { LoadingOverlay } from './ui/loading';
 import { ControlPanel } from './ui/panel';
 import { Playbar } from './ui/playbar';
-import { MOTION_KEYS, requestsFor } from './ui/requests';
+import { MOTION_KEYS } from './ui/requests';
 import { StateStore, type StateKey } from './ui/store';
 import { throttle } from './ui/throttle';
 import { formatNotice, modelId, parseLocation, serializeState, shareUrl, type ShapeSpec, type StudioState, type UrlStateContext } from './ui/urlState';
 import { mountDownloads } from './ui/downloadsMenu';
 import { AboutDialog } from './ui/aboutDialog';
 import { BodyTemplate, BodyTemplateError } from './viewer/bodyTemplate';
-import { clipFromMotion } from './viewer/motionClip';
 import { webglAvailable } from './viewer/stage';
 import { chooseBody } from './io/userBody';
-import { Viewer, type ViewerSample } from './viewer/viewer';
+import { Viewer } from './viewer/viewer';
+import { Generations } from './studio/generation';
+import { installHook } from './studio/hook';
 
 const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
 const UI_LENGTH: readonly [number, number] = [40, 120];
 const MAX_SAMPLES = 6;
-const REGENERATE_INTERVAL_MS = 90;
 
-/** The test hook (and a handy console handle): window.__studio. */
-interface StudioHook {
-  ready: boolean;
-  error: { kind: string; message: string } | null;
-  framesRendered: number;
-  /** ms from navigation start to the first frame that showed an animated motion */
-  firstFrameMs: number | null;
-  /** motions shown so far (increments each time a generation reaches the screen) */
-  generation: number;
-  /** ms from the control change that asked for the last shown motion to its first frame on screen */
-  lastLatencyMs: number | null;
-  lastDecodeMs: number | null;
-  /** start-up phases, ms after navigation: manifest read, model ready (worker), body parsed */
-  timings: Record<string, number>;
-  /** true when the page shows the user's own SMPL body (public/models/user/body.glb) */
-  userBody: boolean;
-  /** true when no regeneration is scheduled or running and the latest motion is on screen */
-  settled: () => boolean;
-  state: () => StudioState;
-  set: (patch: Partial<StudioState>) => void;
-  lastMotion: () => { dims: number[]; data: number[] } | null;
-  actions: () => string[];
-  clock: () => { frame: number; playing: boolean; frames: number };
-  /** camera, target, followed point; with groundFrames > 0 each body's lowest surface y per frame */
-  probe: (groundFrames?: number) => ReturnType<Viewer['probe']> | null;
-}
-
-const hook: StudioHook = {
-  ready: false,
-  error: null,
-  framesRendered: 0,
-  firstFrameMs: null,
-  generation: 0,
-  lastLatencyMs: null,
-  lastDecodeMs: null,
-  timings: {},
-  userBody: false,
-  settled: () => false,
-  state: () => {
-    throw new Error('not ready');
-  },
-  set: () => undefined,
-  lastMotion: () => null,
-  actions: () => [],
-  clock: () => ({ frame: 0, playing: false, frames: 0 }),
-  probe: () => null,
-};
-(window as unknown as { __studio: StudioHook }).__studio = hook;
+const hook = installHook();
 
 const app = document.getElementById('app') as HTMLElement;
 const viewport = document.getElementById('viewport') as HTMLElement;
@@ -138,21 +91,6 @@ function shapeSpecs(template: BodyTemplate): ShapeSpec[] {
   return template.shapes.map((s) => ({ name: s.name, min: -1, max: 1, default: 0 }));
 }
 
-/** Label of each sample: its action(s) and style, and the bank entries (with weights) it used. */
-function sampleLabels(manifest: Manifest, motions: GeneratedMotions): ViewerSample['label'][] {
-  const name = (list: Manifest['actions'], i: number) => displayName(list[i] ?? { id: i, name: String(i) });
-  return motions.samples.map((s) => {
-    const entries = s.film.map((f) => ({ ...f, entry: manifest.film_bank.entries[f.index] }));
-    if (entries.length === 1) {
-      const e = entries[0]?.entry;
-      const style = e && manifest.styles.length > 0 ? name(manifest.styles, e.style) : '';
-      return { title: name(manifest.actions, e?.action ?? s.action), style, detail: `bank entry #${s.film[0]?.index}` };
-    }
-    const actions = [...new Set(entries.map((e) => e.entry?.action ?? s.action))].map((a) => name(manifest.actions, a));
-    return { title: actions.join(' → '), style: '', detail: entries.map((e) => `#${e.index} ${Math.round(e.weight * 100)}%`).join(' · ') };
-  });
-}
-
 /** Clipboard write with the old execCommand fallback (older Safari, insecure origins). */
 async function copyText(text: string): Promise<boolean> {
   try {
@@ -167,21 +105,6 @@ async function copyText(text: string): Promise<boolean> {
     area.remove();
     return ok;
   }
-}
-
-function concatMotions(list: readonly GeneratedMotions[]): GeneratedMotions | null {
-  const first = list[0];
-  if (!first) return null;
-  if (list.length === 1) return first;
-  const [, T, C] = first.dims;
-  const count = list.reduce((n, m) => n + m.dims[0], 0);
-  const data = new Float32Array(count * T * C);
-  let o = 0;
-  for (const m of list) {
-    data.set(m.data, o);
-    o += m.data.length;
-  }
-  return { dims: [count, T, C], data, samples: list.flatMap((m) => m.samples), request: first.request, decodeMs: list.reduce((s, m) => s + m.decodeMs, 0) };
 }
 
 async function start(): Promise<void> {
@@ -283,7 +206,16 @@ async function start(): Promise<void> {
   viewport.append(h('div', { class: 'hud' }, notices, generating), playbar.el);
   if (noticeText.length > 0) setTimeout(() => (notices.hidden = true), 9000);
 
-  let current: GeneratedMotions | null = null;
+  const generations = new Generations({
+    store,
+    manifest,
+    generator,
+    viewer,
+    hook,
+    busy: generating,
+    setStatus: (text) => panel.setStatus(text),
+    fail: (err) => failWith(err, 'unexpected'),
+  });
   const copyLink = h('button', { type: 'button', class: 'button', 'data-control': 'copy-link', title: 'Copy a link that reopens exactly these motions' });
   copyLink.innerHTML = ICONS.link;
   copyLink.append('Copy link');
@@ -295,48 +227,11 @@ async function start(): Promise<void> {
   });
   panel.downloads.append(copyLink);
   mountDownloads(panel.downloads, {
-    current: () => current,
+    current: () => generations.current,
     manifest,
     body: () => viewer.firstBody(),
     shareUrl: () => shareUrl(location.href, store.get(), ctx),
   });
-
-  // --- generation ---------------------------------------------------------------------------
-  let seq = 0;
-  let shownSeq = 0;
-  let requestedAt = new Map<number, number>();
-  let awaitingFirstFrame: number | null = null;
-  let inFlight = 0;
-  const regenerate = async () => {
-    const id = ++seq;
-    inFlight += 1;
-    requestedAt.set(id, performance.now());
-    generating.dataset.on = 'true';
-    const state = store.get();
-    try {
-      const requests = requestsFor(state, manifest);
-      const results: GeneratedMotions[] = [];
-      for (const r of requests) results.push(await generator.generate(r));
-      if (id < shownSeq) return; // a newer result is already on screen
-      const motions = concatMotions(results);
-      if (!motions) return;
-      shownSeq = id;
-      current = motions;
-      const labels = sampleLabels(manifest, motions);
-      const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
-      viewer.setSamples(samples, manifest.fps, state.view === 'samples' ? 'row' : 'grid');
-      hook.lastDecodeMs = motions.decodeMs;
-      awaitingFirstFrame = id;
-      panel.setStatus(`${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
-    } catch (err) {
-      if (err instanceof GenerationError && ['worker-crashed', 'not-loaded', 'file-corrupt', 'inference-failed'].includes(err.code)) failWith(err, 'unexpected');
-      else panel.setStatus(err instanceof Error ? err.message : String(err));
-    } finally {
-      inFlight -= 1;
-      if (id === seq) generating.dataset.on = 'false';
-    }
-  };
-  const scheduleRegenerate = throttle(() => void regenerate(), REGENERATE_INTERVAL_MS);
 
   const writeUrl = throttle(() => {
     history.replaceState(null, '', `${location.pathname}${location.search}#${serializeState(store.get(), ctx)}`);
@@ -352,7 +247,7 @@ async function start(): Promise<void> {
   };
   store.subscribe((s, changed) => {
     apply(s, changed);
-    if (MOTION_KEYS.some((k) => changed.has(k))) scheduleRegenerate();
+    if (MOTION_KEYS.some((k) => changed.has(k))) generations.schedule();
     writeUrl();
   });
   apply(store.get(), null);
@@ -363,10 +258,13 @@ async function start(): Promise<void> {
     newSeed: dice,
   });
 
-  hook.settled = () => !scheduleRegenerate.pending() && inFlight === 0 && awaitingFirstFrame === null;
+  hook.settled = () => generations.settled();
   hook.state = () => structuredClone(store.get()) as StudioState;
   hook.set = (patch) => store.set(patch);
-  hook.lastMotion = () => (current ? { dims: [...current.dims], data: Array.from(current.data) } : null);
+  hook.lastMotion = () => {
+    const m = generations.current;
+    return m ? { dims: [...m.dims], data: Array.from(m.data) } : null;
+  };
   hook.actions = () => manifest.actions.map((a) => a.name);
   hook.clock = () => ({ frame: viewer.clock.frame, playing: viewer.clock.playing, frames: viewer.clock.frames });
   hook.probe = (groundFrames = 0) => viewer.probe(groundFrames);
@@ -375,6 +273,7 @@ async function start(): Promise<void> {
   let last = performance.now();
   let loadingHidden = false;
   const frame = (now: number) => {
+    const started = performance.now();
     const dt = Math.min(0.1, (now - last) / 1000);
     last = now;
     viewer.clock.advance(dt);
@@ -382,12 +281,7 @@ async function start(): Promise<void> {
     viewer.render();
     playbar.update();
     hook.framesRendered += 1;
-    if (awaitingFirstFrame !== null && viewer.sampleCount > 0) {
-      const asked = requestedAt.get(awaitingFirstFrame);
-      if (asked !== undefined) hook.lastLatencyMs = performance.now() - asked;
-      requestedAt = new Map([...requestedAt].filter(([k]) => k > awaitingFirstFrame!));
-      awaitingFirstFrame = null;
-      hook.generation += 1;
+    if (generations.frameDrawn(started)) {
       if (hook.firstFrameMs === null) {
         hook.firstFrameMs = performance.now();
         hook.ready = true;
@@ -402,7 +296,7 @@ async function start(): Promise<void> {
     requestAnimationFrame(frame);
   };
   requestAnimationFrame(frame);
-  await regenerate();
+  await generations.regenerate();
 }
 
 start().catch((err: unknown) => failWith(err, 'unexpected'));

@@ -18,6 +18,10 @@ export interface GeneratedMotions {
   readonly request: GenerateRequest;
   /** ms spent in the worker (planning + decoder run) */
   readonly decodeMs: number;
+  /** of which: latents and FiLM parameters (planBatch) */
+  readonly planMs: number;
+  /** of which: the decoder's session run */
+  readonly runMs: number;
 }
 
 export interface LoadOptions {
@@ -106,7 +110,7 @@ export class MotionGenerator {
     if (msg.type === 'result') {
       const p = this.pending.get(msg.id);
       this.pending.delete(msg.id);
-      p?.resolve({ dims: msg.dims, data: msg.data, samples: msg.samples, request: p.request, decodeMs: msg.decodeMs });
+      p?.resolve({ dims: msg.dims, data: msg.data, samples: msg.samples, request: p.request, decodeMs: msg.planMs + msg.runMs, planMs: msg.planMs, runMs: msg.runMs });
     } else if (msg.type === 'error') {
       if (msg.id === null) {
         this.fail(GenerationError.fromJSON(msg.error));

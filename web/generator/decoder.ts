@@ -74,8 +74,10 @@ export class Decoder {
     for (let i = 0; i < data.length; i++) {
       if (!Number.isFinite(data[i] as number)) throw new GenerationError('inference-failed', 'the decoder produced a non-finite value');
     }
-    // Copy out of the runtime's memory so the buffer can be transferred to the page.
-    return { dims: [batch.batch, batch.length, channels], data: new Float32Array(data) };
+    // The page gets the buffer by transfer: a view into the runtime's memory is copied out first,
+    // an output that owns its whole buffer (onnxruntime-web's usual) goes as it is.
+    const owned = data.byteOffset === 0 && data.byteLength === data.buffer.byteLength && data.buffer instanceof ArrayBuffer;
+    return { dims: [batch.batch, batch.length, channels], data: owned ? data : new Float32Array(data) };
   }
 
   async release(): Promise<void> {

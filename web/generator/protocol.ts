@@ -17,5 +17,5 @@ export interface LoadTimings {
 export type FromWorker =
   | { readonly type: 'progress'; readonly file: string; readonly loaded: number; readonly total: number }
   | { readonly type: 'ready'; readonly timings: LoadTimings }
-  | { readonly type: 'result'; readonly id: number; readonly dims: readonly [number, number, number]; readonly data: Float32Array; readonly samples: readonly SampleInfo[]; readonly decodeMs: number }
+  | { readonly type: 'result'; readonly id: number; readonly dims: readonly [number, number, number]; readonly data: Float32Array; readonly samples: readonly SampleInfo[]; readonly planMs: number; readonly runMs: number }
   | { readonly type: 'error'; readonly id: number | null; readonly error: GenerationErrorJSON };

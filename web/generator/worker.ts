@@ -13,6 +13,7 @@ import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import type { FromWorker, ToWorker } from './protocol';
 import { planBatch } from './request';
+import { measure } from '../perf/stages';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 
@@ -68,11 +69,13 @@ scope.onmessage = (ev: MessageEvent<ToWorker>) => {
         if (!manifest || !bank || !decoder) throw new GenerationError('not-loaded', 'the model is not loaded');
         const t0 = performance.now();
         const batch = planBatch(manifest, bank, msg.request);
+        const t1 = performance.now();
         const motion = await decoder.run(batch);
-        post(
-          { type: 'result', id: msg.id, dims: motion.dims, data: motion.data, samples: batch.samples, decodeMs: performance.now() - t0 },
-          [motion.data.buffer],
-        );
+        const t2 = performance.now();
+        measure('worker-plan', t0, t1);
+        measure('decode', t1, t2);
+        // transferred, not copied: the page owns the buffer from here on
+        post({ type: 'result', id: msg.id, dims: motion.dims, data: motion.data, samples: batch.samples, planMs: t1 - t0, runMs: t2 - t1 }, [motion.data.buffer]);
       } catch (err) {
         post({ type: 'error', id: msg.id, error: errorJSON(err, 'inference-failed') });
       }

@@ -68,5 +68,7 @@ export function generated(count: number, frames: number): GeneratedMotions {
     })),
     request: { action: 'walk', style: null, length: frames, seed: 42, count, film: { kind: 'random' } },
     decodeMs: 1,
+    planMs: 0,
+    runMs: 1,
   };
 }
