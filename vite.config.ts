@@ -1,12 +1,18 @@
 import { createHash } from 'node:crypto';
 import fs from 'node:fs';
+import { createRequire } from 'node:module';
 import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY } from './web/io/csp.ts';
 import { describeUserBody } from './web/io/userBody.ts';
 
 // A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
 // starts or the site is built: the page learns of it without probing the server.
-const userBody = describeUserBody('public', fs, (d) => createHash('sha256').update(d).digest('hex'));
+const sha256 = (d: Uint8Array) => createHash('sha256').update(d).digest('hex');
+const userBody = describeUserBody('public', fs, sha256);
+// onnxruntime-web's runtime as this build ships it: the loading bar counts its size from the start,
+// and the worker checks the downloaded copy against its sha256 like a model file.
+const ortWasm = fs.readFileSync(createRequire(import.meta.url).resolve('onnxruntime-web/ort-wasm-simd-threaded.wasm'));
+const runtimeWasm = { file: 'ort-wasm-simd-threaded.wasm', bytes: ortWasm.byteLength, sha256: sha256(ortWasm) };
 
 // base './' makes the built site work from any sub-path of any static host.
 export default defineConfig({
@@ -14,7 +20,7 @@ export default defineConfig({
   base: './',
   publicDir: 'public',
   worker: { format: 'es' },
-  define: { __USER_BODY__: JSON.stringify(userBody) },
+  define: { __USER_BODY__: JSON.stringify(userBody), __ORT_WASM__: JSON.stringify(runtimeWasm) },
   build: { outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500 },
   server: { host: '127.0.0.1' },
   plugins: [

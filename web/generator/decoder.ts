@@ -9,12 +9,27 @@ import { GenerationError } from './errors';
 import { DECODER_INPUTS, type Manifest } from './manifest';
 import type { DecoderBatch } from './request';
 
+const RUNTIME_WASM = 'ort-wasm-simd-threaded.wasm';
+
 export type Ort = Pick<typeof OrtModule, 'InferenceSession' | 'Tensor'>;
 
 export interface MotionTensor {
   /** [count, T, channels] */
   readonly dims: readonly [number, number, number];
   readonly data: Float32Array;
+}
+
+/**
+ * Which file a failed InferenceSession.create blames: onnxruntime's own WebAssembly runtime when
+ * no backend would start, else the model (whose size and sha256 were checked on download: the
+ * runtime rejected an intact file).
+ */
+function openFailure(err: unknown, modelFile: string): GenerationError {
+  const detail = err instanceof Error ? err.message : String(err);
+  if (/no available backend/i.test(detail)) {
+    return new GenerationError('wasm-unsupported', `onnxruntime's WebAssembly runtime (${RUNTIME_WASM}) could not start in this browser: ${detail}`);
+  }
+  return new GenerationError('file-unreadable', `${modelFile} could not be opened by onnxruntime: ${detail}`);
 }
 
 export class Decoder {
@@ -32,12 +47,12 @@ export class Decoder {
         graphOptimizationLevel: 'all',
       });
     } catch (err) {
-      throw GenerationError.wrap(err, 'file-corrupt', `${manifest.decoder.file} could not be opened by onnxruntime`);
+      throw openFailure(err, manifest.decoder.file);
     }
     const missing = DECODER_INPUTS.filter((n) => !session.inputNames.includes(n));
     if (missing.length > 0 || !session.outputNames.includes(manifest.decoder.output.name)) {
       throw new GenerationError(
-        'file-corrupt',
+        'file-unreadable',
         `${manifest.decoder.file} has inputs [${session.inputNames.join(', ')}] and outputs [${session.outputNames.join(', ')}]; ` +
           `the manifest expects [${DECODER_INPUTS.join(', ')}] -> ${manifest.decoder.output.name}`,
       );

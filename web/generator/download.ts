@@ -1,9 +1,16 @@
 /**
- * Fetches one model file with byte-level progress and checks it against the manifest's
- * `files` entry (exact size, then sha256). Used by the worker (decoder, bank) and the page (body).
+ * Fetches one model file with byte-level progress and checks it: what it is (not a web page, the
+ * first bytes of its kind: fileCheck.ts), then against the manifest's `files` entry (exact size,
+ * then sha256). Used by the worker (decoder, bank, onnxruntime's wasm) and the page (body).
  */
 import { GenerationError } from './errors';
+import { checkContent } from './fileCheck';
 import type { FileInfo } from './manifest';
+
+/** The expected size and hash, and whose they are ("the manifest's" unless said otherwise). */
+export interface Expected extends FileInfo {
+  readonly source?: string;
+}
 
 export interface Progress {
   readonly file: string;
@@ -51,10 +58,11 @@ async function readAll(res: Response, file: string, total: number, limit: number
 }
 
 /**
- * Downloads `url` (named `file` in messages). With `expected`, a size or hash mismatch throws
- * GenerationError 'file-truncated' / 'file-corrupt'; a failed request throws 'file-missing'.
+ * Downloads `url` (named `file` in messages). A failed request, or a web page in the file's place,
+ * throws GenerationError 'file-missing'; wrong first bytes 'file-corrupt'; with `expected`, a size
+ * mismatch 'file-truncated' and a hash mismatch 'file-corrupt'.
  */
-export async function downloadFile(url: string, file: string, expected: FileInfo | null, onProgress?: ProgressCallback): Promise<Uint8Array> {
+export async function downloadFile(url: string, file: string, expected: Expected | null, onProgress?: ProgressCallback): Promise<Uint8Array> {
   let res: Response;
   try {
     res = await fetch(url);
@@ -68,16 +76,18 @@ export async function downloadFile(url: string, file: string, expected: FileInfo
   const total = expected?.bytes ?? (Number.isFinite(header) ? header : 0);
   onProgress?.({ file, loaded: 0, total });
   const bytes = await readAll(res, file, total, expected ? expected.bytes : Number.POSITIVE_INFINITY, onProgress);
+  checkContent(file, res.headers.get('content-type'), bytes);
   if (expected) {
+    const source = expected.source ?? "the manifest's";
     if (bytes.byteLength !== expected.bytes) {
       throw new GenerationError(
         'file-truncated',
-        `${file} is ${bytes.byteLength > expected.bytes ? 'longer' : 'shorter'} than the manifest says (${bytes.byteLength}${bytes.byteLength > expected.bytes ? '+' : ''} of ${expected.bytes} bytes)`,
+        `${file} is ${bytes.byteLength > expected.bytes ? 'longer' : 'shorter'} than ${source} size (${bytes.byteLength}${bytes.byteLength > expected.bytes ? '+' : ''} of ${expected.bytes} bytes)`,
       );
     }
     const hash = await sha256Hex(bytes);
     if (hash !== expected.sha256) {
-      throw new GenerationError('file-corrupt', `${file} is corrupt: its sha256 ${hash.slice(0, 12)}... differs from the manifest's ${expected.sha256.slice(0, 12)}...`);
+      throw new GenerationError('file-corrupt', `${file} is corrupt: its sha256 ${hash.slice(0, 12)}... differs from ${source} ${expected.sha256.slice(0, 12)}...`);
     }
   }
   return bytes;

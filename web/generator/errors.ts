@@ -4,11 +4,13 @@
  * as plain `{ code, message }` objects and are rebuilt with `GenerationError.fromJSON`.
  */
 export type GenerationErrorCode =
-  | 'manifest-invalid' // manifest.json missing a field or of the wrong shape
-  | 'file-missing' // a model file answered 404 / network error
+  | 'manifest-missing' // manifest.json answered 404, or the server sent a web page in its place
+  | 'manifest-invalid' // manifest.json not JSON, missing a field or of the wrong shape
+  | 'file-missing' // a model file answered 404 / network error, or a web page came in its place
   | 'file-truncated' // fewer (or more) bytes than the manifest says
-  | 'file-corrupt' // sha256 differs from the manifest, or the runtime rejected the file
-  | 'wasm-unsupported' // this browser cannot run WebAssembly
+  | 'file-corrupt' // wrong first bytes for its kind, or its sha256 differs from the manifest's
+  | 'file-unreadable' // size and sha256 match, but onnxruntime could not open the file
+  | 'wasm-unsupported' // this browser cannot run WebAssembly (or onnxruntime's runtime would not start)
   | 'unknown-action'
   | 'unknown-style'
   | 'no-entries' // the bank has no entry for the requested action and style

@@ -4,6 +4,7 @@
  * field. Everything the page knows about the model comes from here.
  */
 import { GenerationError } from './errors';
+import { htmlInsteadOf, looksLikeHtml } from './fileCheck';
 
 export interface Labelled {
   readonly id: number;
@@ -195,6 +196,34 @@ export function validateManifest(json: unknown): Manifest {
     fail(`files["${String(bank.file)}"].bytes`, `is ${String(bankInfo.bytes)}, count x dim x dtype gives ${bankBytes}`);
   }
   return m as unknown as Manifest;
+}
+
+/**
+ * manifest.json's text -> the validated manifest: 'manifest-missing' when a web page came in its
+ * place (a host's index.html fallback), 'manifest-invalid' with the parser's own words (they give
+ * the position) when it is not JSON, else what validateManifest says.
+ */
+export function parseManifestText(text: string, contentType: string | null = null, file = 'manifest.json'): Manifest {
+  if (looksLikeHtml(null, text)) throw htmlInsteadOf(file, 'manifest-missing', contentType, new TextEncoder().encode(text).byteLength);
+  let json: unknown;
+  try {
+    json = JSON.parse(text);
+  } catch (err) {
+    throw new GenerationError('manifest-invalid', `${file} is not valid JSON: ${err instanceof Error ? err.message : String(err)}`);
+  }
+  return validateManifest(json);
+}
+
+/** Downloads and checks manifest.json (a failed request: 'file-missing'; an error status: 'manifest-missing'). */
+export async function fetchManifest(url: string, file = 'manifest.json'): Promise<Manifest> {
+  let res: Response;
+  try {
+    res = await fetch(url, { cache: 'no-cache' });
+  } catch (err) {
+    throw GenerationError.wrap(err, 'file-missing', `${file} could not be downloaded`);
+  }
+  if (!res.ok) throw new GenerationError('manifest-missing', `${file}: the server answered ${res.status} ${res.statusText}`.trim());
+  return parseManifestText(await res.text(), res.headers.get('content-type'), file);
 }
 
 /** The human-readable name of an action or style: its label, else its name made readable. */

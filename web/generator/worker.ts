@@ -35,7 +35,7 @@ async function load(m: Manifest, baseUrl: string): Promise<void> {
   const [modelBytes, bankBytes, wasmBytes] = await Promise.all([
     downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),
     downloadFile(url(m.film_bank.file), m.film_bank.file, m.files[m.film_bank.file] ?? null, progress),
-    downloadFile(wasmAbsolute, 'onnxruntime.wasm', null, progress),
+    downloadFile(wasmAbsolute, __ORT_WASM__.file, { ...__ORT_WASM__, source: "this build's" }, progress),
   ]);
   const downloaded = performance.now();
   bank = FilmBank.fromBytes(bankBytes, m);

@@ -23,23 +23,27 @@ const ADVICE: Partial<Record<StudioErrorKind, Advice>> = {
   },
   'manifest-missing': {
     title: 'The model is missing',
-    todo: 'public/models/manifest.json could not be loaded. If you host this site, run the export (python -m umcvae.export) and deploy the whole public/models folder; otherwise try again later.',
+    todo: 'public/models/manifest.json could not be loaded. If you host this site, run the export (python -m umcvae.export) and deploy the whole public/models folder (a host that answers a missing file with the site\'s index.html hides the 404); otherwise try again later.',
   },
   'manifest-invalid': {
     title: 'The model description is broken',
     todo: 'manifest.json does not match the format the page expects. Re-run the export (python -m umcvae.export) and deploy its output unchanged.',
   },
   'file-missing': {
-    title: 'A model file could not be downloaded',
-    todo: 'Check your connection and reload. If you host this site, make sure every file of public/models was deployed.',
+    title: 'A file could not be downloaded',
+    todo: 'Check your connection and reload. If you host this site, make sure every file of public/models and of the build\'s assets folder was deployed.',
   },
   'file-truncated': {
     title: 'A model file arrived incomplete',
     todo: 'Reload the page. If it happens again, the deployed file is cut short: deploy public/models again (large files sometimes fail to upload completely, or are Git LFS pointers).',
   },
   'file-corrupt': {
-    title: 'A model file is corrupt',
-    todo: 'The file does not match the checksum in the manifest. Reload the page; if that does not help, deploy the files of one export together (manifest.json, decoder.onnx, film_bank.bin, body.glb).',
+    title: 'A file is corrupt',
+    todo: 'Its bytes are not the ones the export or the build wrote (the message says which check failed). Reload the page; if that does not help, deploy the files of one export together (manifest.json, decoder.onnx, film_bank.bin, body.glb) and the build\'s assets folder unchanged.',
+  },
+  'file-unreadable': {
+    title: 'A model file could not be opened',
+    todo: 'The file arrived complete and matches its checksum, but onnxruntime could not open it: the export and this page\'s onnxruntime-web do not fit together. Re-run the export (python -m umcvae.export) with the versions in export/requirements.txt and rebuild the page.',
   },
   'body-invalid': {
     title: 'The body model could not be read',

@@ -58,9 +58,12 @@ describe.skipIf(!present)('decoder (onnxruntime-web in Node)', async () => {
     await decoder.release();
   });
 
-  it('rejects a corrupt model with a typed error', async () => {
+  it('rejects a model onnxruntime cannot open with a typed error naming the file (not a checksum error)', async () => {
     const bytes = read(manifest.decoder.file).slice(0, 1000);
     await expect(Decoder.create(ort, bytes, manifest)).rejects.toBeInstanceOf(GenerationError);
-    await expect(Decoder.create(ort, bytes, manifest)).rejects.toMatchObject({ code: 'file-corrupt' });
+    await expect(Decoder.create(ort, bytes, manifest)).rejects.toMatchObject({
+      code: 'file-unreadable',
+      message: expect.stringMatching(new RegExp(`^${manifest.decoder.file} could not be opened by onnxruntime: `)),
+    });
   });
 });
