@@ -8,7 +8,7 @@ import './ui/about.css';
 import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { validateManifest, type Manifest } from './generator/manifest';
+import { fetchManifest, type Manifest } from './generator/manifest';
 import { randomSeed } from './generator/prng';
 import { h, ICONS } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
@@ -19,9 +19,11 @@ import { Playbar } from './ui/playbar';
 import { MOTION_KEYS } from './ui/requests';
 import { StateStore, type StateKey } from './ui/store';
 import { throttle } from './ui/throttle';
-import { formatNotice, modelId, parseLocation, serializeState, shareUrl, type ShapeSpec, type StudioState, type UrlStateContext } from './ui/urlState';
+import { modelId, parseLocation, serializeState, shareUrl, type ShapeSpec, type StudioState, type UrlStateContext } from './ui/urlState';
 import { mountDownloads } from './ui/downloadsMenu';
 import { AboutDialog } from './ui/aboutDialog';
+import { LinkWatcher } from './ui/linkWatcher';
+import { NoticeBox, type Notice } from './ui/notices';
 import { BodyTemplate, BodyTemplateError } from './viewer/bodyTemplate';
 import { webglAvailable } from './viewer/stage';
 import { chooseBody } from './io/userBody';
@@ -48,7 +50,6 @@ function fail(kind: StudioErrorKind, message: string): void {
 
 function failWith(err: unknown, fallback: StudioErrorKind): void {
   if (err instanceof GenerationError) fail(err.code, err.message);
-  else if (err instanceof StartupError) fail(err.kind, err.message);
   else if (err instanceof BodyTemplateError) fail('body-invalid', err.message);
   else fail(fallback, err instanceof Error ? err.message : String(err));
 }
@@ -58,33 +59,6 @@ window.addEventListener('unhandledrejection', (ev) => {
   ev.preventDefault();
   failWith(ev.reason, 'unexpected');
 });
-
-/** A start-up failure that is not the engine's (those are GenerationErrors). */
-class StartupError extends Error {
-  constructor(
-    readonly kind: StudioErrorKind,
-    message: string,
-  ) {
-    super(message);
-  }
-}
-
-async function loadManifest(): Promise<Manifest> {
-  let res: Response;
-  try {
-    res = await fetch(MANIFEST_URL, { cache: 'no-cache' });
-  } catch (err) {
-    throw new GenerationError('file-missing', `manifest.json could not be downloaded (${String(err)})`);
-  }
-  if (!res.ok) throw new StartupError('manifest-missing', `manifest.json: the server answered ${res.status} ${res.statusText}`.trim());
-  let json: unknown;
-  try {
-    json = await res.json();
-  } catch {
-    throw new GenerationError('manifest-invalid', 'manifest.json is not valid JSON');
-  }
-  return validateManifest(json);
-}
 
 function shapeSpecs(template: BodyTemplate): ShapeSpec[] {
   // The asset documents shapes in units where +-1 spans its parameter range (body.glb extras).
@@ -121,7 +95,7 @@ async function start(): Promise<void> {
 
   let manifest: Manifest;
   try {
-    manifest = await loadManifest();
+    manifest = await fetchManifest(MANIFEST_URL);
   } catch (err) {
     failWith(err, 'manifest-invalid');
     return;
@@ -132,6 +106,7 @@ async function start(): Promise<void> {
   hook.userBody = body.user;
   for (const f of [manifest.decoder.file, manifest.film_bank.file]) loading.expect(f, manifest.files[f]?.bytes ?? 0);
   loading.expect(body.file, body.info?.bytes ?? 0);
+  loading.expect(__ORT_WASM__.file, __ORT_WASM__.bytes);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);
 
   let generator: MotionGenerator;
@@ -199,12 +174,11 @@ async function start(): Promise<void> {
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');
-  const noticeText = parsed.notices.map(formatNotice);
   // the user's SMPL body is under SMPL's licence, not ours: say so where the visitor looks
-  if (body.user) noticeText.push(`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`);
-  const notices = h('div', { class: 'pill notice-pill', hidden: noticeText.length === 0 }, noticeText.join(' '));
-  viewport.append(h('div', { class: 'hud' }, notices, generating), playbar.el);
-  if (noticeText.length > 0) setTimeout(() => (notices.hidden = true), 9000);
+  const bodyNotice: Notice[] = body.user ? [`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`] : [];
+  const notices = new NoticeBox();
+  notices.show([...parsed.notices, ...bodyNotice]);
+  viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
 
   const generations = new Generations({
     store,
@@ -233,8 +207,15 @@ async function start(): Promise<void> {
     shareUrl: () => shareUrl(location.href, store.get(), ctx),
   });
 
+  // A link edited in the open tab, or back / forward: applied as a fresh load would, with its notices.
+  const link = new LinkWatcher(window, () => {
+    const next = parseLocation(location, ctx);
+    notices.show([...next.notices, ...bodyNotice]);
+    store.set(next.state);
+  });
   const writeUrl = throttle(() => {
     history.replaceState(null, '', `${location.pathname}${location.search}#${serializeState(store.get(), ctx)}`);
+    link.wrote();
   }, 400);
 
   const apply = (s: Readonly<StudioState>, changed: ReadonlySet<StateKey> | null) => {

@@ -159,8 +159,10 @@ console.log(`share.e2e: ${DIST} served at ${ORIGIN} (and ${SUBPATH}); ${actions.
 // One page (A) carries the link, reload, keyboard and download checks; a page load costs seconds
 // under SwiftShader on a busy machine, so the suite opens as few as it can.
 let pageA = null;
+const shareLink = `a=${otherAction}&st=any&len=80&n=2&seed=1234&fa=auto&fb=auto&ft=0.3&zs=99&zt=0.25&speed=0.5&cam=follow`;
+let shareMotion = null; // the motion data hash that shareLink gives on a fresh load
 await check('a share link sets every control and reproduces the motion exactly, also after a reload', async () => {
-  const link = `/#a=${otherAction}&st=any&len=80&n=2&seed=1234&fa=auto&fb=auto&ft=0.3&zs=99&zt=0.25&speed=0.5&cam=follow`;
+  const link = `/#${shareLink}`;
   const page = await openStudio(desktop, link, 'share');
   pageA = page;
   const s = await page.evaluate(() => window.__studio.state());
@@ -178,6 +180,7 @@ await check('a share link sets every control and reproduces the motion exactly, 
   const m = await page.evaluate(() => window.__studio.lastMotion().dims);
   assert(m[0] === 2 && m[1] === 80, `motion dims ${JSON.stringify(m)}, expected [2, 80, ...]`);
   const first = await motionHash(page);
+  shareMotion = first;
   await page.reload();
   await page.waitForFunction(() => window.__studio?.ready === true, null, { timeout: READY_TIMEOUT_MS });
   assert((await motionHash(page)) === first, 'the same link gave different motion data after a reload');
@@ -252,14 +255,48 @@ await check('every download button saves a well-formed file with a descriptive n
   pageA = null;
 });
 
+/** The notice box: its text, whether it fits the viewport, scrolls, and shows a count. */
+async function notices(page) {
+  return page.evaluate(() => {
+    const box = document.querySelector('.notice-pill');
+    const list = box?.querySelector('.notice-list');
+    const r = box?.getBoundingClientRect();
+    return {
+      shown: !!box && !box.hidden, text: box?.textContent ?? '', count: box?.querySelector('.notice-count')?.textContent ?? '',
+      inViewport: !!r && r.top >= 0 && r.bottom <= innerHeight && r.left >= 0 && r.right <= innerWidth,
+      scrolls: !!list && list.scrollHeight > list.clientHeight && getComputedStyle(list).overflowY === 'auto',
+    };
+  });
+}
+
 await check('a hostile link falls back to defaults, names what it ignored, and never breaks the page', async () => {
-  const link = '/#a=__proto__&len=99999&seed=NaN&n=-1&ft=1e999&zz=%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E&cam=%F0%9F%8F%83&' + 'x'.repeat(3000) + '=1';
+  // a right-to-left override in a key, and many parameters: the notices must neither reverse nor overflow
+  const many = Array.from({ length: 40 }, (_, i) => `p${i}=${i}`).join('&');
+  const link = '/#a=__proto__&len=99999&seed=NaN&n=-1&ft=1e999&zz=%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E&cam=%F0%9F%8F%83&%E2%80%AEevil=1&' + many + '&' + 'x'.repeat(3000) + '=1';
   const page = await openStudio(desktop, link, 'hostile');
   const s = await page.evaluate(() => window.__studio.state());
   assert(actions.includes(s.action) && s.lengthFrames >= 40 && s.lengthFrames <= 120 && s.samples >= 1 && Number.isInteger(s.seed), `state not valid: ${JSON.stringify(s)}`);
-  const notice = await page.evaluate(() => [...document.querySelectorAll('.notice-pill, [data-notice]')].map((e) => e.textContent).join(' | '));
-  for (const key of ['a=__proto__', 'len=99999', 'seed=NaN']) assert(notice.includes(key), `the notice does not mention ${key}: "${notice.slice(0, 300)}"`);
+  const n = await notices(page);
+  for (const key of ['a=__proto__', 'len=99999', 'seed=NaN', '\uFFFDevil=1']) assert(n.text.includes(key), `the notice does not mention ${key}: "${n.text.slice(0, 300)}"`);
+  assert(!/[\u202A-\u202E\u2066-\u2069]/.test(n.text), 'a bidirectional control character from the link reached the notice');
+  assert(n.inViewport && n.scrolls && /^\d+ notices$/.test(n.count), `the notices overflow or do not scroll: ${JSON.stringify({ ...n, text: undefined })}`);
   assert((await page.locator('img[src=x]').count()) === 0, 'markup from the link was injected');
+
+  // the visitor edits the link in the open tab: the page follows, as a fresh load of it would
+  let gen = await page.evaluate(() => window.__studio.generation);
+  await page.evaluate((h) => (location.hash = h), shareLink);
+  await waitGeneration(page, gen);
+  const edited = await page.evaluate(() => window.__studio.state());
+  assert(edited.action === otherAction && edited.seed === 1234 && edited.lengthFrames === 80 && edited.samples === 2, `an edited link was not applied: ${JSON.stringify(edited)}`);
+  if (shareMotion) assert((await motionHash(page)) === shareMotion, 'the edited link shows another motion than a fresh load of it');
+  assert(!(await notices(page)).shown, 'the notices of the old link stay after an edit to a clean link');
+  // back: the hostile link again, with its notices
+  gen = await page.evaluate(() => window.__studio.generation);
+  await page.goBack();
+  await waitGeneration(page, gen);
+  const back = await page.evaluate(() => window.__studio.state());
+  assert(back.seed === s.seed && back.action === s.action, `back did not return to the earlier link: ${JSON.stringify(back)}`);
+  assert((await notices(page)).text.includes('a=__proto__'), 'back to the hostile link did not show its notices again');
   await page.close();
 });
 

@@ -163,9 +163,20 @@ function assert(cond, msg) {
 let main; // one page shared by the functional tests (loading it costs seconds under SwiftShader)
 let manifest;
 
+/** Init script: every distinct total the loading bar's line shows ("file · 1.2 / 24.8 MB"). */
+function recordLoadingTotals() {
+  window.__loadingTotals = [];
+  new MutationObserver(() => {
+    const m = / \/ ([\d.]+) MB$/.exec(document.querySelector('.loading-detail')?.textContent ?? '');
+    if (m && window.__loadingTotals.at(-1) !== m[1]) window.__loadingTotals.push(m[1]);
+  }).observe(document, { subtree: true, childList: true, characterData: true });
+}
+
 test('the built page loads and shows the first animated frame', async () => {
-  main = await newPage();
+  main = await newPage({ init: recordLoadingTotals });
   const wall = await openStudio(main.page);
+  const totals = await main.page.evaluate(() => window.__loadingTotals);
+  assert(totals.length === 1, `the loading bar's total changed during loading: ${totals.join(' -> ')} MB`);
   const first = await main.page.evaluate(() => window.__studio.firstFrameMs);
   measures.firstFrameMs = Math.round(first);
   measures.startup = await main.page.evaluate(() => Object.fromEntries(Object.entries(window.__studio.timings).map(([k, v]) => [k, Math.round(v)])));
@@ -353,12 +364,13 @@ test('a phone viewport keeps every control reachable', async () => {
   await context.close();
 });
 
-/** Serves `file` through `serve(route)` instead, opens the studio and returns the error panel's text. */
+/** Serves `file` (a name, or a RegExp of the path) through `serve(route)` instead, opens the
+ * studio and returns the error panel's text. */
 async function errorPanelWith(file, serve, screenshot) {
   const { context, page } = await newPage({
     expectErrors: true,
     route: async (r, url) => {
-      if (!url.pathname.endsWith(`/${file}`)) return false;
+      if (typeof file === 'string' ? !url.pathname.endsWith(`/${file}`) : !file.test(url.pathname)) return false;
       await serve(r);
       return true;
     },
@@ -371,20 +383,33 @@ async function errorPanelWith(file, serve, screenshot) {
   return text;
 }
 
-test('a corrupt decoder.onnx shows the error panel', async () => {
-  const text = await errorPanelWith('decoder.onnx', async (r) => {
-    const res = await r.fetch();
-    const body = Buffer.from(await res.body());
-    for (let i = 0; i < body.length; i += 97) body[i] ^= 0x5a; // same size, wrong bytes
-    await r.fulfill({ response: res, body });
-  }, 'error-corrupt.png');
-  assert(/corrupt/i.test(text) && /decoder\.onnx/.test(text), `error panel text: ${text}`);
-});
+/** Same size, wrong bytes: every 97th byte from `from` flipped. */
+const damage = (from) => async (r) => {
+  const res = await r.fetch();
+  const body = Buffer.from(await res.body());
+  for (let i = from; i < body.length; i += 97) body[i] ^= 0x5a;
+  await r.fulfill({ response: res, body });
+};
+const indexHtml = (r) => r.fulfill({ status: 200, contentType: 'text/html', body: readFileSync(join(DIST, 'index.html')) });
+const WASM = /\/ort-wasm-simd-threaded[^/]*\.wasm$/;
 
-test('a missing manifest shows the error panel', async () => {
-  const text = await errorPanelWith('manifest.json', (r) => r.fulfill({ status: 404, body: 'not found' }));
-  assert(/missing/i.test(text), `error panel text: ${text}`);
-});
+/** The error card for each damaged file a host might serve (tests/web/hostileInputs.test.ts has
+ * the unit rows): [case, file, how it is served, what the card must say, what it must not say]. */
+const ERROR_CARDS = [
+  ['a corrupt decoder.onnx', 'decoder.onnx', damage(0), [/corrupt/i, /decoder\.onnx/], [], 'error-corrupt.png'],
+  ['a damaged onnxruntime wasm', WASM, damage(97), [/ort-wasm-simd-threaded\.wasm is corrupt: its sha256/, /differs from this build's/], [/decoder\.onnx (is|could)/, /the manifest's/]],
+  ['index.html served for a missing decoder.onnx', 'decoder.onnx', indexHtml, [/decoder\.onnx is missing on the server: it answered with a web page/], [/incomplete/i, /checksum/i]],
+  ['a missing manifest', 'manifest.json', (r) => r.fulfill({ status: 404, body: 'not found' }), [/missing/i], []],
+  ['a manifest that is not JSON', 'manifest.json', (r) => r.fulfill({ status: 200, contentType: 'application/json', body: '{"schema": "umcvae-manifest/1",}' }),
+    [/manifest\.json is not valid JSON: .*position \d+/], []],
+];
+for (const [name, file, serve, must, mustNot, screenshot] of ERROR_CARDS) {
+  test(`error card: ${name}`, async () => {
+    const text = await errorPanelWith(file, serve, screenshot);
+    for (const re of must) assert(re.test(text), `the card does not match ${re}: ${text}`);
+    for (const re of mustNot) assert(!re.test(text), `the card matches ${re}: ${text}`);
+  });
+}
 
 test('no WebGL and no WebAssembly each show the error panel', async () => {
   const cases = [

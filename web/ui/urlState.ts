@@ -90,9 +90,9 @@ export interface UrlStateContext {
 }
 
 export interface UrlNotice {
-  /** the parameter as found in the URL (truncated to 40 characters) */
+  /** the parameter as found in the URL (see `echo`: at most 40 characters, no control characters) */
   readonly key: string;
-  /** the value as found (truncated to 40 characters) */
+  /** the value as found (see `echo`) */
   readonly value: string;
   /** why it was ignored, in plain words */
   readonly reason: string;
@@ -207,9 +207,15 @@ export function shareUrl(pageHref: string, state: StudioState, ctx: UrlStateCont
   return url.href;
 }
 
+/** A notice as [text before, the part echoed from the link, text after]: the page shows the middle
+ * part direction-isolated (<bdi>), so right-to-left text from the link stays inside its quotes. */
+export function noticeParts(n: UrlNotice): [string, string, string] {
+  return n.key ? ['Ignored ', `"${n.key}=${n.value}"`, `: ${n.reason}.`] : ['', '', `${n.reason}.`];
+}
+
 /** One line per notice, for the small banner. */
 export function formatNotice(n: UrlNotice): string {
-  return n.key ? `Ignored "${n.key}=${n.value}": ${n.reason}.` : `${n.reason}.`;
+  return noticeParts(n).join('');
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -218,7 +224,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   // Notices are reported in the order their parameters appear in the link.
   const pending: { order: number; notice: UrlNotice }[] = [];
   const note = (key: string, value: string, reason: string, order = -1): void => {
-    if (pending.length <= MAX_INPUT_CHARS) pending.push({ order, notice: { key: short(key), value: short(value), reason } });
+    if (pending.length <= MAX_INPUT_CHARS) pending.push({ order, notice: { key: echo(key), value: echo(value), reason } });
   };
 
   let text = stripLead(raw);
@@ -335,7 +341,7 @@ function readOverlays(v: string): Read<Overlay[]> {
   const out: Overlay[] = [];
   for (const part of v.split('.')) {
     const o = oneOf(part, OVERLAYS, '');
-    if ('error' in o) return fail(`"${short(part)}" is not one of ${OVERLAYS.join(', ')}`);
+    if ('error' in o) return fail(`"${echo(part)}" is not one of ${OVERLAYS.join(', ')}`);
     if (!out.includes(o.ok)) out.push(o.ok);
   }
   return ok(out);
@@ -365,9 +371,16 @@ function stripLead(s: string): string {
   return s.startsWith('?') || s.startsWith('#') ? s.slice(1) : s;
 }
 
-function short(s: string): string {
-  const chars = Array.from(s);
-  return chars.length > 40 ? `${chars.slice(0, 40).join('')}…` : s;
+// Control and format characters (bidirectional overrides and isolates such as U+202E, zero-width
+// characters, line breaks) and runs of 3+ combining marks: each run shows as one U+FFFD.
+const UNSAFE_ECHO = /[\p{Cc}\p{Cf}\p{Zl}\p{Zp}]+|\p{M}{3,}/gu;
+const ECHO_CHARS = 40;
+
+/** Text from the link as the notices may show it: no character that could reorder or hide the
+ * rest of the notice, and at most ECHO_CHARS code points (then an ellipsis). */
+export function echo(s: string): string {
+  const chars = Array.from(s.replace(UNSAFE_ECHO, '\uFFFD'));
+  return chars.length > ECHO_CHARS ? `${chars.slice(0, ECHO_CHARS).join('')}…` : chars.join('');
 }
 
 function clampInt(x: number, lo: number, hi: number): number {
