@@ -4,8 +4,8 @@
 //
 //   npm run bench:page [-- --runs 10] [--rounds 2] [--baseline <git ref>] [--no-build] [--out docs/page-bench.md]
 //
-// Per site and round, in a fresh browser context: a first visit and a reload (start-up phases
-// from __studio.timings, bytes downloaded), then a Chrome performance trace (Playwright's CDP
+// Per site and round: a first visit and a reload in a fresh profile with a disk cache (start-up
+// phases from __studio.timings, bytes downloaded); then, in a fresh browser context, a Chrome performance trace (Playwright's CDP
 // tracing) of `runs` seed changes with 1 and with 4 samples, split into the page's stages
 // (web/perf/stages.ts measures, read back from the trace by scripts/page-bench/trace.mjs), then
 // a 2-second scripted mouse drag of each live slider (frames and motions per second, frame gaps,
@@ -14,8 +14,8 @@
 // and writes them to --out (Markdown); the raw numbers go to test-results/page-bench/.
 import { chromium } from 'playwright-core';
 import { execFileSync, spawn } from 'node:child_process';
-import { existsSync, mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
-import { cpus, loadavg } from 'node:os';
+import { existsSync, mkdirSync, mkdtempSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { cpus, loadavg, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { generationRows, percentile, threadEvents, unionMs } from './page-bench/trace.mjs';
 import { dragTable, latencyTable, startupTable } from './page-bench/report.mjs';
@@ -68,11 +68,13 @@ async function preview(cwd, port) {
   throw new Error(`vite preview in ${cwd} did not answer on ${url}`);
 }
 
-const browser = await chromium.launch({
+const LAUNCH = {
   executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
   headless: true,
   args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader'],
-});
+};
+const VIEWPORT = { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 };
+const browser = await chromium.launch(LAUNCH);
 
 /** Records every animation frame's time (the studio draws once per frame), for gaps and rates. */
 function frameRecorder() {
@@ -86,10 +88,8 @@ function frameRecorder() {
   requestAnimationFrame(tick);
 }
 
-async function openSite(url) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
-  context.setDefaultTimeout(READY_MS);
-  await context.addInitScript(frameRecorder);
+/** Counts the context's requests, 304s, response body bytes and requests to other origins. */
+function watchNetwork(context, url) {
   const origin = new URL(url).origin;
   const net = { requests: 0, notModified: 0, bytes: 0, external: 0 };
   // counted, not routed: Playwright turns the HTTP cache off in a context with routes, and the
@@ -105,10 +105,40 @@ async function openSite(url) {
     if (res?.status() === 304) net.notModified += 1;
     net.bytes += sizes?.responseBodySize ?? 0;
   });
+  return net;
+}
+
+async function openSite(url) {
+  const context = await browser.newContext(VIEWPORT);
+  context.setDefaultTimeout(READY_MS);
+  await context.addInitScript(frameRecorder);
+  const net = watchNetwork(context, url);
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   return { context, page, net, errors };
+}
+
+/** A first visit and a reload in a fresh profile with a disk cache, as a visitor's browser has. */
+async function visits(site) {
+  const profile = mkdtempSync(join(tmpdir(), 'page-bench-profile-'));
+  const context = await chromium.launchPersistentContext(profile, { ...LAUNCH, ...VIEWPORT });
+  try {
+    context.setDefaultTimeout(READY_MS);
+    const net = watchNetwork(context, site.url);
+    const page = context.pages()[0] ?? (await context.newPage());
+    await page.goto(site.url);
+    await waitReady(page);
+    site.startup.push(await startupNumbers(page, net));
+    Object.assign(net, { requests: 0, notModified: 0, bytes: 0 });
+    await page.reload();
+    await waitReady(page);
+    site.reload.push(await startupNumbers(page, net));
+    site.external += net.external;
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  }
 }
 
 async function waitReady(page) {
@@ -190,14 +220,10 @@ async function drag(page, slider, control) {
 }
 
 async function measureSite(site, round) {
+  await visits(site);
   const { context, page, net, errors } = await openSite(site.url);
   await page.goto(site.url);
   await waitReady(page);
-  site.startup.push(await startupNumbers(page, net));
-  Object.assign(net, { requests: 0, notModified: 0, bytes: 0 });
-  await page.reload();
-  await waitReady(page);
-  site.reload.push(await startupNumbers(page, net));
   for (const count of COUNTS) {
     const rows = await latency(page, count, round);
     (site.latency[count] ??= []).push(...rows);

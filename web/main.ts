@@ -154,7 +154,8 @@ async function start(): Promise<void> {
   // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
   const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean };
   const testing = flags.__studioTest === true;
-  const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true } : {});
+  // Tests also keep the resolution fixed (their pixels and screenshots are compared).
+  const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true, adaptiveResolution: false } : {});
   viewer.setTemplate(template);
   const dice = () => store.set({ seed: randomSeed() });
   const about = new AboutDialog(manifest);
@@ -252,8 +253,19 @@ async function start(): Promise<void> {
 
   // --- render loop --------------------------------------------------------------------------
   let last = performance.now();
+  let lastDrawn = NaN;
   let loadingHidden = false;
   const frame = (now: number) => {
+    if (generations.holdFrame(now)) {
+      lastDrawn = NaN; // the next interval includes the hold: not a frame time
+      requestAnimationFrame(frame);
+      return;
+    }
+    if (Number.isFinite(lastDrawn)) {
+      generations.frameInterval(now - lastDrawn);
+      viewer.frameInterval(now - lastDrawn);
+    }
+    lastDrawn = now;
     const started = performance.now();
     const dt = Math.min(0.1, (now - last) / 1000);
     last = now;

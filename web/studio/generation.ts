@@ -8,6 +8,7 @@ import type { GeneratedMotions, MotionGenerator } from '../generator/client';
 import { GenerationError } from '../generator/errors';
 import type { Manifest } from '../generator/manifest';
 import { GenerationTiming } from '../perf/stages';
+import { FrameHold } from './frameHold';
 import { requestsFor } from '../ui/requests';
 import type { StateStore } from '../ui/store';
 import { throttle } from '../ui/throttle';
@@ -41,6 +42,7 @@ export class Generations {
   private inFlight = 0;
   /** the shown generation whose first frame is still to come */
   private awaiting: GenerationTiming | null = null;
+  private readonly hold = new FrameHold();
 
   constructor(private readonly o: GenerationOptions) {
     this.schedule = throttle(() => void this.regenerate(), REGENERATE_INTERVAL_MS);
@@ -60,10 +62,14 @@ export class Generations {
     const state = store.get();
     try {
       // every request goes to the worker at once; it decodes them in order
-      const pending = requestsFor(state, manifest).map((r) => generator.generate(r));
+      const requests = requestsFor(state, manifest);
+      const pending = requests.map((r) => generator.generate(r));
       timing.posted = performance.now();
-      const results = await Promise.all(pending);
+      const size = requests.reduce((n, r) => n + r.count * r.length, 0);
+      this.hold.requested(id, timing.posted, size);
+      const results = await Promise.all(pending).finally(() => this.hold.answered(id));
       timing.received = performance.now();
+      this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
       const motions = concatMotions(results);
       if (!motions) return;
@@ -87,6 +93,19 @@ export class Generations {
       this.inFlight -= 1;
       if (id === this.seq) busy.dataset.on = 'false';
     }
+  }
+
+  /**
+   * Whether the render loop should skip the frame that would start `now`: the newest motion is
+   * due from the worker sooner than a frame takes (web/studio/frameHold).
+   */
+  holdFrame(now: number): boolean {
+    return this.hold.hold(now);
+  }
+
+  /** The render loop drew two frames `ms` apart. */
+  frameInterval(ms: number): void {
+    this.hold.frameInterval(ms);
   }
 
   /**

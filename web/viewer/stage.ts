@@ -32,6 +32,8 @@ export interface StageOptions {
   readonly shadowMapSize?: number;
   /** Multisample anti-aliasing (on by default; software renderers in tests pay dearly for it). */
   readonly antialias?: boolean;
+  /** Scale the drawing buffer with the frame time (web/viewer/renderScale; on by default). */
+  readonly adaptiveResolution?: boolean;
 }
 
 const BACKGROUND = new Color('#14171d');
@@ -93,6 +95,8 @@ export class Stage {
   private readonly container: HTMLElement;
   private readonly maxPixelRatio: number;
   private readonly resizeObserver: ResizeObserver;
+  /** drawing-buffer scale on top of the pixel ratio (dynamic resolution) */
+  private renderScale = 1;
 
   constructor(container: HTMLElement, options: StageOptions = {}) {
     this.container = container;
@@ -170,10 +174,17 @@ export class Stage {
     fog.far = Math.max(30, distance * 4);
   }
 
+  /** Draws `scale` times the pixels of the canvas's size (the page shows it stretched). */
+  setRenderScale(scale: number): void {
+    if (scale === this.renderScale) return;
+    this.renderScale = scale;
+    this.resize();
+  }
+
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, this.maxPixelRatio));
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, this.maxPixelRatio) * this.renderScale);
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();

@@ -10,6 +10,7 @@ import { PlaybackClock } from './clock';
 import { extentOfPath, layoutGrid, layoutRow, type Extent } from './layout';
 import type { MotionClip } from './motionClip';
 import { Performer, type PerformerLabel } from './performer';
+import { RenderScale } from './renderScale';
 import { Stage, type StageOptions } from './stage';
 
 /** Sample colours (muted, tell-apart on the dark floor); the labels use the same swatches. */
@@ -40,9 +41,11 @@ export class Viewer {
   private layoutKey = '';
   private readonly followPoint = new Vector3();
   private readonly tmp = new Vector3();
+  private readonly scale: RenderScale | null;
 
   constructor(container: HTMLElement, options: StageOptions = {}) {
     this.stage = new Stage(container, options);
+    this.scale = options.adaptiveResolution === false ? null : new RenderScale();
     this.labels = new CSS2DRenderer();
     this.labels.domElement.className = 'labels-layer';
     Object.assign(this.labels.domElement.style, { position: 'absolute', inset: '0', pointerEvents: 'none' });
@@ -136,6 +139,17 @@ export class Viewer {
       mode: this.camera.mode,
       lowest: groundFrames > 0 ? this.performers.map((p) => p.lowestSurface(groundFrames, stride, frame)) : [],
     };
+  }
+
+  /** The last two frames were drawn `ms` apart: adapts the resolution to the frame time. */
+  frameInterval(ms: number): void {
+    const scale = this.scale?.frame(ms);
+    if (scale !== undefined && scale !== null) this.stage.setRenderScale(scale);
+  }
+
+  /** The drawing buffer's current scale (1 = full resolution). */
+  get renderScale(): number {
+    return this.scale?.scale ?? 1;
   }
 
   render(): void {
