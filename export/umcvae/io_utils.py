@@ -60,7 +60,10 @@ def checkpoint_globals() -> list:
     strings): numpy's RNG state as run checkpoints stored it before it became a plain list
     (np.random.get_state(): a uint32 ndarray)."""
     import numpy as np
-    from numpy._core.multiarray import _reconstruct
+    try:
+        from numpy._core.multiarray import _reconstruct
+    except ImportError:  # numpy 1.x
+        from numpy.core.multiarray import _reconstruct
     return [_reconstruct, np.ndarray, np.dtype, np.dtypes.UInt32DType]
 
 
