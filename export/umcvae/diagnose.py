@@ -15,7 +15,11 @@ steps, as JSON lines, then a summary line.
 default). `--probe` adds, at each report, the per-module gradient norms and how much of the probe
 windows' temporal spectrum a ridge regression from z recovers (R^2 of the real and imaginary parts
 of the 1-4 Hz bins of the ankle and wrist channels): whether z carries the phase of a step or a swing.
-The third rung, generations of the full CVAE, is `python -m umcvae.evaluate` (its dynamics table).
+    generate CKPT  the full CVAE (a release or run checkpoint) on every action: 16 training windows per
+                 action, decoded from z ~ N(0, I) with each window's FiLM parameters (the bank's path);
+                 each action's limb speed (ankles for locomotion, wrists otherwise) and steps per second
+                 as ratios to the real windows (umcvae.evaluate.dynamics), in seconds: a check during
+                 training. The full measure is `python -m umcvae.evaluate` (its dynamics table).
 """
 from __future__ import annotations
 
@@ -165,8 +169,45 @@ def run(rung: str, model_overrides: dict, minutes: float, max_steps: int, lr: fl
     return report
 
 
+def generate_rung(checkpoint: str, data_path: str, body_path: str, per_action: int = 16, seed: int = 0) -> dict:
+    """Rung (c) in brief: -> {action: {limb or steps_per_s: generated / real}, "skating": ...}."""
+    from umcvae.evaluate.dynamics import dynamics, ratios_to_real
+    from umcvae.model import model_from_checkpoint
+    from umcvae.motion_joints import JointsFromPoses
+    torch.set_num_threads(1)
+    model, _ = model_from_checkpoint(checkpoint)
+    d = np.load(data_path)
+    names = [str(n) for n in d["action_names"]]
+    rng = np.random.default_rng(seed)
+    idx = np.concatenate([rng.choice(np.where((d["split"] == 0) & (d["action"] == a))[0], per_action)
+                          for a in range(len(names))])
+    frames = torch.from_numpy(d["frames"])
+    off = (rng.random(len(idx)) * np.maximum(d["clip_length"][idx] - WINDOW + 1, 1)).astype(np.int64)
+    t = np.minimum(off[:, None] + np.arange(WINDOW), d["clip_length"][idx][:, None] - 1)
+    x = canonicalize(frames[torch.from_numpy(d["clip_start"][idx][:, None] + t)])
+    a = torch.from_numpy(d["action"][idx]).long()
+    with torch.no_grad():
+        gamma, beta = model.modulation(x, a)
+        gen = model.generate(gamma, beta, WINDOW, torch.Generator().manual_seed(seed))
+    joints = JointsFromPoses(body_path)
+    real = dynamics(joints(x.numpy()), a.numpy(), names)
+    return {k: ({m: round(v, 3) for m, v in r.items()} if isinstance(r, dict) else round(r, 3))
+            for k, r in ratios_to_real(dynamics(joints(gen.numpy()), a.numpy(), names), real).items()}
+
+
 @command
 def main(argv=None) -> int:
+    import sys as _sys
+    argv = list(_sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["generate"]:
+        g = argparse.ArgumentParser(prog="python -m umcvae.diagnose generate")
+        g.add_argument("checkpoint")
+        g.add_argument("--data", default="data/bandai10.npz")
+        g.add_argument("--body", default="public/models/body.glb")
+        g.add_argument("--per-action", type=int, default=16)
+        a = g.parse_args(argv[1:])
+        print(json.dumps(generate_rung(a.checkpoint, a.data, a.body, a.per_action)))
+        return 0
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("rung", choices=sorted(RUNGS))
     p.add_argument("--model", default="{}", help="JSON object of ModelConfig overrides")

@@ -19,19 +19,9 @@ import torch
 from umcvae.cli import command
 from umcvae.evaluate.compliance import decoded_training_windows
 from umcvae.evaluate.data import load_real
-from umcvae.skeleton import SMPL_JOINTS
+from umcvae.evaluate.dynamics import LIMBS, limb_speed
 
-LIMBS = {"wrists": ("left_wrist", "right_wrist"), "ankles": ("left_ankle", "right_ankle")}
 PATHS = ("real", "recon", "prior")
-
-
-def limb_speed(joints: np.ndarray, names=LIMBS["wrists"]) -> np.ndarray:
-    """joints [N, T, 24, 3] in m -> [N]: mean |frame-to-frame step| of the named joints relative
-    to the pelvis (joint 0), in cm per frame."""
-    if joints.ndim != 4 or joints.shape[2] != len(SMPL_JOINTS) or joints.shape[1] < 2:
-        raise ValueError(f"expected joints [N, T >= 2, {len(SMPL_JOINTS)}, 3], got {joints.shape}")
-    rel = joints[:, :, [SMPL_JOINTS.index(n) for n in names]] - joints[:, :, :1]
-    return np.linalg.norm(np.diff(rel, axis=1), axis=-1).mean((1, 2)) * 100
 
 
 def limb_speeds(checkpoint: str, real, joints_fn, names, length: int = 64, seed: int = 0) -> list[dict]:
