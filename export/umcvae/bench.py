@@ -21,6 +21,7 @@ import torch
 
 from umcvae.cli import command
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.onnx_feeds import decoder_feeds
 
 CASES = ((1, 60), (8, 60), (1, 120), (8, 120))
 
@@ -85,7 +86,7 @@ def main(argv=None) -> int:
     for batch, frames in CASES:
         rng = np.random.default_rng(0)
         z, g, b = (rng.standard_normal((batch, cfg.latent_dim)).astype(np.float32) for _ in range(3))
-        feeds = {"z": z, "gamma": g, "beta": b, "length": np.array([frames], dtype=np.int64)}
+        feeds = decoder_feeds(session, z, g, b, frames)
         tz, tg, tb = (torch.from_numpy(a) for a in (z, g, b))
         with torch.no_grad():
             t_torch = median_ms(lambda: model.decoder(tz, tg, tb, length_tensor(frames)), args.repeats)

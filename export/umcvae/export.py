@@ -22,6 +22,7 @@ from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.onnx_feeds import decoder_feeds
 
 DECODER_FILE = "decoder.onnx"
 BANK_FILE = "film_bank.bin"
@@ -40,14 +41,16 @@ BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny pa
 def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
     decoder.eval()
-    args = (torch.zeros(1, latent_dim), torch.ones(1, latent_dim), torch.zeros(1, latent_dim),
-            length_tensor(60))
+    frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D]
+    args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
+            length_tensor(frames))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, DECODER_FILE)
         torch.onnx.export(
             decoder, args, path, dynamo=False, opset_version=17,
             input_names=["z", "gamma", "beta", "length"], output_names=["motion"],
-            dynamic_axes={"z": {0: "B"}, "gamma": {0: "B"}, "beta": {0: "B"}, "motion": {0: "B", 1: "T"}},
+            dynamic_axes={"z": {0: "B"}, "gamma": {0: "B", 1: "T"}, "beta": {0: "B", 1: "T"},
+                          "motion": {0: "B", 1: "T"}},
         )
         model = onnx.load(path)
     # Drop what varies between runs or machines, so a re-export gives the same bytes.
@@ -58,7 +61,8 @@ def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
 
 
 def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, seed: int = 0) -> float:
-    """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES; raises above tolerance."""
+    """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES, for one (gamma, beta)
+    row per sample and for a schedule that changes every frame; raises above tolerance."""
     import onnxruntime as ort
     session = ort.InferenceSession(onnx_bytes, providers=["CPUExecutionProvider"])
     gen = torch.Generator().manual_seed(seed)
@@ -68,13 +72,17 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
             z = torch.randn(batch, latent_dim, generator=gen)
             gamma = 1 + 0.3 * torch.randn(batch, latent_dim, generator=gen)
             beta = 0.3 * torch.randn(batch, latent_dim, generator=gen)
-            with torch.no_grad():
-                ref = decoder(z, gamma, beta, length_tensor(frames)).numpy()
-            out = session.run(["motion"], {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
-                                           "length": np.array([frames], dtype=np.int64)})[0]
-            if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
-                raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
-            worst = max(worst, float(np.abs(out - ref).max()))
+            # and a schedule moving between that row and another over the clip
+            ramp = torch.linspace(0, 1, frames)[None, :, None]
+            g2 = gamma[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
+            b2 = beta[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
+            for g, b in ((gamma, beta), (g2, b2)):
+                with torch.no_grad():
+                    ref = decoder(z, g, b, length_tensor(frames)).numpy()
+                out = session.run(["motion"], decoder_feeds(session, z.numpy(), g.numpy(), b.numpy(), frames))[0]
+                if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
+                    raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
+                worst = max(worst, float(np.abs(out - ref).max()))
     if worst > PARITY_TOLERANCE:
         raise RuntimeError(f"ONNX decoder differs from torch by {worst:.2e} > {PARITY_TOLERANCE}")
     return worst
@@ -130,8 +138,9 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
         "decoder": {
             "file": DECODER_FILE, "opset": 17,
             "inputs": {"z": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
-                       "gamma": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
-                       "beta": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
+                       "gamma": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim],
+                                 "detail": "per-frame schedule: one row per output frame (a clip repeats one row)"},
+                       "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]},
                        "length": {"dtype": "int64", "shape": [1]}},
             "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),

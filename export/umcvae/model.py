@@ -340,6 +340,9 @@ def film(z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor) -> torch.Tens
 class TemporalDecoder(nn.Module):
     """z [B, D], gamma [B, D], beta [B, D], length (int64 tensor [1] = T) -> motion [B, T, 147].
 
+    gamma and beta may also be per-frame schedules [B, T, D] (ours: a sequence of actions decoded in
+    one pass, the modulation changing from frame to frame); a constant schedule is the [B, D] path.
+
     z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
     t = 0..T-1, projected by a Linear, and decoded by four separate GRU layers. Latent
     reinforcement ADDS the unmodulated z to the inputs of GRU layers 2, 3 and 4, keeping the
@@ -388,20 +391,25 @@ class TemporalDecoder(nn.Module):
 
     def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
                 length: torch.Tensor) -> torch.Tensor:
+        if gamma.dim() == 3:  # per-frame schedules [B, T, D]
+            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length)
         return self.decode_modulated(film(z, gamma, beta), z, length)
 
     def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor) -> torch.Tensor:
-        """The decoder after FiLM: z' [B, D] (modulated), z [B, D] (for latent reinforcement)."""
-        # Linear([z'; TE(t)]) written as two Linears so z' is broadcast over T without a repeat
+        """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
+        latent reinforcement)."""
+        # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
         te = self.time_encoding(length)
-        h = self.z_to_input(z_mod)[:, None, :] + self.time_to_input(te)[None, :, :]
+        per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
+        h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
         if self.latent_time_modulation:  # [B, 1, E] * [1, T, E]: z' sets each sin/cos pair's weights
-            h = h + self.modulated_time_to_input(self.z_to_time_scale(z_mod)[:, None, :] * te[None, :, :])
+            h = h + self.modulated_time_to_input(per_frame(self.z_to_time_scale(z_mod)) * te[None, :, :])
         if self.input_mlp is not None:
             h = self.input_mlp(h)
         h0 = None
-        if self.initial_state is not None:  # [layers, B, H]
-            h0 = torch.tanh(self.initial_state(z_mod)).reshape(z.shape[0], len(self.grus), -1).transpose(0, 1)
+        if self.initial_state is not None:  # [layers, B, H], from the first frame's z'
+            first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
+            h0 = torch.tanh(self.initial_state(first)).reshape(z.shape[0], len(self.grus), -1).transpose(0, 1)
         for i, gru in enumerate(self.grus):
             x = self.norms[i](h) if self.residual else h
             if i > 0 and self.latent_reinforcement:
@@ -409,6 +417,11 @@ class TemporalDecoder(nn.Module):
             y, _ = gru(x, None if h0 is None else h0[i:i + 1].contiguous())
             h = h + y if self.residual else y
         return self.to_pose(h)
+
+
+def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
+    """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""
+    return film_rows[:, None, :].expand(-1, int(frames), -1).contiguous()
 
 
 def length_tensor(frames: int) -> torch.Tensor:

@@ -255,3 +255,42 @@ def test_initial_state_and_residual_decoder_export_to_onnx(tmp_path):
     out = sess.run(None, {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
                           "length": length_tensor(90).numpy()})[0]
     assert abs(out - ref).max() < 1e-4
+
+
+@pytest.mark.parametrize("switches", [{}, {k: v for k, v in DYNAMICS_SWITCHES.items() if not k.startswith("aage")}])
+def test_a_constant_film_schedule_is_the_one_row_path_and_a_changing_one_changes_the_motion(switches):
+    from umcvae.model import constant_schedule
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig(**switches)).eval()
+    z, gamma, beta = torch.randn(2, D), 1 + 0.3 * torch.randn(2, D), 0.3 * torch.randn(2, D)
+    with torch.no_grad():
+        one_row = dec(z, gamma, beta, length_tensor(50))
+        schedule = dec(z, constant_schedule(gamma, 50), constant_schedule(beta, 50), length_tensor(50))
+        switched = constant_schedule(beta, 50)
+        switched[:, 30:] += 0.5  # another action's beta from frame 30 on
+        changed = dec(z, constant_schedule(gamma, 50), switched, length_tensor(50))
+    assert (one_row - schedule).abs().max() < 1e-5
+    assert (changed[:, :30] - one_row[:, :30]).abs().max() < 1e-6  # the recurrence looks only backwards
+    assert (changed[:, 30:] - one_row[:, 30:]).abs().max() > 1e-3
+
+
+def test_onnx_feeds_repeat_one_row_per_sample_for_a_schedule_graph():
+    from umcvae.onnx_feeds import decoder_feeds
+
+    class Input:
+        def __init__(self, name, shape):
+            self.name, self.shape = name, shape
+
+    class Session:
+        def __init__(self, rank):
+            self.rank = rank
+
+        def get_inputs(self):
+            return [Input("z", ["B", D]), Input("gamma", ["B", "T", D][-self.rank:] if self.rank == 3 else ["B", D])]
+
+    g = torch.randn(2, D).numpy()
+    feeds = decoder_feeds(Session(3), g, g, g, 7)
+    assert feeds["gamma"].shape == (2, 7, D) and (feeds["gamma"][:, 6] == g).all()
+    assert decoder_feeds(Session(2), g, g, g, 7)["gamma"].shape == (2, D)
+    with pytest.raises(ValueError, match="re-export"):
+        decoder_feeds(Session(2), g, feeds["gamma"], feeds["beta"], 7)

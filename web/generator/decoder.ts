@@ -1,6 +1,9 @@
 /**
- * The temporal decoder as an onnxruntime InferenceSession: inputs z, gamma, beta [B, latent_dim]
- * float32 and length [1] int64; output [B, T, channels] float32 (names from the manifest).
+ * The temporal decoder as an onnxruntime InferenceSession: inputs z [B, latent_dim], gamma and beta
+ * as per-frame schedules [B, T, latent_dim] (a decoder exported before schedules existed takes
+ * [B, latent_dim]; the manifest says which) float32, and length [1] int64; output [B, T, channels]
+ * float32 (names from the manifest). A batch with one (gamma, beta) row per sample is repeated over
+ * its frames when the decoder takes schedules.
  * The runtime module is passed in, so the same code runs in the worker (onnxruntime-web, wasm)
  * and in Node tests.
  */
@@ -32,6 +35,16 @@ function openFailure(err: unknown, modelFile: string): GenerationError {
   return new GenerationError('file-unreadable', `${modelFile} could not be opened by onnxruntime: ${detail}`);
 }
 
+/** [B, D] rows -> [B, T, D]: each sample's row on every frame. */
+export function repeatOverFrames(rows: Float32Array, batch: number, frames: number, d: number): Float32Array {
+  const out = new Float32Array(batch * frames * d);
+  for (let b = 0; b < batch; b++) {
+    const row = rows.subarray(b * d, (b + 1) * d);
+    for (let t = 0; t < frames; t++) out.set(row, (b * frames + t) * d);
+  }
+  return out;
+}
+
 export class Decoder {
   private constructor(
     private readonly ort: Ort,
@@ -60,14 +73,27 @@ export class Decoder {
     return new Decoder(ort, session, manifest);
   }
 
+  /** Whether the decoder's gamma and beta are per-frame schedules [B, T, D] (the manifest says). */
+  get takesSchedules(): boolean {
+    return this.manifest.decoder.inputs.gamma?.shape.length === 3;
+  }
+
   /** Decodes one batch in a single session run. */
   async run(batch: DecoderBatch): Promise<MotionTensor> {
     const d = this.manifest.decoder.latent_dim;
     const { Tensor } = this.ort;
+    const perFrame = batch.gamma.length === batch.batch * batch.length * d;
+    if (perFrame && !this.takesSchedules) {
+      throw new GenerationError('bad-request', `${this.manifest.decoder.file} takes one (gamma, beta) row per sample, not a per-frame schedule`);
+    }
+    const film = (rows: Float32Array) =>
+      this.takesSchedules
+        ? new Tensor('float32', perFrame ? rows : repeatOverFrames(rows, batch.batch, batch.length, d), [batch.batch, batch.length, d])
+        : new Tensor('float32', rows, [batch.batch, d]);
     const feeds = {
       z: new Tensor('float32', batch.z, [batch.batch, d]),
-      gamma: new Tensor('float32', batch.gamma, [batch.batch, d]),
-      beta: new Tensor('float32', batch.beta, [batch.batch, d]),
+      gamma: film(batch.gamma),
+      beta: film(batch.beta),
       length: new Tensor('int64', BigInt64Array.from([BigInt(batch.length)]), [1]),
     };
     let out: OrtModule.InferenceSession.OnnxValueMapType;

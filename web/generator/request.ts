@@ -57,7 +57,7 @@ export interface SampleInfo {
   readonly film: readonly WeightedEntry[];
 }
 
-/** Inputs of one decoder call: z, gamma, beta are [B, latentDim] row-major. */
+/** Inputs of one decoder call: z [B, latentDim]; gamma, beta [B, latentDim] (one row per sample) or per-frame schedules [B, length, latentDim]; row-major. */
 export interface DecoderBatch {
   readonly batch: number;
   readonly length: number;

@@ -5,6 +5,8 @@ import os
 
 import numpy as np
 
+from umcvae.onnx_feeds import decoder_feeds
+
 from umcvae.skeleton import POSE_CHANNELS
 
 
@@ -60,10 +62,8 @@ class OnnxGenerator(BankGenerator):
         out = []
         for i in range(0, len(z), self.batch):
             zz, ff = z[i:i + self.batch], film[i:i + self.batch]
-            out.append(self.session.run(["motion"], {
-                "z": zz.astype(np.float32), "gamma": ff[:, :self.latent_dim].astype(np.float32),
-                "beta": ff[:, self.latent_dim:].astype(np.float32),
-                "length": np.array([length], dtype=np.int64)})[0])
+            out.append(self.session.run(["motion"], decoder_feeds(
+                self.session, zz, ff[:, :self.latent_dim], ff[:, self.latent_dim:], length))[0])
         return np.concatenate(out)
 
 
