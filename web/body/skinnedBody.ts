@@ -35,24 +35,18 @@ export class SkinnedBody {
   private readonly translation = new Float64Array(3);
   private readonly rotation = new Float64Array(9);
   private readonly m4 = new Matrix4();
+  /** false when the geometry was handed in (shared by several bodies, disposed by its owner) */
+  private readonly ownsGeometry: boolean;
 
-  constructor(asset: BodyAsset, material: Material = new MeshStandardMaterial({ color: 0xcc9e85, roughness: 0.7 })) {
+  /**
+   * `geometry` from SkinnedBody.geometry(asset) lets several bodies share one set of vertex
+   * buffers on the GPU (each body keeps its own skeleton, material and shape influences).
+   */
+  constructor(asset: BodyAsset, material: Material = new MeshStandardMaterial({ color: 0xcc9e85, roughness: 0.7 }), geometry?: BufferGeometry) {
     this.asset = asset;
     this.shapeNames = asset.shapeNames;
-    const geometry = new BufferGeometry();
-    geometry.setAttribute('position', new Float32BufferAttribute(asset.positions, 3));
-    if (asset.normals) geometry.setAttribute('normal', new Float32BufferAttribute(asset.normals, 3));
-    else geometry.computeVertexNormals();
-    if (asset.uvs) geometry.setAttribute('uv', new Float32BufferAttribute(asset.uvs, 2));
-    geometry.setAttribute('skinIndex', new Uint16BufferAttribute(Uint16Array.from(asset.skinJoints), 4));
-    geometry.setAttribute('skinWeight', new Float32BufferAttribute(asset.skinWeights, 4));
-    geometry.setIndex(new BufferAttribute(asset.indices, 1));
-    if (asset.shapeVertexDirs.length) {
-      // offsets per unit of shape, added to the rest positions (three applies them before skinning)
-      geometry.morphAttributes.position = asset.shapeVertexDirs.map((d) => new Float32BufferAttribute(d, 3));
-      geometry.morphTargetsRelative = true;
-    }
-    this.mesh = new SkinnedMesh(geometry, material);
+    this.ownsGeometry = geometry === undefined;
+    this.mesh = new SkinnedMesh(geometry ?? SkinnedBody.geometry(asset), material);
     this.mesh.name = 'body';
     this.mesh.frustumCulled = false; // the rest-pose bounds do not follow the animation
     this.bones = asset.jointNames.map((name) => Object.assign(new Bone(), { name }));
@@ -66,6 +60,24 @@ export class SkinnedBody {
     this.applyRestJoints();
     this.mesh.bind(this.skeleton, new Matrix4());
     this.setPose(undefined);
+  }
+
+  /** The asset's mesh as three.js geometry: positions, normals, UVs, skin, shape morph targets. */
+  static geometry(asset: BodyAsset): BufferGeometry {
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new Float32BufferAttribute(asset.positions, 3));
+    if (asset.normals) geometry.setAttribute('normal', new Float32BufferAttribute(asset.normals, 3));
+    else geometry.computeVertexNormals();
+    if (asset.uvs) geometry.setAttribute('uv', new Float32BufferAttribute(asset.uvs, 2));
+    geometry.setAttribute('skinIndex', new Uint16BufferAttribute(Uint16Array.from(asset.skinJoints), 4));
+    geometry.setAttribute('skinWeight', new Float32BufferAttribute(asset.skinWeights, 4));
+    geometry.setIndex(new BufferAttribute(asset.indices, 1));
+    if (asset.shapeVertexDirs.length) {
+      // offsets per unit of shape, added to the rest positions (three applies them before skinning)
+      geometry.morphAttributes.position = asset.shapeVertexDirs.map((d) => new Float32BufferAttribute(d, 3));
+      geometry.morphTargetsRelative = true;
+    }
+    return geometry;
   }
 
   /**
@@ -117,7 +129,7 @@ export class SkinnedBody {
   }
 
   dispose(): void {
-    this.mesh.geometry.dispose();
+    if (this.ownsGeometry) this.mesh.geometry.dispose();
     this.skeleton.dispose();
   }
 }

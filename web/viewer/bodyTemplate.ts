@@ -1,11 +1,11 @@
 /**
  * The body asset as the viewer uses it: parsed and checked once by web/body (parseBody), then any
- * number of posable GPU-skinned instances (web/body's SkinnedBody), each with its own skeleton,
- * material tint and shape. The viewer poses bones from its own interpolated quaternions (smooth
+ * number of posable GPU-skinned instances (web/body's SkinnedBody) sharing one geometry, each with
+ * its own skeleton, material tint and shape. The viewer poses bones from its own interpolated quaternions (smooth
  * playback between the 20 fps frames), so this adapter only adds: joint names checked against the
  * manifest, shape by name, and the shaped rest joints the grounding and overlays need.
  */
-import { Bone, Color, Group, MeshStandardMaterial, SkinnedMesh, Vector3 } from 'three';
+import { Bone, BufferGeometry, Color, Group, MeshStandardMaterial, SkinnedMesh, Vector3 } from 'three';
 import { BodyAssetError, parseBody, type BodyAsset } from '../body/asset';
 import { blendShapes } from '../body/lbs';
 import { SkinnedBody } from '../body/skinnedBody';
@@ -26,6 +26,7 @@ export class BodyTemplate {
   /** [joints] rest joint positions of the default shape (body frame, metres) */
   readonly restJoints: readonly Vector3[];
   readonly shapes: readonly ShapeTarget[];
+  private sharedGeometry: BufferGeometry | null = null;
 
   private constructor(
     readonly asset: BodyAsset,
@@ -54,6 +55,12 @@ export class BodyTemplate {
   instantiate(color: Color): BodyInstance {
     return new BodyInstance(this, color);
   }
+
+  /** One geometry for every instance: the vertex buffers go to the GPU once. */
+  geometry(): BufferGeometry {
+    this.sharedGeometry ??= SkinnedBody.geometry(this.asset);
+    return this.sharedGeometry;
+  }
 }
 
 /** One posable body. `root` goes into the scene; pose it with setPose, shape it with setShape. */
@@ -72,7 +79,7 @@ export class BodyInstance {
     color: Color,
   ) {
     this.material = new MeshStandardMaterial({ color, roughness: 0.62, metalness: 0 });
-    this.body = new SkinnedBody(template.asset, this.material);
+    this.body = new SkinnedBody(template.asset, this.material, template.geometry());
     this.mesh = this.body.mesh;
     this.mesh.castShadow = true;
     this.bones = this.body.bones;

@@ -110,16 +110,18 @@ export function rootTravel(clip: MotionClip): number {
 /**
  * Forward kinematics over the whole clip: world joint positions [frames, joints, 3] (body frame)
  * from the clip's local rotations, rest joint positions [joints][3] (T-pose, identity rest
- * rotations) and a root position per frame given by `rootAt(frame, out)`.
+ * rotations) and a root position per frame given by `rootAt(frame, out)`. Writes into `reuse` when
+ * it has the right length.
  */
 export function jointPaths(
   clip: MotionClip,
   rest: readonly { x: number; y: number; z: number }[],
   parents: readonly number[],
   rootAt: (frame: number, out: Vector3) => void,
+  reuse?: Float32Array,
 ): Float32Array {
   const J = clip.joints;
-  const out = new Float32Array(clip.frames * J * 3);
+  const out = reuse?.length === clip.frames * J * 3 ? reuse : new Float32Array(clip.frames * J * 3);
   const world = Array.from({ length: J }, () => new Quaternion());
   const pos = Array.from({ length: J }, () => new Vector3());
   const local = new Quaternion();

@@ -80,6 +80,7 @@ export class Performer {
   private readonly contact: Mesh;
   private readonly label: CSS2DObject;
   private readonly labelEl: HTMLDivElement;
+  private labelKey = '';
   private readonly headIndex: number;
 
   constructor(
@@ -143,6 +144,9 @@ export class Performer {
   }
 
   setLabel(label: PerformerLabel): void {
+    const key = JSON.stringify(label);
+    if (key === this.labelKey) return; // same text: no DOM work (a slider drag keeps most labels)
+    this.labelKey = key;
     this.labelEl.replaceChildren();
     const sw = document.createElement('span');
     sw.className = 'swatch';
@@ -263,6 +267,15 @@ export class Performer {
     return out;
   }
 
+  /**
+   * Takes the performer off stage, ready to come back with the next clip (the viewer keeps it,
+   * with its skeleton, materials and GPU buffers, for when the sample count grows again).
+   */
+  detach(): void {
+    this.group.removeFromParent();
+    this.label.element.remove(); // the label layer re-adds it when the performer is drawn again
+  }
+
   dispose(): void {
     this.body.dispose();
     this.group.removeFromParent();
@@ -291,15 +304,22 @@ export class Performer {
       this.rootAt(tr, out);
     };
     const rest = this.body.restJoints;
-    let paths = jointPaths(clip, rest, this.template.parents, at);
+    const paths = jointPaths(clip, rest, this.template.parents, at, this.paths);
+    // The shift moves the root, so every joint: added to the paths instead of a second pass.
     this.ground = groundShift(paths, clip.frames, rest.map((v) => v.y));
-    paths = jointPaths(clip, rest, this.template.parents, at);
+    for (let i = 1; i < clip.frames * clip.joints * 3; i += 3) paths[i] = (paths[i] as number) + this.ground;
     this.paths = paths;
     const J = this.template.joints.length;
     for (const t of this.trails) {
-      const pos = new Float32Array(clip.frames * 3);
+      // one buffer per trail, grown when a clip is longer, updated in place otherwise
+      let attr = t.line.geometry.getAttribute('position') as BufferAttribute | undefined;
+      if (!attr || attr.count < clip.frames) {
+        attr = new BufferAttribute(new Float32Array(clip.frames * 3), 3);
+        t.line.geometry.setAttribute('position', attr);
+      }
+      const pos = attr.array as Float32Array;
       for (let f = 0; f < clip.frames; f++) for (let c = 0; c < 3; c++) pos[f * 3 + c] = paths[(f * J + t.joint) * 3 + c] as number;
-      t.line.geometry.setAttribute('position', new BufferAttribute(pos, 3));
+      attr.needsUpdate = true;
     }
   }
 }

@@ -36,6 +36,8 @@ export class Viewer {
   private readonly labels: CSS2DRenderer;
   private template: BodyTemplate | null = null;
   private performers: Performer[] = [];
+  /** performers off stage since the sample count shrank, last one first back */
+  private readonly spare: Performer[] = [];
   private shape: Readonly<Record<string, number>> = {};
   private overlays = { mesh: true, skeleton: false, trails: false };
   private layoutKey = '';
@@ -57,6 +59,27 @@ export class Viewer {
 
   setTemplate(template: BodyTemplate): void {
     this.template = template;
+    for (const p of this.spare.splice(0)) p.dispose();
+  }
+
+  /**
+   * Compiles the stage's and a body's shaders before there is any motion (in the background where
+   * the browser can), so that this happens while the model still loads, not in the first frame;
+   * the body then waits off stage for the first clip.
+   */
+  async warmUp(): Promise<void> {
+    const template = this.template;
+    if (!template || this.performers.length > 0) return;
+    const p = this.spare.pop() ?? new Performer(template, new Color(SAMPLE_COLORS[0]));
+    p.setShape(this.shape);
+    p.setVisibility(this.overlays.mesh, false, false); // trails and skeleton have no points yet
+    this.stage.content.add(p.group);
+    try {
+      await this.stage.renderer.compileAsync(this.stage.scene, this.stage.camera);
+    } finally {
+      p.detach();
+      this.spare.push(p);
+    }
   }
 
   /**
@@ -67,10 +90,15 @@ export class Viewer {
   setSamples(samples: readonly ViewerSample[], fps: number, mode: LayoutMode): void {
     const template = this.template;
     if (!template) return;
-    while (this.performers.length > samples.length) this.performers.pop()?.dispose();
+    // Performers (skinned mesh, skeleton, material, overlays) are kept across generations: fewer
+    // samples park the extra ones, more samples bring them back before building new ones.
+    while (this.performers.length > samples.length) {
+      const p = this.performers.pop() as Performer;
+      p.detach();
+      this.spare.push(p);
+    }
     while (this.performers.length < samples.length) {
-      const color = new Color(SAMPLE_COLORS[this.performers.length % SAMPLE_COLORS.length]);
-      const p = new Performer(template, color);
+      const p = this.spare.pop() ?? new Performer(template, new Color(SAMPLE_COLORS[this.performers.length % SAMPLE_COLORS.length]));
       p.setShape(this.shape);
       this.stage.content.add(p.group);
       this.performers.push(p);

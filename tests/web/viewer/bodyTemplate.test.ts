@@ -18,6 +18,23 @@ describe.skipIf(!present)('BodyTemplate (committed body.glb)', () => {
     await expect(BodyTemplate.parse(bytes.slice(0, 100), SMPL_JOINTS, SMPL_PARENTS)).rejects.toBeInstanceOf(BodyTemplateError);
   });
 
+  it('instances share one geometry, which outlives a disposed instance', async () => {
+    const t = await BodyTemplate.parse(bytes, SMPL_JOINTS, SMPL_PARENTS);
+    const a = t.instantiate(new Color('#fff'));
+    const b = t.instantiate(new Color('#000'));
+    expect(a.mesh.geometry).toBe(b.mesh.geometry);
+    expect(a.mesh.skeleton).not.toBe(b.mesh.skeleton);
+    expect(a.material).not.toBe(b.material);
+    let disposed = false;
+    a.mesh.geometry.addEventListener('dispose', () => (disposed = true));
+    a.dispose();
+    expect(disposed).toBe(false);
+    // shapes stay per instance
+    b.setShape(Object.fromEntries(t.shapes.map((s) => [s.name, 0.5])));
+    expect(a.mesh.morphTargetInfluences?.every((w) => w === 0)).toBe(true);
+    expect(b.mesh.morphTargetInfluences?.some((w) => w !== 0)).toBe(true);
+  });
+
   it('poses bones at the shaped rest joints and moves the root where asked', async () => {
     const t = await BodyTemplate.parse(bytes, SMPL_JOINTS, SMPL_PARENTS);
     const body = t.instantiate(new Color('#fff'));

@@ -69,6 +69,14 @@ describe('forward kinematics and grounding', () => {
     expect(Array.from(p.subarray(9, 18)).map((x) => +x.toFixed(5))).toEqual([0, 1, 0, 0.5, 1, 0, 1, 1, 0]);
   });
 
+  it('writes into a buffer of the right length instead of allocating', () => {
+    const reuse = new Float32Array(T * J * 3).fill(7);
+    const p = jointPaths(clip, rest, parents, (_t, out) => out.set(0, 1, 0), reuse);
+    expect(p).toBe(reuse);
+    expect(Array.from(p)).toEqual(Array.from(jointPaths(clip, rest, parents, (_t, out) => out.set(0, 1, 0))));
+    expect(jointPaths(clip, rest, parents, (_t, out) => out.set(0, 1, 0), new Float32Array(3))).toHaveLength(T * J * 3);
+  });
+
   it('shifts a sinking clip up to the floor', () => {
     const p = jointPaths(clip, rest, parents, (_t, out) => out.set(0, 0.9, 0)); // 10 cm too low
     expect(groundShift(p, T, [1, 0.5, 0])).toBeCloseTo(0.1, 5);
