@@ -1,7 +1,8 @@
 /**
  * UM-CVAE Motion Studio: wires the engine (web/generator), the viewer (web/viewer), the controls
  * (web/ui) and the exports (web/io) together. Start-up: check WebGL and WebAssembly, read the
- * manifest, download and verify the model and the body with one progress bar, then generate.
+ * manifest, download and verify the model and the body with one progress bar (the worker loads the
+ * model while the page builds the view and compiles its shaders), then generate.
  */
 import './styles.css';
 import './ui/about.css';
@@ -109,29 +110,23 @@ async function start(): Promise<void> {
   loading.expect(__ORT_WASM__.file, __ORT_WASM__.bytes);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);
 
-  let generator: MotionGenerator;
+  // The worker loads the model while the page parses the body and builds the view.
+  const modelLoad = MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
+    hook.timings.model = performance.now();
+    hook.timings.modelDownload = g.timings.downloadMs;
+    hook.timings.modelSession = g.timings.sessionMs;
+    return g;
+  });
+  modelLoad.catch((err: unknown) => failWith(err, 'unexpected')); // on screen at once
   let template: BodyTemplate;
   try {
-    const bodyFile = body.file;
-    [generator, template] = await Promise.all([
-      MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
-        hook.timings.model = performance.now();
-        hook.timings.modelDownload = g.timings.downloadMs;
-        hook.timings.modelSession = g.timings.sessionMs;
-        return g;
-      }),
-      downloadFile(new URL(bodyFile, base).href, bodyFile, body.info, onProgress)
-        .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
-        .then((t) => {
-          hook.timings.body = performance.now();
-          return t;
-        }),
-    ]);
+    const bytes = await downloadFile(new URL(body.file, base).href, body.file, body.info, onProgress);
+    template = await BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents);
+    hook.timings.body = performance.now();
   } catch (err) {
     failWith(err, 'unexpected');
     return;
   }
-  loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------
   const [lo, hi] = manifest.decoder.length_range;
@@ -180,6 +175,16 @@ async function start(): Promise<void> {
   const notices = new NoticeBox();
   notices.show([...parsed.notices, ...bodyNotice]);
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
+  // shaders compile while the model still loads (should that fail, the first frame compiles them)
+  const warm = viewer.warmUp().then(() => void (hook.timings.view = performance.now()), () => undefined);
+  let generator: MotionGenerator;
+  try {
+    generator = await modelLoad;
+  } catch {
+    return; // on screen already
+  }
+  await warm;
+  loading.setMessage('Generating the first motion…');
 
   const generations = new Generations({
     store,
