@@ -1,4 +1,4 @@
-/** Canvas-drawn gradient textures for the stage (floor vignette, backdrop) and the contact shadows. */
+/** Canvas-drawn gradient textures for the stage (floor vignette) and the contact shadows. */
 import { CanvasTexture } from 'three';
 
 export type ColorStops = readonly (readonly [number, string])[];
@@ -13,21 +13,6 @@ export function radialGradientTexture(size: number, stops: ColorStops): CanvasTe
     for (const [at, color] of stops) g.addColorStop(at, color);
     ctx.fillStyle = g;
     ctx.fillRect(0, 0, size, size);
-  }
-  return new CanvasTexture(c);
-}
-
-/** A `width` x `height` px texture with a vertical gradient from the top (0) to the bottom (1). */
-export function verticalGradientTexture(width: number, height: number, stops: ColorStops): CanvasTexture {
-  const c = document.createElement('canvas');
-  c.width = width;
-  c.height = height;
-  const ctx = c.getContext('2d');
-  if (ctx) {
-    const g = ctx.createLinearGradient(0, 0, 0, height);
-    for (const [at, color] of stops) g.addColorStop(at, color);
-    ctx.fillStyle = g;
-    ctx.fillRect(0, 0, width, height);
   }
   return new CanvasTexture(c);
 }

@@ -4,7 +4,6 @@
  */
 import {
   ACESFilmicToneMapping,
-  CanvasTexture,
   Color,
   DirectionalLight,
   Fog,
@@ -21,7 +20,7 @@ import {
   Vector3,
   WebGLRenderer,
 } from 'three';
-import { radialGradientTexture, verticalGradientTexture } from './gradientTexture';
+import { radialGradientTexture } from './gradientTexture';
 
 export interface StageOptions {
   /** Keep the drawing buffer so tests can read pixels back (costs a little speed). */
@@ -38,12 +37,13 @@ export interface StageOptions {
 
 const BACKGROUND = new Color('#14171d');
 
-/** A studio backdrop: darker at the top, lighter towards the horizon (screen-space texture). */
-function backdrop(): CanvasTexture {
-  const tex = verticalGradientTexture(4, 256, [[0, '#0c0e12'], [0.62, '#181b22'], [1, '#14171d']]);
-  tex.colorSpace = SRGBColorSpace;
-  return tex;
-}
+/**
+ * The studio backdrop, darker at the top and lightest at the horizon: a CSS gradient behind the
+ * transparent canvas, because a full-screen textured quad drawn every frame costs a software
+ * renderer about a third of its frame. The colours of the sRGB scene background it replaces
+ * (three.js does not tone-map those).
+ */
+const BACKDROP = 'linear-gradient(to bottom, #0c0e12 0%, #181b22 62%, #14171d 100%)';
 
 /** A subtle radial vignette on a large disc, so the floor fades into the background. */
 function groundMaterial(): MeshStandardMaterial {
@@ -102,6 +102,7 @@ export class Stage {
     this.container = container;
     this.maxPixelRatio = options.maxPixelRatio ?? 2;
     this.renderer = new WebGLRenderer({
+      alpha: true, // the backdrop shows through (BACKDROP)
       antialias: options.antialias ?? true,
       preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
       powerPreference: 'high-performance',
@@ -114,8 +115,9 @@ export class Stage {
     this.renderer.domElement.classList.add('stage-canvas');
     this.renderer.domElement.setAttribute('aria-label', 'Generated motions, 3D view');
     container.appendChild(this.renderer.domElement);
+    this.renderer.setClearColor(0x000000, 0);
+    container.style.background = BACKDROP;
 
-    this.scene.background = backdrop();
     this.scene.fog = new Fog(BACKGROUND, 12, 30);
     this.camera = new PerspectiveCamera(35, 1, 0.05, 100);
     this.camera.position.set(2.6, 1.7, 6.2);
