@@ -8,6 +8,7 @@ import { GenerationError, type GenerationErrorJSON } from './errors';
 import type { Manifest } from './manifest';
 import type { FromWorker, LoadTimings, ToWorker } from './protocol';
 import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
+import { validateSequenceRequest } from './schedule';
 import type { Progress } from './download';
 
 export interface GeneratedMotions {
@@ -89,7 +90,9 @@ export class MotionGenerator {
   generate(request: GenerateRequest): Promise<GeneratedMotions> {
     if (this.dead) return Promise.reject(this.dead);
     try {
-      validateRequest(this.manifest, request); // fail fast, with the same errors the worker gives
+      // fail fast, with the same errors the worker gives
+      if (request.sequence) validateSequenceRequest(this.manifest, request);
+      else validateRequest(this.manifest, request);
     } catch (err) {
       return Promise.reject(GenerationError.wrap(err, 'bad-request', 'bad request'));
     }

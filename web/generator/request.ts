@@ -13,6 +13,7 @@ import { FilmBank, type WeightedEntry } from './bank';
 import { GenerationError } from './errors';
 import { displayName, type Manifest } from './manifest';
 import { filmStream, latentFromSeed } from './prng';
+import type { SequenceRecord, SequenceSpec } from './schedule';
 import { slerp } from './slerp';
 
 /** A FiLM source: one bank row, or a random entry of an action (and style) drawn per sample. */
@@ -45,6 +46,9 @@ export interface GenerateRequest {
   readonly count: number;
   readonly film?: FilmSpec;
   readonly z?: LatentSpec | null;
+  /** An action sequence (schedule.ts): its segments set the actions and the length, and
+   * `action`, `style`, `length`, `film`, `z` are not used. */
+  readonly sequence?: SequenceSpec | null;
 }
 
 /** How one sample was made: enough to label it and to reproduce it. */
@@ -55,6 +59,8 @@ export interface SampleInfo {
   readonly sampleIndex: number;
   /** Bank rows blended for this sample with their normalised weights. */
   readonly film: readonly WeightedEntry[];
+  /** the segments, their frames and the schedule, for a sample of a sequence */
+  readonly sequence?: SequenceRecord;
 }
 
 /** Inputs of one decoder call: z [B, latentDim]; gamma, beta [B, latentDim] (one row per sample) or per-frame schedules [B, length, latentDim]; row-major. */
@@ -153,7 +159,8 @@ export function validateRequest(manifest: Manifest, req: GenerateRequest): void 
   }
 }
 
-function entriesOf(manifest: Manifest, action: number, style: number | null): number[] {
+/** Bank rows of (action, style); style null = any. */
+export function entriesOf(manifest: Manifest, action: number, style: number | null): number[] {
   const out: number[] = [];
   manifest.film_bank.entries.forEach((e, i) => {
     if (e.action === action && (style === null || e.style === style)) out.push(i);

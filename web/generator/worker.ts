@@ -13,6 +13,7 @@ import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import type { FromWorker, ToWorker } from './protocol';
 import { planBatch } from './request';
+import { decodeSequence } from './sequenceDecode';
 import { measure } from '../perf/stages';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -68,6 +69,14 @@ scope.onmessage = (ev: MessageEvent<ToWorker>) => {
         await loading;
         if (!manifest || !bank || !decoder) throw new GenerationError('not-loaded', 'the model is not loaded');
         const t0 = performance.now();
+        if (msg.request.sequence) {
+          const r = await decodeSequence(decoder, manifest, bank, msg.request);
+          const t2 = performance.now();
+          measure('worker-plan', t0, t0 + r.planMs);
+          measure('decode', t0 + r.planMs, t2);
+          post({ type: 'result', id: msg.id, dims: r.motion.dims, data: r.motion.data, samples: r.samples, planMs: r.planMs, runMs: t2 - t0 - r.planMs }, [r.motion.data.buffer]);
+          return;
+        }
         const batch = planBatch(manifest, bank, msg.request);
         const t1 = performance.now();
         const motion = await decoder.run(batch);

@@ -7,6 +7,8 @@
  * - view 'review_actions': every action once (paper sampling) in one batch (per MAX_COUNT).
  * FiLM: A alone at t = 0 with A = auto is the paper's sampling ({kind: 'random'}); anything else
  * is a blend (1 - t) A + t B. z: slerp(z(seed), z(zSeedB), zBlend) when zBlend > 0.
+ * - a sequence (state.sequence): one request of `samples` motions of the whole sequence, in place
+ *   of the view's.
  */
 import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
 import type { Manifest } from '../generator/manifest';
@@ -16,7 +18,7 @@ import type { FilmSource, StudioState } from './urlState';
 export const REVIEW_SAMPLES = 9;
 
 /** Keys of the state that change the generated motion (others are display-only). */
-export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view'] as const;
+export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view', 'sequence'] as const;
 
 function source(src: FilmSource, state: Readonly<StudioState>): EngineFilmSource {
   const style = state.style === 'any' ? null : state.style;
@@ -41,6 +43,7 @@ export function filmSpec(state: Readonly<StudioState>): FilmSpec {
 }
 
 export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): GenerateRequest[] {
+  if (state.sequence) return [sequenceRequest(state)];
   const z = state.zBlend > 0 ? { seedB: state.zSeedB, t: state.zBlend } : null;
   const common = { length: state.lengthFrames, seed: state.seed, z };
   if (state.view === 'review_actions') {
@@ -63,4 +66,12 @@ export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): G
       film: filmSpec(state),
     },
   ];
+}
+
+/** The engine request of the state's sequence (state.sequence must be set). */
+export function sequenceRequest(state: Readonly<StudioState>): GenerateRequest {
+  const seq = state.sequence!;
+  const segments = seq.segments.map((g) => ({ action: g.action, frames: g.frames, style: g.style === 'any' ? null : g.style, entry: g.entry }));
+  const length = segments.reduce((n, g) => n + g.frames, 0);
+  return { action: segments[0]?.action ?? state.action, length, seed: state.seed, count: state.samples, sequence: { segments, transition: seq.transition, easing: seq.easing } };
 }

@@ -17,7 +17,9 @@
  *   zt     z blend weight in [0, 1]          cam    camera mode          view  view mode
  *   speed  playback speed                    loop   0/1                  show  overlays, e.g. "mesh.skel"
  *   shape.<name>  body shape value           m      model id (first 12 hex of the checkpoint sha256)
+ *   seq, tr, ease  an action sequence (see sequenceLink.ts)
  */
+import { MAX_SEQ_CHARS, parseSequence, readableSeparators, writeSequence, type SequenceState } from './sequenceLink';
 
 export const CAMERA_MODES = ['orbit', 'follow'] as const;
 export type CameraMode = (typeof CAMERA_MODES)[number];
@@ -59,6 +61,8 @@ export interface StudioState {
   loop: boolean;
   view: ViewMode;
   overlays: Overlay[];
+  /** an action sequence, shown instead of the view's samples; null = none */
+  sequence: SequenceState | null;
 }
 
 export interface ShapeSpec {
@@ -107,7 +111,7 @@ const MAX_INPUT_CHARS = 8192;
 const MAX_VALUE_CHARS = 200;
 const MAX_NOTICES = 20;
 const UINT32_MAX = 4294967295;
-const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'view', 'show', 'm']);
+const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'view', 'show', 'm', 'seq', 'tr', 'ease']);
 const SHAPE_PREFIX = 'shape.';
 
 /** First 12 hex digits of a sha256: short enough for a URL, long enough to tell models apart. */
@@ -135,6 +139,7 @@ export function defaultState(ctx: UrlStateContext): StudioState {
     loop: true,
     view: 'samples',
     overlays: ['mesh'],
+    sequence: null,
   };
   if (!ctx.defaults) return base;
   // Overrides go through the same validation as URL input, so a bad override cannot poison the page.
@@ -195,8 +200,9 @@ export function serializeState(state: StudioState, ctx: UrlStateContext): string
   if (!state.loop) p.set('loop', '0');
   if (state.view !== 'samples') p.set('view', state.view);
   if (state.overlays.length !== 1 || state.overlays[0] !== 'mesh') p.set('show', state.overlays.join('.') || 'none');
+  writeSequence(p, state.sequence);
   if (ctx.modelId) p.set('m', ctx.modelId);
-  return p.toString();
+  return readableSeparators(p.toString());
 }
 
 /** A link to this page with the state in the hash (any existing query and hash are replaced). */
@@ -248,7 +254,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
       note(key, value, 'repeated; the first value was used', order);
       continue;
     }
-    if (value.length > MAX_VALUE_CHARS) {
+    if (value.length > (key === 'seq' ? MAX_SEQ_CHARS : MAX_VALUE_CHARS)) {
       note(key, value, 'value too long', order);
       continue;
     }
@@ -256,7 +262,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
     orderOf.set(key, order);
   }
 
-  const s: StudioState = { ...defaults, shape: { ...defaults.shape }, overlays: [...defaults.overlays] };
+  const s: StudioState = { ...defaults, shape: { ...defaults.shape }, overlays: [...defaults.overlays], sequence: structuredClone(defaults.sequence) };
   const take = <T>(key: string, read: (v: string) => Read<T>, apply: (v: T) => void): void => {
     const v = values.get(key);
     if (v === undefined) return;
@@ -286,6 +292,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   take('loop', (v): Read<boolean> => (v === '1' ? ok(true) : v === '0' ? ok(false) : fail('expected 0 or 1')), (v) => (s.loop = v));
   take('view', (v) => oneOf(v, VIEW_MODES, 'not a view mode'), (v) => (s.view = v));
   take('show', readOverlays, (v) => (s.overlays = v));
+  s.sequence = parseSequence(values.get('seq'), values.get('tr'), values.get('ease'), ctx, (k, v, reason) => note(k, v, reason, orderOf.get(k)));
   const m = values.get('m');
   if (m !== undefined && ctx.modelId && m.toLowerCase() !== ctx.modelId) {
     note('m', m, 'the link was made with another model, so the motions may differ', orderOf.get('m'));

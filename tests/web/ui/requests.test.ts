@@ -2,6 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { defaultState } from '../../../web/ui/urlState';
 import { filmSpec, REVIEW_SAMPLES, requestsFor } from '../../../web/ui/requests';
 import { validateRequest } from '../../../web/generator/request';
+import { validateSequenceRequest } from '../../../web/generator/schedule';
 import { makeManifest } from '../generator/helpers';
 
 const manifest = makeManifest();
@@ -42,5 +43,13 @@ describe('requestsFor', () => {
     expect(all[0]).toMatchObject({ actions: ['walk', 'run', 'wave_left_hand'], count: 3, film: { kind: 'random' }, style: null });
     validateRequest(manifest, all[0]!);
     expect(requestsFor({ ...base, view: 'review_samples' }, manifest)[0]!.count).toBe(REVIEW_SAMPLES);
+  });
+
+  it('asks for the whole sequence in one request when the state has one', () => {
+    const sequence = { segments: [{ action: 'walk', frames: 60, style: 'any', entry: null }, { action: 'run', frames: 40, style: 'active', entry: 3 }], transition: 12, easing: 'smooth' as const };
+    const rs = requestsFor({ ...base, view: 'review_actions', samples: 2, seed: 7, sequence }, manifest);
+    expect(rs).toHaveLength(1);
+    expect(rs[0]).toMatchObject({ length: 100, seed: 7, count: 2, sequence: { segments: [{ action: 'walk', frames: 60, style: null, entry: null }, { action: 'run', frames: 40, style: 'active', entry: 3 }], transition: 12, easing: 'smooth' } });
+    validateSequenceRequest(manifest, rs[0]!);
   });
 });

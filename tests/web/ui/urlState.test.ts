@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { mulberry32 } from '../io/syntheticMotion';
+import { randomSequence, sequenceViolations } from './sequenceHelpers';
 import {
   CAMERA_MODES,
   OVERLAYS,
@@ -50,6 +51,7 @@ function violations(s: StudioState): string[] {
   if (!(Number.isFinite(s.speed) && s.speed >= 0.25 && s.speed <= 2)) bad.push(`speed ${s.speed}`);
   if (typeof s.loop !== 'boolean') bad.push(`loop ${String(s.loop)}`);
   for (const o of s.overlays) if (!OVERLAYS.includes(o)) bad.push(`overlay ${o}`);
+  bad.push(...sequenceViolations(s.sequence, ctx));
   if (Object.keys(s).sort().join() !== STATE_KEYS) bad.push(`keys ${Object.keys(s).join()}`);
   return bad;
 }
@@ -85,6 +87,7 @@ function randomState(rand: () => number): StudioState {
     loop: rand() < 0.5,
     view: pick(VIEW_MODES),
     overlays: OVERLAYS.filter(() => rand() < 0.5),
+    sequence: rand() < 0.5 ? null : randomSequence(rand, ctx),
   };
 }
 
@@ -213,7 +216,7 @@ describe('urlState', () => {
 
   it('never throws on seeded random strings and keeps every state valid (fuzz, 3000 cases)', () => {
     const rand = mulberry32(7);
-    const alphabet = ['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'view', 'show', 'm', 'shape.height', '=', '&', '#', '?', '%', '%2', '%E2%82', '+', '.', '-', 'e', '1', '0', '9', 'walk', 'run', 'auto', 'any', 'NaN', 'Infinity', '__proto__', '\u0000', '\uD800', '🏃', 'ä', ' ', '\n', '1e308', '-1e-308', '0x1f', '36', '37'];
+    const alphabet = ['seq', 'tr', 'ease', ':', ',', '60', '200', 'walk:60', 'run:40:elderly', 'kick:20:any:36', 'linear', 'a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'view', 'show', 'm', 'shape.height', '=', '&', '#', '?', '%', '%2', '%E2%82', '+', '.', '-', 'e', '1', '0', '9', 'walk', 'run', 'auto', 'any', 'NaN', 'Infinity', '__proto__', '\u0000', '\uD800', '🏃', 'ä', ' ', '\n', '1e308', '-1e-308', '0x1f', '36', '37'];
     const failures: string[] = [];
     for (let i = 0; i < 3000; i++) {
       const len = Math.floor(rand() * 40);

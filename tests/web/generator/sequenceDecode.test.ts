@@ -1,0 +1,46 @@
+/**
+ * A sequence through the committed decoder under onnxruntime-web in Node: the frame count, finite
+ * values, a root that does not jump at the seams; with a decoder that takes schedules, a
+ * one-segment sequence is the single clip. Set UMCVAE_MODELS_DIR to test another export folder.
+ */
+import { describe, expect, it } from 'vitest';
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import * as ort from 'onnxruntime-web';
+import { FilmBank } from '../../../web/generator/bank';
+import { Decoder } from '../../../web/generator/decoder';
+import { validateManifest } from '../../../web/generator/manifest';
+import { planBatch } from '../../../web/generator/request';
+import { decodeSequence } from '../../../web/generator/sequenceDecode';
+
+const dir = process.env.UMCVAE_MODELS_DIR ?? 'public/models';
+const present = existsSync(join(dir, 'manifest.json')) && existsSync(join(dir, 'decoder.onnx'));
+ort.env.wasm.numThreads = 1;
+
+describe.skipIf(!present)('sequence decoding (onnxruntime-web in Node)', async () => {
+  const manifest = present ? validateManifest(JSON.parse(readFileSync(join(dir, 'manifest.json'), 'utf8'))) : (null as never);
+  const read = (f: string) => new Uint8Array(readFileSync(join(dir, f)));
+  const bank = present ? FilmBank.fromBytes(read(manifest.film_bank.file), manifest) : (null as never);
+  const decoder = present ? await Decoder.create(ort, read(manifest.decoder.file), manifest) : (null as never);
+  const C = manifest?.pose.channels ?? 0;
+
+  it('decodes walk:60, wave-right-hand:60, run:40 into 160 frames whose root moves continuously', async () => {
+    const segments = [{ action: 'walk', frames: 60 }, { action: 'wave-right-hand', frames: 60 }, { action: 'run', frames: 40 }];
+    const r = await decodeSequence(decoder, manifest, bank, { action: 'walk', length: 160, seed: 7, count: 1, sequence: { segments, transition: 12 } });
+    expect(r.mode).toBe(decoder.takesSchedules ? 'schedule' : 'segments');
+    expect(r.motion.dims).toEqual([1, 160, C]);
+    const root = C - 3;
+    const step = (t: number) => Math.hypot(r.motion.data[t * C + root]! - r.motion.data[(t - 1) * C + root]!, r.motion.data[t * C + root + 2]! - r.motion.data[(t - 1) * C + root + 2]!);
+    let inside = 0;
+    for (let t = 1; t < 160; t++) if (t !== 60 && t !== 120) inside = Math.max(inside, step(t));
+    expect(Math.max(step(60), step(120))).toBeLessThanOrEqual(1.5 * inside + 1e-3);
+  });
+
+  it.skipIf(!decoder?.takesSchedules)('a one-segment sequence is the single clip within 1e-5', async () => {
+    const single = await decoder.run(planBatch(manifest, bank, { action: 'run', length: 50, seed: 3, count: 2 }));
+    const one = await decodeSequence(decoder, manifest, bank, { action: 'run', length: 50, seed: 3, count: 2, sequence: { segments: [{ action: 'run', frames: 50 }], transition: 12 } });
+    let worst = 0;
+    for (let i = 0; i < single.data.length; i++) worst = Math.max(worst, Math.abs(single.data[i]! - one.motion.data[i]!));
+    expect(worst).toBeLessThan(1e-5);
+  });
+});
