@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rebuilds every artifact of the project from the raw motion capture, in order (about 4 hours on
-# 2 CPU cores; each step can also be run alone, see README "Rebuilding every artifact").
+# a 2-core CPU; each step can also be run alone, see the README).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/venv.sh
@@ -12,11 +12,7 @@ if $py -c "import anny" 2>/dev/null; then                          # the body ne
 else
   echo "anny not installed: keeping the committed public/models/body.glb (pip install -r export/requirements-body.txt to rebuild it)"
 fi
-step $py -m umcvae.train --config export/configs/bandai10_phase1.json --name bandai10_v2   # phase 1 (stopped by hand at 1,315 steps in session 1)
-step $py -m umcvae.train --config export/configs/bandai10_phase2.json                        # phase 2 -> export/checkpoints/phases/
-step $py -m umcvae.train --config export/configs/bandai10_phase3.json                        # phase 3 -> export/checkpoints/phases/
-step $py -m umcvae.train --config export/configs/bandai10_phase4.json                        # phase 4 -> export/checkpoints/phases/
-step $py -m umcvae.train --config export/configs/bandai10.json                               # phase 5 -> export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.train --config export/configs/bandai10.json    # the shipped model, one run from scratch (90 min) -> export/checkpoints/umcvae_bandai10.pt
 step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --entry sequence --per-group 0
 step $py -m umcvae.export
 step $py -m umcvae.parity

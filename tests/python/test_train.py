@@ -79,18 +79,11 @@ def test_resume_gives_the_same_next_step_loss(dataset, tmp_path):
     assert nxt == ref_losses[3:5]
 
 
-def test_second_phase_starts_from_a_checkpoint_and_adds_up(dataset, tmp_path):
-    first = Trainer(small_config(dataset, max_steps=3), str(tmp_path / "p1"), quiet=True)
-    first.fit()
+def test_a_run_releases_one_phase_with_its_steps_and_minutes(dataset, tmp_path):
     release = str(tmp_path / "release.pt")
-    cfg = small_config(dataset, max_steps=2, init_from=str(tmp_path / "p1" / "checkpoint.pt"),
-                       release_checkpoint=release)
-    second = Trainer(cfg, str(tmp_path / "p2"), quiet=True)
-    for k, v in first.model.state_dict().items():
-        assert torch.equal(v, second.model.state_dict()[k])
-    second.fit()
+    Trainer(small_config(dataset, max_steps=3, release_checkpoint=release), str(tmp_path / "p1"), quiet=True).fit()
     rel = torch.load(release, weights_only=True)
-    assert rel["steps"] == 5 and [p["steps"] for p in rel["phases"]] == [3, 2]
+    assert rel["steps"] == 3 and [p["steps"] for p in rel["phases"]] == [3]
     assert set(rel) >= {"config", "model", "train_minutes", "final_losses", "dataset"}
 
 
@@ -137,12 +130,12 @@ def test_shipped_configs_parse():
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
     rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    # the shipped model's phases chain through files: phases 3, 4 and 5 start from committed releases
-    chain = ("bandai10_phase2.json", "bandai10_phase3.json", "bandai10_phase4.json", "bandai10.json")
-    for earlier, later in zip(chain, chain[1:]):
-        assert cfgs[earlier].train.release_checkpoint == cfgs[later].train.init_from, later
-    for n in chain[1:]:
-        assert os.path.exists(os.path.join(REPO, cfgs[n].train.init_from)), n
+    # the shipped model is one from-scratch run within the 150-minute budget, released where the page's export reads
+    shipped = cfgs["bandai10.json"].train
+    assert shipped.minutes is not None and shipped.minutes <= 150
+    assert shipped.release_checkpoint == "export/checkpoints/umcvae_bandai10.pt"
+    with pytest.raises(ValueError, match="init_from"):
+        Config.from_dict({"train": {"init_from": "x.pt"}})
     assert cfgs["bandai10.json"].train.lambda_agnostic > 0 and cfgs["bandai10.json"].train.prior_z_rate > 0
     with pytest.raises(ValueError, match="prior_z_rate"):
         Config.from_dict({"train": {"prior_z_rate": 1.5}})
@@ -222,20 +215,3 @@ def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
     trainer.fit()
     assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
     assert "prior_spectrum" in trainer.last_losses
-
-
-def test_init_from_may_switch_on_a_growable_field_and_nothing_else(dataset, tmp_path):
-    first = Trainer(small_config(dataset, max_steps=2), str(tmp_path / "p1"), quiet=True)
-    first.fit()
-    ckpt = str(tmp_path / "p1" / "checkpoint.pt")
-    grown_cfg = small_config(dataset, max_steps=1, init_from=ckpt)
-    grown_cfg.model = dataclasses.replace(grown_cfg.model, latent_time_modulation=True)
-    grown = Trainer(grown_cfg, str(tmp_path / "p2"), quiet=True)
-    for k, v in first.model.state_dict().items():
-        assert torch.equal(v, grown.model.state_dict()[k])
-    assert not grown.model.decoder.modulated_time_to_input.weight.any()
-    grown.fit()
-    other = small_config(dataset, max_steps=1, init_from=ckpt)
-    other.model = dataclasses.replace(other.model, latent_dim=128, decoder_hidden=128)
-    with pytest.raises(ValueError, match=r"another model config \(differs in \['decoder_hidden', 'latent_dim'\]"):
-        Trainer(other, str(tmp_path / "p3"), quiet=True)

@@ -69,29 +69,3 @@ def test_compute_losses_uses_it_only_on_prior_rows():
         TrainConfig(prior_loss="fft")
     blind = compute_losses({**out, "from_prior": None}, motion, TrainConfig(body=None, phase_blind_hz=1.0))
     assert blind["pose"].item() < 1e-10  # both rows' error is only a shift of a 1.25 Hz wave
-
-
-class ChannelsAsVertices(torch.nn.Module):
-    """A stand-in body: the first 3k pose channels as k vertex positions."""
-
-    def forward(self, pose):
-        return pose[..., :3].reshape(*pose.shape[:2], 1, 3)
-
-
-def test_vertex_spectrum_loss_is_blind_to_the_phase_of_a_swing_not_to_its_size():
-    motion = wave(channels=5)
-    out = {"recon": torch.roll(motion, 7, dims=1), "mu": torch.zeros(1, 4), "logvar": torch.zeros(1, 4),
-           "from_prior": None}
-    kw = dict(body=None, phase_blind_hz=1.0, vertex_frames=0)
-    l2 = compute_losses(out, motion, TrainConfig(**kw), ChannelsAsVertices())
-    spec = compute_losses(out, motion, TrainConfig(**kw, vertex_loss="spectrum"), ChannelsAsVertices())
-    assert l2["vertex"].item() > 0.5 and spec["vertex"].item() < 1e-10
-    still = compute_losses({**out, "recon": torch.zeros_like(motion)}, motion,
-                           TrainConfig(**kw, vertex_loss="spectrum"), ChannelsAsVertices())
-    assert still["vertex"].item() > 0.1  # a limb that does not swing is still wrong
-    with pytest.raises(ValueError, match="vertex_frames 0"):
-        TrainConfig(vertex_loss="spectrum", phase_blind_hz=1.0)
-    with pytest.raises(ValueError, match="phase_blind_hz > 0"):
-        TrainConfig(vertex_loss="spectrum", vertex_frames=0)
-    with pytest.raises(ValueError, match="vertex_loss"):
-        TrainConfig(vertex_loss="fft")

@@ -1,0 +1,124 @@
+"""The training config: every hyper-parameter of a run (TrainConfig) and the file that holds it
+with the model's (Config, load_config); paths in it are relative to the repository root."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from dataclasses import dataclass, field
+
+from umcvae.model import ModelConfig
+
+REPO_ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+
+
+@dataclass
+class TrainConfig:
+    """Every training hyper-parameter with its default (paths relative to the repo root)."""
+
+    dataset: str = "data/bandai10.npz"
+    dataset_name: str = "bandai10"
+    body: str | None = "public/models/body.glb"  # null: no vertex loss
+    seed: int = 0
+    batch_size: int = 32
+    mirror: bool = True  # random left/right mirroring of train windows (labels swapped)
+    canonical_windows: bool = True  # each window re-based to start at the origin facing +Z
+    max_steps: int = 7000  # the LR schedule's length when no time budget is given
+    minutes: float | None = None  # wall-clock budget: the schedule is fitted to it (see plan_steps)
+    calibration_steps: int = 20  # steps timed to turn `minutes` into a planned step count
+    replan_every: int = 500  # with `minutes`: re-fit the planned steps to the recent step rate
+    lr: float = 5e-4  # 1e-3 let the FiLM parameters drift far from the scale of z
+    min_lr_ratio: float = 0.05  # cosine decay to lr * min_lr_ratio
+    warmup_steps: int = 200
+    weight_decay: float = 0.01
+    grad_clip: float = 1.0
+    lambda_pose: float = 1.0
+    lambda_vertex: float = 1.0
+    # KL summed over latent dims, mean over the batch, weighed as in ACTOR (method-notes).
+    # 2e-4 was tried first: the posterior collapsed (KL ~19 nats) and the pose loss plateaued.
+    lambda_kl: float = 1e-5
+    # Fraction of windows decoded from a prior z instead of the encoder's (UMCVAE.forward). Without
+    # it the decoder read the action from z: 93% recognizer accuracy on reconstructions
+    # but ~51% on generations from z ~ N(0, I) + a bank entry.
+    prior_z_rate: float = 0.0
+    # The loss of those windows: "l2" (pose and vertex L2 to the window, as the others) or
+    # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
+    # phase that a prior z cannot know; no vertex loss on them).
+    prior_loss: str = "l2"
+    # > 0: the other windows' pose loss compares temporal spectrum bins at or above this frequency
+    # by magnitude only (train_utils.prior_loss.spectral_pose_loss): z fixes the phase of the slow
+    # motion but not of a wave's oscillation, whose L2 optimum is no oscillation. 0: pose L2.
+    phase_blind_hz: float = 0.0
+    # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
+    # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
+    lambda_agnostic: float = 0.0
+    vertex_subset: int = 384  # fixed vertices (farthest-point sampled on the rest body)
+    vertex_frames: int = 8  # frames per window the vertex loss skins (random each step); 0 = all
+    log_every: int = 10
+    checkpoint_minutes: float = 3.0
+    num_threads: int = 0  # 0: os.cpu_count() (shared among torchrun processes)
+    fixed_windows: int = 0  # > 0: train on this many fixed windows (overfit tests)
+    release_checkpoint: str | None = None  # weights-only checkpoint written at the end
+
+    def __post_init__(self):
+        for name in ("batch_size", "max_steps", "log_every", "calibration_steps", "replan_every"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")
+        for name in ("lr", "checkpoint_minutes"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
+        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
+                     "warmup_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows", "phase_blind_hz"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
+        if not 0 <= self.prior_z_rate <= 1:
+            raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
+        if self.prior_loss not in ("l2", "spectrum"):
+            raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
+        if not 0 <= self.min_lr_ratio <= 1:
+            raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
+        if self.minutes is not None and not self.minutes > 0:
+            raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
+
+
+@dataclass
+class Config:
+    name: str = "run"
+    model: ModelConfig = field(default_factory=ModelConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "model": self.model.to_dict(), "train": dataclasses.asdict(self.train)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Config":
+        unknown = sorted(set(d) - {"name", "model", "train", "comment"})
+        if unknown:
+            raise ValueError(f"unknown config key(s) {unknown}; allowed top-level keys: name, model, train, comment")
+        train = dict(d.get("train", {}))
+        t_known = {f.name for f in dataclasses.fields(TrainConfig)}
+        bad = sorted(set(train) - t_known)
+        if bad:
+            raise ValueError(f"unknown train config key(s) {bad}; known keys: {sorted(t_known)}")
+        return cls(name=d.get("name", "run"), model=ModelConfig.from_dict(dict(d.get("model", {}))),
+                   train=TrainConfig(**train))
+
+
+def load_config(path: str) -> Config:
+    with open(path) as f:
+        try:
+            d = json.load(f)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not valid JSON ({e})") from None
+    try:
+        return Config.from_dict(d)
+    except (ValueError, TypeError) as e:
+        raise ValueError(f"{path}: {e}") from None
+
+
+def repo_path(p: str) -> str:
+    return p if os.path.isabs(p) else os.path.join(REPO_ROOT, p)
+
+
+def repo_path(p: str) -> str:
+    return p if os.path.isabs(p) else os.path.join(REPO_ROOT, p)

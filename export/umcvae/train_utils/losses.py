@@ -1,0 +1,59 @@
+"""The training loss (paper 3.2): L = l_pr * L_pr + l_vr * L_vr + l_kl * L_kl, with the prior-z
+windows' phase-blind loss and the phase-blind pose loss of train_utils.prior_loss."""
+from __future__ import annotations
+
+import torch
+
+from umcvae.train_utils.config import TrainConfig
+
+
+def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
+    """KL(q(z|X) || N(0, I)) summed over latent dims, mean over the batch."""
+    return (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(dim=1)).mean()
+
+
+def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None) -> dict:
+    """Pose L2 on the 147 channels, vertex L2 through the body's skinning, KL; mean squared errors
+    as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
+    tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
+    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
+    recon = out["recon"]
+    if tc.phase_blind_hz > 0:
+        from umcvae.skeleton import DEFAULT_FPS
+        from umcvae.train_utils.prior_loss import phase_bins_for, spectral_pose_loss
+        bins = phase_bins_for(tc.phase_blind_hz, motion.shape[1], DEFAULT_FPS)
+        row_pose = lambda r, m: spectral_pose_loss(r, m, bins)  # noqa: E731
+    else:
+        row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
+    keep = None  # rows under the pose loss and vertex L2 (None: all)
+    if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
+        from umcvae.train_utils.prior_loss import shift_invariant_loss
+        prior = out["from_prior"]
+        keep = ~prior
+        spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
+    if keep is None:
+        pose = row_pose(recon, motion).mean()
+    else:
+        pose = row_pose(recon[keep], motion[keep]).sum() / len(keep)
+        recon, motion = recon[keep], motion[keep]
+    losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
+    total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
+    if keep is not None:
+        losses["prior_spectrum"] = spectrum
+        total = total + tc.lambda_pose * spectrum
+    if vertex_body is not None and tc.lambda_vertex > 0 and len(motion):
+        if 0 < tc.vertex_frames < motion.shape[1]:
+            # Skinning every frame costs more than the rest of the step on 2 cores (measured
+            # 0.66 s of LBS for 32 x 64 frames); a random subset of frames per window is an
+            # unbiased estimate of the same mean at 1/8 of the cost.
+            frames = torch.rand(motion.shape[:2]).argsort(dim=1)[:, : tc.vertex_frames]
+            pick = lambda x: torch.gather(x, 1, frames[..., None].expand(-1, -1, x.shape[-1]))  # noqa: E731
+            motion, recon = pick(motion), pick(recon)
+        with torch.no_grad():
+            target = vertex_body(motion)
+        losses["vertex"] = torch.mean((vertex_body(recon) - target) ** 2)
+        if keep is not None:
+            losses["vertex"] = losses["vertex"] * len(motion) / len(keep)
+        total = total + tc.lambda_vertex * losses["vertex"]
+    losses["total"] = total
+    return losses

@@ -1,0 +1,49 @@
+"""A run's random state and its release: what a checkpoint holds besides weights and optimizer."""
+from __future__ import annotations
+
+import os
+import random
+
+import numpy as np
+import torch
+
+from umcvae.io_utils import atomic_torch_save, load_checkpoint
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def rng_state() -> dict:
+    """Tensors and plain containers only (a weights-only load reads them): numpy's key array as a list."""
+    kind, keys, pos, has_gauss, gauss = np.random.get_state()
+    return {"torch": torch.get_rng_state(), "numpy": (kind, keys.tolist(), int(pos), int(has_gauss), float(gauss)),
+            "python": random.getstate()}
+
+
+def set_rng_state(s: dict) -> None:
+    torch.set_rng_state(s["torch"])
+    np.random.set_state(tuple(s["numpy"]))  # older run checkpoints hold np.random.get_state() itself
+    random.setstate(s["python"])
+
+
+def release_dict(state: dict) -> dict:
+    """Weights only: what export, evaluation and the bank need (one run: its steps and minutes)."""
+    minutes = round(state["elapsed_s"] / 60, 2)
+    phases = [{"name": state["config"]["name"], "steps": state["step"], "minutes": minutes}]
+    return {"config": state["config"], "model": state["model"], "steps": state["step"],
+            "train_minutes": minutes, "phases": phases,
+            "final_losses": state.get("last_losses"),
+            "dataset": state["config"]["train"]["dataset_name"], "fps": state.get("fps", 20),
+            "action_names": state.get("action_names"), "style_names": state.get("style_names"),
+            "dataset_sha256": state.get("dataset_sha256"), "train_clips": state.get("train_clips")}
+
+
+def write_release(run_dir: str, out: str) -> dict:
+    state = load_checkpoint(os.path.join(run_dir, "checkpoint.pt"), "a training run checkpoint (--release RUN_DIR)",
+                            keys=("config", "model", "step", "elapsed_s"))
+    rel = release_dict(state)
+    atomic_torch_save(rel, out)
+    return rel

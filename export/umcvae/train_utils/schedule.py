@@ -1,0 +1,23 @@
+"""The learning-rate schedule and the step count a wall-clock budget buys."""
+from __future__ import annotations
+
+import math
+
+from umcvae.train_utils.config import TrainConfig
+
+
+def learning_rate(step: int, planned_steps: int, tc: TrainConfig) -> float:
+    """Linear warm-up, then cosine decay to lr * min_lr_ratio at planned_steps."""
+    if step < tc.warmup_steps:
+        return tc.lr * (step + 1) / tc.warmup_steps
+    progress = min(1.0, (step - tc.warmup_steps) / max(1, planned_steps - tc.warmup_steps))
+    return tc.lr * (tc.min_lr_ratio + (1 - tc.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress)))
+
+
+def plan_steps(tc: TrainConfig, seconds_per_step: float | None, step: int = 0, elapsed_s: float = 0.0) -> int:
+    """The step count the schedule runs over: max_steps, or what `minutes` buys if fewer
+    (the steps done so far plus the rest of the budget at the measured rate)."""
+    if tc.minutes is None or seconds_per_step is None:
+        return tc.max_steps
+    more = int(max(0.0, tc.minutes * 60 - elapsed_s) / seconds_per_step)
+    return max(step + 1, min(tc.max_steps, step + more))
