@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Browser end-to-end tests: build the site, serve it with `vite preview` on 127.0.0.1:4173,
 # run tests/e2e/studio.e2e.mjs in headless Chromium (/usr/bin/chromium), stop the server;
-# then issue 8's tests/e2e/share.e2e.mjs (it serves dist/ itself).
+# then issue 8's tests/e2e/share.e2e.mjs and issue 17's tests/e2e/sequence.e2e.mjs (they serve dist/
+# themselves).
 # Screenshots land in test-results/ (git-ignored).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,4 +32,6 @@ E2E_URL="http://127.0.0.1:$PORT/" node tests/e2e/studio.e2e.mjs || status=1
 if [[ -f tests/e2e/share.e2e.mjs ]]; then
   E2E_DIST=dist node tests/e2e/share.e2e.mjs || status=1
 fi
+# Issue 17's action sequences (the link, seams, timeline, exports) serve dist/ themselves too.
+E2E_DIST=dist node tests/e2e/sequence.e2e.mjs || status=1
 exit "$status"

@@ -17,6 +17,7 @@ import { bindKeyboard } from './ui/keyboard';
 import { LoadingOverlay } from './ui/loading';
 import { ControlPanel } from './ui/panel';
 import { Playbar } from './ui/playbar';
+import { Timeline } from './ui/timeline';
 import { MOTION_KEYS } from './ui/requests';
 import { StateStore, type StateKey } from './ui/store';
 import { throttle } from './ui/throttle';
@@ -175,6 +176,9 @@ async function start(): Promise<void> {
   const notices = new NoticeBox();
   notices.show([...parsed.notices, ...bodyNotice]);
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
+  const timeline = new Timeline({ store, manifest, clock: viewer.clock, labels: () => viewport.querySelectorAll<HTMLElement>('.label3d') });
+  app.append(timeline.el);
+  timeline.start();
   // shaders compile while the model still loads (should that fail, the first frame compiles them)
   const warm = viewer.warmUp().then(() => void (hook.timings.view = performance.now()), () => undefined);
   let generator: MotionGenerator;

@@ -92,7 +92,7 @@ function nameParts(input: ExportInput): { action: string; seed: number; style?: 
   const { motions, manifest } = input;
   const actions = new Set(motions.samples.map((s) => s.action));
   const first = motions.samples[0];
-  const action = actions.size === 1 && first ? (manifest.actions[first.action]?.name ?? 'motion') : 'review';
+  const action = first?.sequence ? 'sequence' : actions.size === 1 && first ? (manifest.actions[first.action]?.name ?? 'motion') : 'review';
   const styles = new Set(motions.samples.map((s) => s.style));
   const style = styles.size === 1 && first && first.style !== null ? manifest.styles[first.style]?.name : undefined;
   return { action, seed: motions.request.seed, style, lengthFrames: motions.dims[1] };
