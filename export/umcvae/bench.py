@@ -33,9 +33,10 @@ def decoder_flops(cfg, batch: int, frames: int) -> float:
     e = cfg.time_encoding_dim
     per_frame = cfg.decoder_gru_layers * gru_step + 2 * e * h + 2 * h * p
     per_call = 2 * d * h
-    if cfg.latent_time_modulation:  # z' -> E scales once, then [T, E] x E -> H
-        per_frame += e + 2 * e * h
-        per_call += 2 * d * e
+    if cfg.decoder_input == "mlp":  # two more Linears per frame
+        per_frame += 2 * 2 * h * h
+    if cfg.decoder_initial_state:  # z' -> every GRU's first state, once
+        per_call += 2 * d * h * cfg.decoder_gru_layers
     return batch * (frames * per_frame + per_call)
 
 

@@ -16,7 +16,8 @@ default). `--probe` adds, at each report, the per-module gradient norms and how 
 windows' temporal spectrum a ridge regression from z recovers (R^2 of the real and imaginary parts
 of the 1-4 Hz bins of the ankle and wrist channels): whether z carries the phase of a step or a swing.
     generate CKPT  the full CVAE (a release or run checkpoint) on every action: 16 training windows per
-                 action, decoded from z ~ N(0, I) with each window's FiLM parameters (the bank's path);
+                 action, decoded from z ~ N(0, I) with each window's FiLM parameters (the bank's path:
+                 "prior") and from z = mu of the window ("recon");
                  each action's limb speed (ankles for locomotion, wrists otherwise) and steps per second
                  as ratios to the real windows (umcvae.evaluate.dynamics), in seconds: a check during
                  training. The full measure is `python -m umcvae.evaluate` (its dynamics table).
@@ -188,11 +189,13 @@ def generate_rung(checkpoint: str, data_path: str, body_path: str, per_action: i
     a = torch.from_numpy(d["action"][idx]).long()
     with torch.no_grad():
         gamma, beta = model.modulation(x, a)
-        gen = model.generate(gamma, beta, WINDOW, torch.Generator().manual_seed(seed))
+        paths = {"prior": model.generate(gamma, beta, WINDOW, torch.Generator().manual_seed(seed)),
+                 "recon": model(x, a)["recon"]}
     joints = JointsFromPoses(body_path)
     real = dynamics(joints(x.numpy()), a.numpy(), names)
-    return {k: ({m: round(v, 3) for m, v in r.items()} if isinstance(r, dict) else round(r, 3))
-            for k, r in ratios_to_real(dynamics(joints(gen.numpy()), a.numpy(), names), real).items()}
+    rounded = lambda r: {m: round(v, 3) for m, v in r.items()} if isinstance(r, dict) else round(r, 3)  # noqa: E731
+    return {path: {k: rounded(r) for k, r in ratios_to_real(dynamics(joints(m.numpy()), a.numpy(), names), real).items()}
+            for path, m in paths.items()}
 
 
 @command

@@ -9,7 +9,7 @@ The classes map onto the boxes of Fig. 2:
     ActionBias                    the "w/o FiLM" ablation: ACTOR's per-action bias (gamma = 1)
     TemporalDecoder               z, gamma, beta, T -> motion   time encoding, Linear, 4 GRUs,
                                   latent reinforcement (z ADDED to the inputs of GRUs 2..4),
-                                  optionally the latent time modulation (ours)
+                                  optionally the dynamics switches (ours, see ModelConfig)
     UMCVAE                        the whole CVAE used for training
     model_config_of               a checkpoint's model config, with the defaults of older files
 
@@ -87,10 +87,6 @@ class ModelConfig:
     time_encoding_dim: int = 256
     time_encoding_max_period: float = 10000.0
     latent_reinforcement: bool = True  # ablation "w/o LR" sets False
-    # Ours, not the paper's (off by default; on from phase 5 of the shipped model): the time
-    # encoding is also scaled per channel by a Linear of z', so z' picks the amplitude and phase of
-    # each sin/cos pair (a*sin + b*cos) instead of only adding a constant to it; see TemporalDecoder.
-    latent_time_modulation: bool = False
     # Ours, off for the paper's decoder (docs/experiments.md has the measured effect of each):
     # "mlp": the GRUs' input is a per-frame MLP (two GELU layers) of [z'; TE(t)], not one Linear,
     # so z' and t interact nonlinearly before the recurrence (the fast-learning per-frame path).
@@ -348,11 +344,6 @@ class TemporalDecoder(nn.Module):
     reinforcement ADDS the unmodulated z to the inputs of GRU layers 2, 3 and 4, keeping the
     decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
     so that a traced/ONNX graph keeps T dynamic.
-
-    Latent time modulation (cfg.latent_time_modulation, ours): the first GRU's input also gets
-    W_m (s(z') * TE(t)), s a Linear of z'. Without it z' only adds a constant to the sinusoids, the
-    same for every sample; with it z' weights each sin/cos pair, i.e. chooses per frequency an
-    amplitude and a phase. W_m starts at zero.
     """
 
     def __init__(self, cfg: ModelConfig):
@@ -372,11 +363,6 @@ class TemporalDecoder(nn.Module):
             if cfg.decoder_residual else None
         self.initial_state = nn.Linear(cfg.latent_dim, cfg.decoder_hidden * cfg.decoder_gru_layers) \
             if cfg.decoder_initial_state else None
-        self.latent_time_modulation = cfg.latent_time_modulation
-        if cfg.latent_time_modulation:  # see the class docstring; W_m = 0 keeps a grown model's function
-            self.z_to_time_scale = nn.Linear(cfg.latent_dim, cfg.time_encoding_dim)
-            self.modulated_time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
-            nn.init.zeros_(self.modulated_time_to_input.weight)
         self.grus = nn.ModuleList(
             nn.GRU(cfg.decoder_hidden, cfg.decoder_hidden, batch_first=True)
             for _ in range(cfg.decoder_gru_layers)
@@ -402,8 +388,6 @@ class TemporalDecoder(nn.Module):
         te = self.time_encoding(length)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
-        if self.latent_time_modulation:  # [B, 1, E] * [1, T, E]: z' sets each sin/cos pair's weights
-            h = h + self.modulated_time_to_input(per_frame(self.z_to_time_scale(z_mod)) * te[None, :, :])
         if self.input_mlp is not None:
             h = self.input_mlp(h)
         h0 = None
@@ -491,10 +475,10 @@ def count_parameters(module: nn.Module) -> int:
 
 
 # Fields added after checkpoints were committed, with the value those checkpoints were trained with.
-_OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False, "latent_time_modulation": False}
-# Fields a training run may switch on when it starts from a checkpoint without them (train.init_from):
-# their modules start as the identity, so the grown model computes the checkpoint's function.
-GROWABLE_FIELDS = ("latent_time_modulation",)
+_OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False}
+# Fields removed since (options no shipped or ablation model uses; docs/experiments.md): a checkpoint
+# that has one at this value is read without it, any other value is a model this code cannot build.
+_RETIRED_FIELDS = {"latent_time_modulation": False}
 
 
 def model_config_of(ckpt: dict) -> ModelConfig:
@@ -502,6 +486,10 @@ def model_config_of(ckpt: dict) -> ModelConfig:
     cfg_dict = dict(ckpt["config"]["model"] if "model" in ckpt["config"] else ckpt["config"])
     for key, value in _OLDER_CHECKPOINT_DEFAULTS.items():
         cfg_dict.setdefault(key, value)
+    for key, value in _RETIRED_FIELDS.items():
+        if key in cfg_dict and cfg_dict.pop(key) != value:
+            raise ValueError(f"the checkpoint's model uses {key}, an option this code no longer has "
+                             "(docs/experiments.md names the commit that does)")
     return ModelConfig.from_dict(cfg_dict)
 
 

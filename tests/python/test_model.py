@@ -141,13 +141,10 @@ def test_film_generator_starts_near_identity(model):
     assert (gamma - 1).abs().mean() < 0.5
 
 
-@pytest.mark.parametrize("latent_time_modulation", [False, True])
-def test_decoder_exports_to_onnx_with_dynamic_length(tmp_path, latent_time_modulation):
+def test_decoder_exports_to_onnx_with_dynamic_length(tmp_path):
     ort = pytest.importorskip("onnxruntime")
     torch.manual_seed(0)
-    dec = TemporalDecoder(ModelConfig(latent_time_modulation=latent_time_modulation)).eval()
-    if latent_time_modulation:  # its projection starts at zero: give the branch something to export
-        torch.nn.init.normal_(dec.modulated_time_to_input.weight, std=0.05)
+    dec = TemporalDecoder(ModelConfig()).eval()
     path = str(tmp_path / "decoder.onnx")
     args = (torch.zeros(1, D), torch.ones(1, D), torch.zeros(1, D), length_tensor(60))
     torch.onnx.export(dec, args, path, dynamo=False, opset_version=17,
@@ -178,21 +175,12 @@ def test_config_rejects_unknown_keys_and_bad_values():
     assert cfg == ModelConfig()
 
 
-def test_latent_time_modulation_starts_as_the_plain_decoder_and_lets_z_pick_the_phase():
-    torch.manual_seed(0)
-    plain = TemporalDecoder(ModelConfig()).eval()
-    grown = TemporalDecoder(ModelConfig(latent_time_modulation=True)).eval()
-    missing = grown.load_state_dict(plain.state_dict(), strict=False).missing_keys
-    assert sorted(missing) == ["modulated_time_to_input.weight", "z_to_time_scale.bias", "z_to_time_scale.weight"]
-    z, gamma, beta = torch.randn(2, D), torch.ones(2, D), torch.zeros(2, D)
-    with torch.no_grad():
-        assert torch.equal(plain(z, gamma, beta, length_tensor(48)), grown(z, gamma, beta, length_tensor(48)))
-        # with a non-zero projection the time encoding's input to the GRUs varies with z, not only
-        # by a constant: two z differ by a signal that changes over time
-        torch.nn.init.normal_(grown.modulated_time_to_input.weight, std=0.05)
-        te = grown.time_encoding(length_tensor(48))
-        delta = grown.modulated_time_to_input(grown.z_to_time_scale(z)[:, None, :] * te[None])
-    assert (delta[0] - delta[1]).std(dim=0).mean() > 1e-3
+def test_a_retired_option_is_read_at_its_no_op_value_and_refused_otherwise():
+    from umcvae.model import model_config_of
+    cfg = ModelConfig().to_dict()
+    assert model_config_of({"config": {"model": {**cfg, "latent_time_modulation": False}}}) == ModelConfig()
+    with pytest.raises(ValueError, match="latent_time_modulation"):
+        model_config_of({"config": {"model": {**cfg, "latent_time_modulation": True}}})
 
 
 DYNAMICS_SWITCHES = {"aage_readout": "all_steps", "aage_window_skip": True, "decoder_input": "mlp",
