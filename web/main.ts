@@ -174,7 +174,6 @@ async function start(): Promise<void> {
   // the user's SMPL body is under SMPL's licence, not ours: say so where the visitor looks
   const bodyNotice: Notice[] = body.user ? [`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`] : [];
   const notices = new NoticeBox();
-  notices.show([...parsed.notices, ...bodyNotice]);
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
   const timeline = new Timeline({ store, manifest, clock: viewer.clock, labels: () => viewport.querySelectorAll<HTMLElement>('.label3d') });
   app.append(timeline.el);
@@ -189,6 +188,7 @@ async function start(): Promise<void> {
   }
   await warm;
   loading.setMessage('Generating the first motion…');
+  notices.show([...parsed.notices, ...bodyNotice]); // now, not under the loading card: they time out
 
   const generations = new Generations({
     store,
