@@ -2,7 +2,7 @@
 // Page benchmark: where the studio's click-to-motion time and start-up go, in headless Chromium
 // (/usr/bin/chromium, SwiftShader) on the built site served by `vite preview`.
 //
-//   npm run bench:page [-- --runs 10] [--rounds 2] [--baseline <git ref>] [--no-build] [--out docs/page-bench.md]
+//   npm run bench:page [-- --runs 10] [--rounds 2] [--baseline <git ref>] [--target <git ref>] [--no-build] [--out docs/page-bench.md]
 //
 // Per site and round: a first visit and a reload in a fresh profile with a disk cache (start-up
 // phases from __studio.timings, bytes downloaded); then, in a fresh browser context, a Chrome performance trace (Playwright's CDP
@@ -10,7 +10,7 @@
 // (web/perf/stages.ts measures, read back from the trace by scripts/page-bench/trace.mjs), then
 // a 2-second scripted mouse drag of each live slider (frames and motions per second, frame gaps,
 // main-thread tasks). With --baseline, that ref is built from a git worktree and measured in the
-// same run, site after site in every round, so both see the same machine load. Prints the tables
+// same run (with --target, a ref instead of the working tree), site after site in every round, so both see the same machine load. Prints the tables
 // and writes them to --out (Markdown); the raw numbers go to test-results/page-bench/.
 import { chromium } from 'playwright-core';
 import { execFileSync, spawn } from 'node:child_process';
@@ -30,6 +30,7 @@ const opt = (name, fallback) => {
 const RUNS = Number(opt('runs', 10));
 const ROUNDS = Number(opt('rounds', 2));
 const BASELINE = opt('baseline', null);
+const TARGET = opt('target', null);
 const REPORT = resolve(ROOT, opt('out', 'docs/page-bench.md'));
 const BUILD = !argv.includes('--no-build');
 const COUNTS = [1, 4];
@@ -45,9 +46,9 @@ function build(cwd) {
   execFileSync(process.execPath, [join(cwd, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'warn'], { cwd, stdio: 'inherit' });
 }
 
-/** A checkout of `ref` in a git worktree under test-results/ (node_modules linked), built. */
-function baselineCheckout(ref) {
-  const dir = join(OUT, 'baseline-src');
+/** A checkout of `ref` in a git worktree under test-results/page-bench/<name> (node_modules linked), built. */
+function checkout(ref, name) {
+  const dir = join(OUT, name);
   if (existsSync(dir)) execFileSync('git', ['worktree', 'remove', '--force', dir], { cwd: ROOT, stdio: 'ignore' });
   rmSync(dir, { recursive: true, force: true });
   execFileSync('git', ['worktree', 'add', '--detach', dir, ref], { cwd: ROOT, stdio: 'ignore' });
@@ -246,15 +247,15 @@ const chromiumVersion = browser.version();
 const servers = [];
 const sites = [];
 try {
-  if (BUILD || !existsSync(join(ROOT, 'dist', 'index.html'))) build(ROOT);
-  const head = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { cwd: ROOT }).toString().trim();
-  const dirty = execFileSync('git', ['status', '--porcelain', '--', 'web', 'index.html', 'vite.config.ts'], { cwd: ROOT }).toString().trim() !== '';
+  const short = (ref) => execFileSync('git', ['rev-parse', '--short', ref], { cwd: ROOT }).toString().trim();
   const roots = [];
-  if (BASELINE) {
-    const ref = execFileSync('git', ['rev-parse', '--short', BASELINE], { cwd: ROOT }).toString().trim();
-    roots.push({ label: `baseline ${ref}`, cwd: baselineCheckout(BASELINE) });
+  if (BASELINE) roots.push({ label: `baseline ${short(BASELINE)}`, cwd: checkout(BASELINE, 'baseline-src') });
+  if (TARGET) roots.push({ label: `${BASELINE ? 'this change ' : ''}${short(TARGET)}`, cwd: checkout(TARGET, 'target-src') });
+  else {
+    if (BUILD || !existsSync(join(ROOT, 'dist', 'index.html'))) build(ROOT);
+    const dirty = execFileSync('git', ['status', '--porcelain', '--', 'web', 'index.html', 'vite.config.ts'], { cwd: ROOT }).toString().trim() !== '';
+    roots.push({ label: `${BASELINE ? 'this change ' : ''}${short('HEAD')}${dirty ? '+' : ''}`, cwd: ROOT });
   }
-  roots.push({ label: `${BASELINE ? 'this change ' : ''}${head}${dirty ? '+' : ''}`, cwd: ROOT });
   for (const [i, r] of roots.entries()) {
     const { url, server } = await preview(r.cwd, Number(process.env.BENCH_PORT ?? 4290) + i);
     servers.push(server);
@@ -269,7 +270,9 @@ try {
 } finally {
   await browser.close();
   for (const s of servers) s.kill();
-  if (BASELINE && existsSync(join(OUT, 'baseline-src'))) execFileSync('git', ['worktree', 'remove', '--force', join(OUT, 'baseline-src')], { cwd: ROOT, stdio: 'ignore' });
+  for (const name of ['baseline-src', 'target-src']) {
+    if (existsSync(join(OUT, name))) execFileSync('git', ['worktree', 'remove', '--force', join(OUT, name)], { cwd: ROOT, stdio: 'ignore' });
+  }
 }
 
 const load1 = loadavg();
