@@ -1,0 +1,86 @@
+"""How smooth an action sequence is at its seams (umcvae.evaluate.sequences).
+
+- rotation ratio: the largest per-frame joint-rotation change (geodesic angle between frames t-1
+  and t, any joint) at the seams (the frames of each transition window and the seam frame) over
+  the 99th percentile of the same changes inside the segments (3 frames or more from a window);
+  1 means a seam moves like the segments do.
+- jerk (FlowMDM): the third finite difference of joint positions times fps^3, its largest joint
+  per frame (m/s^3); over a 1-second window centred on each seam, Peak Jerk is its maximum and
+  Area Under the Jerk the sum of |jerk - reference| / fps, the reference being real clips' mean
+  jerk; both computed on real 1-second windows too.
+- transition distance (TEACH): the mean joint displacement between the last frame of a segment
+  and the first of the next, pelvis-relative (cm), next to the same step's mean inside segments.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from umcvae.evaluate.sequence_ops import layout, window
+
+FPS = 20.0
+JERK_WINDOW = 20  # frames: 1 s at 20 fps, centred on the seam
+INSIDE_MARGIN = 3
+
+
+def rotation_change(rot: np.ndarray) -> np.ndarray:
+    """rotations [T, J, 3, 3] -> [T - 1, J]: geodesic angle between consecutive frames (rad)."""
+    rel = np.einsum("tjba,tjbc->tjac", rot[:-1], rot[1:])  # R_{t-1}^T R_t
+    cos = (np.trace(rel, axis1=-2, axis2=-1) - 1) / 2
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def seam_frames(frames, transition: int) -> tuple[np.ndarray, np.ndarray]:
+    """Boolean masks over the T - 1 frame changes (change i is frame i -> i + 1): at the seams,
+    and inside the segments."""
+    total = int(np.sum(frames))
+    _, seams = layout(frames, transition)
+    at = np.zeros(total - 1, dtype=bool)
+    near = np.zeros(total - 1, dtype=bool)
+    for seam in seams:
+        lo, hi = window(seam)
+        lo, hi = min(lo, seam[0]), max(hi, seam[0] + 1)
+        at[max(0, lo - 1):hi] = True  # the changes into and inside the window
+        near[max(0, lo - 1 - INSIDE_MARGIN):hi + INSIDE_MARGIN] = True
+    return at, ~near
+
+
+def rotation_ratio(rot: np.ndarray, frames, transition: int) -> float:
+    change = rotation_change(rot)
+    at, inside = seam_frames(frames, transition)
+    return float(change[at].max() / max(np.percentile(change[inside], 99), 1e-9))
+
+
+def jerk(joints: np.ndarray, fps: float = FPS) -> np.ndarray:
+    """joints [..., T, J, 3] -> [..., T - 3]: the largest joint's jerk magnitude per frame (m/s^3).
+    Entry i spans frames i..i+3 (centred at i + 1.5)."""
+    d3 = np.diff(joints, n=3, axis=-3) * fps ** 3
+    return np.linalg.norm(d3, axis=-1).max(axis=-1)
+
+
+def seam_jerk(joints: np.ndarray, frames, reference: float, fps: float = FPS) -> list[tuple[float, float]]:
+    """(Peak Jerk, Area Under the Jerk) over the 1-second window of each seam."""
+    j = jerk(joints, fps)
+    _, seams = layout(frames, 0)
+    out = []
+    for frame, _ in seams:
+        a = max(0, frame - JERK_WINDOW // 2 - 1)  # jerk entries centred in [frame - 10, frame + 10)
+        b = min(len(j), a + JERK_WINDOW)
+        out.append((float(j[a:b].max()), float(np.abs(j[a:b] - reference).sum() / fps)))
+    return out
+
+
+def window_jerk(joints: np.ndarray, reference: float, fps: float = FPS) -> tuple[np.ndarray, np.ndarray]:
+    """Real windows [N, JERK_WINDOW + 3, J, 3] -> (Peak Jerk [N], Area Under the Jerk [N])."""
+    j = jerk(joints, fps)
+    return j.max(axis=1), np.abs(j - reference).sum(axis=1) / fps
+
+
+def transition_distance(joints: np.ndarray, frames) -> tuple[list[float], float]:
+    """(per seam: mean pelvis-relative joint displacement from frame S - 1 to S, cm; the same
+    step's mean over every other frame)."""
+    rel = joints - joints[:, :1]
+    step = np.linalg.norm(np.diff(rel, axis=0), axis=-1).mean(axis=-1) * 100  # [T - 1]
+    _, seams = layout(frames, 0)
+    idx = [frame - 1 for frame, _ in seams]
+    others = np.delete(step, idx)
+    return [float(step[i]) for i in idx], float(others.mean())

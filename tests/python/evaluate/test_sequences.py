@@ -1,0 +1,111 @@
+"""umcvae.evaluate.sequences and its parts: the schedule's placement (the page's), the cross-fade
+baseline's root continuation, the seam measures, and the command end to end on a tiny model."""
+import json
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from umcvae.evaluate import seam_metrics as sm
+from umcvae.evaluate.sequence_ops import crossfade, frame_weights, heading, layout, schedule, segment_spans, to_pose
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+torch.set_num_threads(1)
+
+
+def test_schedule_is_the_pages():
+    """The placement web/generator/schedule.ts tests: centred on the seam, clipped to neighbours."""
+    src, w = frame_weights([60, 60, 40], 12, "smooth")
+    assert len(src) == 160
+    assert [src[i] for i in (0, 53, 54, 65, 66, 159)] == [0, 0, 0, 0, 1, 2]
+    assert w[53] == 0 and w[66] == 0 and 0 < w[54] < w[60] < w[65] < 1
+    assert w[54] + w[65] == pytest.approx(1)
+    assert layout([60, 20, 40], 30)[1] == [(60, 20), (80, 20)]
+    rows = np.array([[1.0], [5.0], [3.0]])
+    s = schedule(rows, [60, 60, 40], 12, "linear")
+    assert s[0, 0] == 1 and s[70, 0] == 5 and s[159, 0] == 3 and 1 < s[60, 0] < 5
+
+
+def walker(frames, yaw, speed, height=0.0):
+    """[frames, 147]: the root turned to `yaw`, walking along its heading; other joints at rest."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.tile(np.eye(3), (frames, 24, 1, 1))
+    rot[:, 0] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    t = np.arange(frames)[:, None]
+    trans = np.hstack((s * speed * t, np.full_like(t, height, dtype=float), c * speed * t))
+    return to_pose(rot, trans)
+
+
+def test_crossfade_continues_the_root_and_heading():
+    frames, tr = [30, 30], 8
+    spans = segment_spans(frames, tr)
+    assert spans == [(0, 34), (26, 60)]
+    parts = [walker(b - a, np.pi / 2, 0.05) if k == 0 else walker(b - a, 0.0, 0.05, 0.1) for k, (a, b) in enumerate(spans)]
+    out = crossfade(parts, frames, tr, "smooth")
+    x, y, z = out[:, 144], out[:, 145], out[:, 146]
+    steps = np.hypot(np.diff(x), np.diff(z))
+    assert np.allclose(steps, 0.05, atol=1e-5)  # no jump, no stop
+    assert np.allclose(z, 0, atol=1e-5)  # the second part was turned to the first's heading (+X)
+    assert y[0] == 0 and y[-1] == pytest.approx(0.1) and np.all(np.diff(y) >= -1e-7)
+    rot0 = out[:, :6].reshape(-1, 2, 3).transpose(0, 2, 1)
+    last = np.column_stack((rot0[-1], np.cross(rot0[-1][:, 0], rot0[-1][:, 1])))
+    assert heading(last) == pytest.approx(np.pi / 2)
+
+
+def test_seam_measures():
+    t = np.arange(40)
+    # one joint turning at a constant rate: every change equal, the ratio is 1
+    angle = 0.05 * t
+    rot = np.tile(np.eye(3), (40, 24, 1, 1))
+    rot[:, 1, 0, 0], rot[:, 1, 0, 1], rot[:, 1, 1, 0], rot[:, 1, 1, 1] = np.cos(angle), -np.sin(angle), np.sin(angle), np.cos(angle)
+    assert sm.rotation_change(rot)[:, 1] == pytest.approx(np.full(39, 0.05))
+    assert sm.rotation_ratio(rot, [20, 20], 4) == pytest.approx(1.0)
+    joints = np.zeros((40, 24, 3))
+    joints[:, 3, 0] = (t / 20.0) ** 3  # x = s^3: jerk 6 m/s^3
+    assert sm.jerk(joints) == pytest.approx(np.full(37, 6.0))
+    peak, area = sm.seam_jerk(joints, [20, 20], reference=6.0)[0]
+    assert peak == pytest.approx(6.0) and area == pytest.approx(0.0, abs=1e-9)
+    joints[20:, 5, 1] += 0.1  # a 10 cm jump of one joint at the seam
+    d, rest = sm.transition_distance(joints, [20, 20])
+    assert d[0] > rest
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """A random small model, its bank over synthetic clips, an untrained recognizer."""
+    from umcvae.bank import build_bank, save_bank
+    from umcvae.evaluate.recognizer import ActionRecognizer, RecognizerConfig, save_recognizer
+    from umcvae.model import ModelConfig, UMCVAE
+    from umcvae.train_utils.data import load_clips
+    from umcvae.train_utils.synthetic import make_synthetic_dataset
+    d = tmp_path_factory.mktemp("seq")
+    data = str(d / "synthetic.npz")
+    make_synthetic_dataset(data, clips_per_action=4)
+    torch.manual_seed(0)
+    cfg = ModelConfig(num_actions=3, aawe_node_channels=(6, 8, 6), gagcn_gating_hidden=16, aawe_temporal_channels=32)
+    model = UMCVAE(cfg).eval()
+    torch.save({"config": {"model": cfg.to_dict()}, "model": model.state_dict()}, d / "model.pt")
+    save_bank(build_bank(model, load_clips(data, "train"), per_group=2, stride=16), str(d / "bank.npz"))
+    save_recognizer(ActionRecognizer(RecognizerConfig(num_classes=3)), str(d / "recognizer.pt"), {})
+    return d, data
+
+
+def test_command_on_a_tiny_case(tiny, capsys):
+    from umcvae.evaluate.sequences import main
+    d, data = tiny
+    argv = ["--checkpoint", str(d / "model.pt"), "--bank", str(d / "bank.npz"), "--recognizer", str(d / "recognizer.pt"),
+            "--body", os.path.join(ROOT, "public", "models", "body.glb"), "--data", data, "--n", "3", "--lengths", "40", "50",
+            "--window", "32", "--long", "2", "--long-segments", "3", "--long-frames", "40", "--threads", "1",
+            "--md", str(d / "sequences.md"), "--json", str(d / "sequences.json")]
+    assert main(argv) == 0
+    result = json.loads((d / "sequences.json").read_text())
+    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (eased)", "one pass, schedule (linear)", "alone + cross-fade (baseline)"]
+    for m in result["methods"]:
+        assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
+        assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
+    assert result["real"]["jerk_reference"] > 0
+    assert [p["position"] for p in result["positions"]] == [1, 2, 3]
+    md = (d / "sequences.md").read_text()
+    assert "Peak Jerk" in md and "alone + cross-fade (baseline)" in md and "| 3 (80) |" in md
+    assert "Peak Jerk" in capsys.readouterr().out
