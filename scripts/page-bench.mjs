@@ -241,10 +241,32 @@ async function measureSite(site, round) {
   await context.close();
 }
 
+/** Writes the tables (to --out) and the raw numbers; after every round, so a cut-short run leaves them. */
+function writeReport(roundsDone) {
+  const load1 = loadavg();
+  const md = [
+    `Page benchmark (\`npm run bench:page${argv.length ? ` -- ${argv.join(' ')}` : ''}\`): built site under \`vite preview\`, headless Chromium ${chromiumVersion} with SwiftShader (software WebGL), 1280 × 800, ` +
+      `${cpus().length} cores, load average ${load0[0].toFixed(1)} at the start and ${load1[0].toFixed(1)} at the end; ${roundsDone} of ${ROUNDS} rounds, sites alternating; ${RUNS} seed changes per sample count and round, 60 frames each.`,
+    '',
+    latencyTable(sites, COUNTS),
+    '',
+    dragTable(sites),
+    '',
+    startupTable(sites),
+    '',
+  ].join('\n');
+  writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, ...s }) => s), load: [load0, load1] }, null, 1));
+  writeFileSync(REPORT, `${md}\n`);
+  return md;
+}
+
 // ---------------------------------------------------------------------------------------------
 const load0 = loadavg();
 const chromiumVersion = browser.version();
 const servers = [];
+// stopped early: the preview servers go too (Playwright closes its browsers itself)
+for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(130));
+process.on('exit', () => servers.forEach((s) => s.kill()));
 const sites = [];
 try {
   const short = (ref) => execFileSync('git', ['rev-parse', '--short', ref], { cwd: ROOT }).toString().trim();
@@ -266,6 +288,7 @@ try {
       console.log(`round ${round + 1}/${ROUNDS}: ${site.label}`);
       await measureSite(site, round);
     }
+    if (round + 1 < ROUNDS) writeReport(round + 1);
   }
 } finally {
   await browser.close();
@@ -275,21 +298,7 @@ try {
   }
 }
 
-const load1 = loadavg();
-const md = [
-  `Page benchmark (\`npm run bench:page${argv.length ? ` -- ${argv.join(' ')}` : ''}\`): built site under \`vite preview\`, headless Chromium ${chromiumVersion} with SwiftShader (software WebGL), 1280 × 800, ` +
-    `${cpus().length} cores, load average ${load0[0].toFixed(1)} at the start and ${load1[0].toFixed(1)} at the end; ${ROUNDS} rounds, sites alternating; ${RUNS} seed changes per sample count and round, 60 frames each.`,
-  '',
-  latencyTable(sites, COUNTS),
-  '',
-  dragTable(sites),
-  '',
-  startupTable(sites),
-  '',
-].join('\n');
-writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, ...s }) => s), load: [load0, load1] }, null, 1));
-writeFileSync(REPORT, `${md}\n`);
-console.log(`\n${md}`);
+console.log(`\n${writeReport(ROUNDS)}`);
 const problems = sites.flatMap((s) => [...(s.external ? [`${s.label}: ${s.external} requests to other origins`] : []), ...s.errors.map((e) => `${s.label}: page error ${e}`)]);
 if (problems.length) {
   console.error(problems.join('\n'));

@@ -175,11 +175,6 @@ export class Viewer {
     if (scale !== undefined && scale !== null) this.stage.setRenderScale(scale);
   }
 
-  /** The drawing buffer's current scale (1 = full resolution). */
-  get renderScale(): number {
-    return this.scale?.scale ?? 1;
-  }
-
   render(): void {
     this.stage.render();
     this.labels.render(this.stage.scene, this.stage.camera);
