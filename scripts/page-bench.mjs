@@ -220,7 +220,17 @@ async function drag(page, slider, control) {
   };
 }
 
+/** Starts the site's preview server again if it is gone (on a crowded machine it may be killed). */
+async function ensureServer(site) {
+  if (site.server.exitCode === null && site.server.signalCode === null && (await fetch(site.url).then((r) => r.ok, () => false))) return;
+  console.warn(`  ${site.label}: vite preview had stopped; starting it again`);
+  const { server } = await preview(site.cwd, site.port);
+  servers.push(server);
+  site.server = server;
+}
+
 async function measureSite(site, round) {
+  await ensureServer(site);
   await visits(site);
   const { context, page, net, errors } = await openSite(site.url);
   await page.goto(site.url);
@@ -255,7 +265,7 @@ function writeReport(roundsDone) {
     startupTable(sites),
     '',
   ].join('\n');
-  writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, ...s }) => s), load: [load0, load1] }, null, 1));
+  writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, server, ...s }) => s), load: [load0, load1] }, null, 1));
   writeFileSync(REPORT, `${md}\n`);
   return md;
 }
@@ -279,9 +289,10 @@ try {
     roots.push({ label: `${BASELINE ? 'this change ' : ''}${short('HEAD')}${dirty ? '+' : ''}`, cwd: ROOT });
   }
   for (const [i, r] of roots.entries()) {
-    const { url, server } = await preview(r.cwd, Number(process.env.BENCH_PORT ?? 4290) + i);
+    const port = Number(process.env.BENCH_PORT ?? 4290) + i;
+    const { url, server } = await preview(r.cwd, port);
     servers.push(server);
-    sites.push({ ...r, url, latency: {}, drags: [], startup: [], reload: [], external: 0, errors: [] });
+    sites.push({ ...r, url, port, server, latency: {}, drags: [], startup: [], reload: [], external: 0, errors: [] });
   }
   for (let round = 0; round < ROUNDS; round++) {
     for (const site of round % 2 === 0 ? sites : [...sites].reverse()) {
