@@ -11,7 +11,7 @@ import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
 import { fetchManifest, type Manifest } from './generator/manifest';
 import { randomSeed } from './generator/prng';
-import { h, ICONS } from './ui/dom';
+import { h, ICONS, section } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
 import { bindKeyboard } from './ui/keyboard';
 import { LoadingOverlay } from './ui/loading';
@@ -177,6 +177,7 @@ async function start(): Promise<void> {
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
   const timeline = new Timeline({ store, manifest, clock: viewer.clock, labels: () => viewport.querySelectorAll<HTMLElement>('.label3d') });
   app.append(timeline.el);
+  panel.downloads.closest('.panel-section')?.before(section('Action sequence', timeline.toggle));
   timeline.start();
   // shaders compile while the model still loads (should that fail, the first frame compiles them)
   const warm = viewer.warmUp().then(() => void (hook.timings.view = performance.now()), () => undefined);

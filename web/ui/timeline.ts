@@ -3,7 +3,9 @@
  * action, style, length and optional bank entry; add and remove; reorder by dragging a block or
  * from the keyboard (a focused block: Alt or Shift + left / right moves it, Delete removes it);
  * the transition length and easing. A playhead shows which segment plays, and the bodies' labels
- * name that segment (`labels`). Every edit goes to the store as a new `sequence`.
+ * name that segment (`labels`). Every edit goes to the store as a new `sequence`. `toggle` (for
+ * the control panel) starts a sequence from the current motion or goes back to single clips; the
+ * timeline itself is hidden while there is no sequence, so the page's layout is as before.
  */
 import './timeline.css';
 import { displayName, type Manifest } from '../generator/manifest';
@@ -33,8 +35,7 @@ export class Timeline {
   readonly el: HTMLElement;
   private readonly strip: HTMLElement;
   private readonly playhead: HTMLElement;
-  private readonly body: HTMLElement;
-  private readonly compose: HTMLButtonElement;
+  readonly toggle: HTMLButtonElement;
   private readonly add: HTMLButtonElement;
   private readonly transition: HTMLInputElement;
   private readonly transitionOut: HTMLOutputElement;
@@ -46,8 +47,8 @@ export class Timeline {
 
   constructor(private readonly o: TimelineOptions) {
     const { store } = o;
-    this.compose = h('button', { type: 'button', class: 'button', 'data-control': 'compose-sequence', title: 'Chain actions into one continuous motion' }, 'Compose a sequence');
-    this.compose.addEventListener('click', () => {
+    this.toggle = h('button', { type: 'button', class: 'button', 'data-control': 'compose-sequence', title: 'Chain actions into one continuous motion' }, 'Compose a sequence');
+    this.toggle.addEventListener('click', () => {
       const s = store.get();
       if (s.sequence) store.set({ sequence: null });
       else {
@@ -67,9 +68,8 @@ export class Timeline {
     this.total = h('span', { class: 'mono readout-small', 'data-role': 'sequence-total' });
     this.strip = h('div', { class: 'seq-strip', role: 'list', 'aria-label': 'Segments' });
     this.playhead = h('div', { class: 'seq-playhead', 'aria-hidden': 'true' });
-    const controls = h('div', { class: 'seq-controls' }, this.add, h('label', { class: 'seq-tr' }, 'Transition', this.transition, this.transitionOut), this.easing, this.total);
-    this.body = h('div', { class: 'seq-body' }, h('div', { class: 'seq-track' }, this.strip, this.playhead), controls);
-    this.el = h('section', { class: 'sequence', 'aria-label': 'Sequence timeline', 'data-control': 'sequence' }, h('div', { class: 'seq-head' }, h('b', {}, 'Sequence'), this.compose), this.body);
+    const controls = h('div', { class: 'seq-controls' }, h('b', {}, 'Sequence'), this.add, h('label', { class: 'seq-tr' }, 'Transition', this.transition, this.transitionOut), this.easing, this.total);
+    this.el = h('section', { class: 'sequence', 'aria-label': 'Sequence timeline', 'data-control': 'sequence' }, h('div', { class: 'seq-track' }, this.strip, this.playhead), controls);
     store.subscribe((s, changed) => {
       if (changed.has('sequence')) this.render(s.sequence);
     });
@@ -82,9 +82,8 @@ export class Timeline {
   }
 
   private render(seq: SequenceState | null): void {
-    this.el.dataset.active = String(seq !== null);
-    this.compose.textContent = seq ? 'Back to single clips' : 'Compose a sequence';
-    this.body.hidden = seq === null;
+    this.toggle.textContent = seq ? 'Back to single clips' : 'Compose a sequence';
+    this.el.hidden = seq === null;
     this.playing = -1;
     if (!seq) {
       this.strip.replaceChildren();

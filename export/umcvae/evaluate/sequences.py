@@ -35,19 +35,27 @@ LABELS = {("schedule", "smooth"): "one pass, schedule (eased)", ("schedule", "li
 
 
 class SequenceDecoder:
-    """A torch checkpoint's decoder with its FiLM bank (TorchGenerator)."""
+    """A torch checkpoint's decoder with its FiLM bank (TorchGenerator), or with `models`, an
+    exported decoder.onnx that takes schedules and its film_bank.bin (OnnxGenerator)."""
 
-    def __init__(self, checkpoint: str, bank: str):
+    def __init__(self, checkpoint: str, bank: str, models: str | None = None, threads: int = 2):
         import torch
 
-        from umcvae.evaluate.generators import TorchGenerator
+        from umcvae.evaluate.generators import OnnxGenerator, TorchGenerator
         self.torch = torch
-        self.gen = TorchGenerator(checkpoint, bank)
+        self.gen = OnnxGenerator(models, threads=threads) if models else TorchGenerator(checkpoint, bank)
         self.d = self.gen.latent_dim
 
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str) -> np.ndarray:
         from umcvae.model import length_tensor
-        film = self.torch.from_numpy(schedule(rows, frames, transition, easing)[None])
+        from umcvae.onnx_feeds import decoder_feeds, takes_schedules
+        film = schedule(rows, frames, transition, easing)[None]
+        if hasattr(self.gen, "session"):
+            if not takes_schedules(self.gen.session):
+                raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
+            feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1])
+            return self.gen.session.run(["motion"], feeds)[0][0]
+        film = self.torch.from_numpy(film)
         with self.torch.no_grad():
             out = self.gen.model.decoder(self.torch.from_numpy(z[None]), film[..., :self.d], film[..., self.d:],
                                          length_tensor(film.shape[1]))
@@ -180,7 +188,7 @@ def markdown(result: dict) -> str:
     p = result["protocol"]
     head = "| | " + " | ".join(r["method"] for r in rows) + (" | real clips |" if real else " |")
     lines = [f"{p['sequences']} random {p['segments']}-segment sequences ({p['lengths'][0]}-{p['lengths'][1]} frames a "
-             f"segment, {p['transition']}-frame transitions, seed {p['seed']}); checkpoint `{p['checkpoint']}` "
+             f"segment, {p['transition']}-frame transitions, seed {p['seed']}); model `{p['checkpoint']}` "
              f"(sha256 {p['checkpoint_sha256'][:12]}).", "", head, "|---" * (len(rows) + 1 + bool(real)) + "|"]
 
     def line(name, get, ref=""):
@@ -216,6 +224,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
     p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
+    p.add_argument("--models", default=None, help="an export folder: its decoder.onnx and film_bank.bin instead of the checkpoint")
     p.add_argument("--recognizer", default="export/checkpoints/recognizer_bandai10.pt")
     p.add_argument("--body", default="public/models/body.glb")
     p.add_argument("--data", default="data/bandai10.npz", help="real clips for the references ('' for none)")
@@ -238,11 +247,12 @@ def main(argv=None) -> int:
     from umcvae.motion_joints import JointsFromPoses
     torch.set_num_threads(a.threads)
     t0 = time.time()
-    dec = SequenceDecoder(a.checkpoint, a.bank)
+    dec = SequenceDecoder(a.checkpoint, a.bank, a.models, a.threads)
     recognizer, _ = load_recognizer(a.recognizer)
     joints_fn = JointsFromPoses(a.body)
     from umcvae.bank import load_bank
-    names = [str(x) for x in load_bank(a.bank)["action_names"]]
+    names = ([x["name"] for x in dec.gen.manifest["actions"]] if a.models
+             else [str(x) for x in load_bank(a.bank)["action_names"]])
     win = min(a.window, a.lengths[0], a.long_frames if a.long else a.window)
     rng = np.random.default_rng(a.seed)
     seqs = random_sequences(rng, a.n, a.segments, a.lengths, dec.gen.bank_action, len(names), dec.d)
@@ -253,8 +263,9 @@ def main(argv=None) -> int:
         long_seqs = random_sequences(np.random.default_rng(a.seed + 2), a.long, a.long_segments,
                                      (a.long_frames, a.long_frames), dec.gen.bank_action, len(names), dec.d)
         positions = by_position(dec, long_seqs, a.transition, joints_fn, win, recognizer, names, real)
+    source = os.path.join(a.models, dec.gen.manifest["decoder"]["file"]) if a.models else a.checkpoint
     protocol = {"sequences": a.n, "segments": a.segments, "lengths": list(a.lengths), "transition": a.transition,
-                "window": win, "seed": a.seed, "checkpoint": a.checkpoint, "checkpoint_sha256": sha256(a.checkpoint),
+                "window": win, "seed": a.seed, "checkpoint": source, "checkpoint_sha256": sha256(source),
                 "bank": a.bank, "recognizer": a.recognizer, "data": a.data or None, "long_sequences": a.long,
                 "long_segments": a.long_segments, "long_frames": a.long_frames, "seconds": round(time.time() - t0, 1)}
     result = {"protocol": protocol, "methods": methods, "positions": positions}
