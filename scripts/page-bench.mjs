@@ -206,8 +206,10 @@ async function drag(page, slider, control) {
   const gaps = after.stamps.slice(1).map((t, i) => t - after.stamps[i]);
   const pid = events.find((e) => e.name === 'thread_name' && e.args?.name === 'CrRendererMain' && events.some((f) => f.pid === e.pid && f.name === 'FireAnimationFrame'))?.pid;
   const tasks = pid === undefined ? [] : threadEvents(events, 'RunTask', 'CrRendererMain', pid);
-  const span = tasks.length ? [tasks[0].start, tasks[tasks.length - 1].end] : [0, 0];
-  const commits = pid === undefined ? [] : unionMs(threadEvents(events, 'Commit', 'CrRendererMain', pid));
+  const span = tasks.length ? [Math.min(...tasks.map((t) => t.start)), Math.max(...tasks.map((t) => t.end))] : [0, 0];
+  // commits cut to the tasks' span: one that began before the trace would count time outside it
+  const clip = (c) => ({ start: Math.max(c.start, span[0]), end: Math.min(c.end, span[1]) });
+  const commits = pid === undefined ? 0 : unionMs(threadEvents(events, 'Commit', 'CrRendererMain', pid).map(clip).filter((c) => c.end > c.start));
   return {
     slider,
     moves,
