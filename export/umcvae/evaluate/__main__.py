@@ -67,9 +67,7 @@ def main(argv=None) -> int:
     p.add_argument("--no-figures", action="store_true")
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt",
                    help="the shipped model's torch checkpoint (its encoders draw the latent-space figure)")
-    p.add_argument("--compliance", nargs="*", default=["export/checkpoints/umcvae_bandai10.pt",
-                                                        "export/checkpoints/phases/umcvae_bandai10_phase4.pt",
-                                                        "export/checkpoints/phases/umcvae_bandai10_phase2.pt"],
+    p.add_argument("--compliance", nargs="*", default=["export/checkpoints/umcvae_bandai10.pt"],
                    help="torch checkpoints whose label compliance is decomposed (umcvae.evaluate.compliance)")
     p.add_argument("--aug-steps", type=int, default=1500,
                    help="training steps of each recognizer of the augmentation figure")
