@@ -7,6 +7,7 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
+import { repeatOverFrames } from '../../../web/generator/decoder';
 import { decodeFloat32LE } from '../../../web/generator/float16';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
@@ -14,6 +15,11 @@ const dir = process.env.UMCVAE_MODELS_DIR ?? 'public/models';
 const model = join(dir, 'decoder.onnx');
 const index = join(fixtures, 'index.json');
 const present = existsSync(index) && existsSync(model);
+// A decoder exported with per-frame schedules takes gamma, beta [B, T, D]: the goldens' one row per
+// sample is repeated over the frames, as the page does (web/generator/decoder.ts).
+const schedules = existsSync(join(dir, 'manifest.json')) &&
+  (JSON.parse(readFileSync(join(dir, 'manifest.json'), 'utf8')) as { decoder: { inputs: { gamma: { shape: unknown[] } } } })
+    .decoder.inputs.gamma.shape.length === 3;
 if (!present) console.log(`parity tests skipped: ${existsSync(index) ? model : index} does not exist yet`);
 
 interface Case {
@@ -32,6 +38,12 @@ function f32(file: string, count: number): Float32Array {
   return decodeFloat32LE(new Uint8Array(bytes), count);
 }
 
+function film(rows: Float32Array, c: Case, d: number): ort.Tensor {
+  return schedules
+    ? new ort.Tensor('float32', repeatOverFrames(rows, c.B, c.T, d), [c.B, c.T, d])
+    : new ort.Tensor('float32', rows, [c.B, d]);
+}
+
 ort.env.wasm.numThreads = 1;
 
 describe.skipIf(!present)('parity with torch', async () => {
@@ -46,8 +58,8 @@ describe.skipIf(!present)('parity with torch', async () => {
       const d = readFileSync(join(fixtures, c.z)).byteLength / 4 / c.B;
       const feeds = {
         z: new ort.Tensor('float32', f32(c.z, c.B * d), [c.B, d]),
-        gamma: new ort.Tensor('float32', f32(c.gamma, c.B * d), [c.B, d]),
-        beta: new ort.Tensor('float32', f32(c.beta, c.B * d), [c.B, d]),
+        gamma: film(f32(c.gamma, c.B * d), c, d),
+        beta: film(f32(c.beta, c.B * d), c, d),
         length: new ort.Tensor('int64', BigInt64Array.from([BigInt(c.T)]), [1]),
       };
       const res = (await session!.run(feeds))[out]!;
