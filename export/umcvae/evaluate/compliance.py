@@ -10,7 +10,7 @@ as in training: canonical start), the recognizer classifies the decoder's output
 
 and reports the accuracy against x's action (and, for swap, against y's). A decoder that reads
 the action from FiLM scores high on prior, zero and swap-vs-x; one that reads it from z scores
-high on recon and swap-vs-y only (the finding of session 1: 93% recon, ~51% prior).
+high on recon and swap-vs-y only (measured on an early checkpoint: 93% recon, ~51% prior).
 """
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The full evaluation as independent tasks, run on a pool of single-thread worker processes.
 
 Why processes: on 2 cores the decoder's GRUs, forward kinematics and the recognizer make poor use of
-a second thread (measured in session 5: onnxruntime's decoder takes 13.6 s per repetition on one
+a second thread (measured on a 2-core CPU: onnxruntime's decoder takes 13.6 s per repetition on one
 thread and 8.2 s on two; forward kinematics runs on one thread anyway). Two workers of one thread
 finish a repetition in 17.0 s each, side by side: 8.5 s a repetition against 11.0 s for one process
 on two threads.

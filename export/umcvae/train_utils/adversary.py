@@ -1,7 +1,7 @@
 """An action classifier on the latent mean, played against the action-agnostic encoder.
 
 The paper asks the AAGE for a z "with little action information" and relies on instance norm for
-it; measured here (session 1), z still carried the action and the decoder read it from there, so
+it; measured on an early checkpoint, z still carried the action and the decoder read it from there, so
 generations from a prior z followed the label only half of the time. This module makes the
 requirement explicit: a small MLP learns to tell the action from mu (its own loss, on mu detached),
 and the encoder is trained to leave it guessing (cross-entropy of its prediction to the uniform
