@@ -1,8 +1,7 @@
 /**
  * UM-CVAE Motion Studio: wires the engine (web/generator), the viewer (web/viewer), the controls
  * (web/ui) and the exports (web/io) together. Start-up: check WebGL and WebAssembly, read the
- * manifest, download and verify the model and the body with one progress bar (the worker loads the
- * model while the page builds the view and compiles its shaders), then generate.
+ * manifest, download and verify the model and the body with one progress bar, then generate.
  */
 import './styles.css';
 import './ui/about.css';
@@ -111,23 +110,31 @@ async function start(): Promise<void> {
   loading.expect(__ORT_WASM__.file, __ORT_WASM__.bytes);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);
 
-  // The worker loads the model while the page parses the body and builds the view.
-  const modelLoad = MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
-    hook.timings.model = performance.now();
-    hook.timings.modelDownload = g.timings.downloadMs;
-    hook.timings.modelSession = g.timings.sessionMs;
-    return g;
-  });
-  modelLoad.catch((err: unknown) => failWith(err, 'unexpected')); // on screen at once
+  // The view is built once the model is ready: building it (the WebGL context, the stage) while
+  // the worker loads competes with it for the CPU and made the first frame later (bench:page).
+  let generator: MotionGenerator;
   let template: BodyTemplate;
   try {
-    const bytes = await downloadFile(new URL(body.file, base).href, body.file, body.info, onProgress);
-    template = await BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents);
-    hook.timings.body = performance.now();
+    const bodyFile = body.file;
+    [generator, template] = await Promise.all([
+      MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
+        hook.timings.model = performance.now();
+        hook.timings.modelDownload = g.timings.downloadMs;
+        hook.timings.modelSession = g.timings.sessionMs;
+        return g;
+      }),
+      downloadFile(new URL(bodyFile, base).href, bodyFile, body.info, onProgress)
+        .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
+        .then((t) => {
+          hook.timings.body = performance.now();
+          return t;
+        }),
+    ]);
   } catch (err) {
     failWith(err, 'unexpected');
     return;
   }
+  loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------
   const [lo, hi] = manifest.decoder.length_range;
@@ -174,22 +181,12 @@ async function start(): Promise<void> {
   // the user's SMPL body is under SMPL's licence, not ours: say so where the visitor looks
   const bodyNotice: Notice[] = body.user ? [`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`] : [];
   const notices = new NoticeBox();
+  notices.show([...parsed.notices, ...bodyNotice]);
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
   const timeline = new Timeline({ store, manifest, clock: viewer.clock, labels: () => viewport.querySelectorAll<HTMLElement>('.label3d') });
   app.append(timeline.el);
   panel.downloads.closest('.panel-section')?.before(section('Action sequence', timeline.toggle));
   timeline.start();
-  // shaders compile while the model still loads (should that fail, the first frame compiles them)
-  const warm = viewer.warmUp().then(() => void (hook.timings.view = performance.now()), () => undefined);
-  let generator: MotionGenerator;
-  try {
-    generator = await modelLoad;
-  } catch {
-    return; // on screen already
-  }
-  await warm;
-  loading.setMessage('Generating the first motion…');
-  notices.show([...parsed.notices, ...bodyNotice]); // now, not under the loading card: they time out
 
   const generations = new Generations({
     store,

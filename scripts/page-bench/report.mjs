@@ -46,7 +46,6 @@ const STARTUP = [
   ['dcl', 'DOMContentLoaded'],
   ['manifest', 'manifest read'],
   ['body', 'body downloaded and parsed'],
-  ['view', 'view built, shaders compiled'],
   ['modelDownload', 'model files downloaded (worker, span)'],
   ['modelSession', 'onnxruntime session created (span)'],
   ['model', 'model ready'],

@@ -63,26 +63,6 @@ export class Viewer {
   }
 
   /**
-   * Compiles the stage's and a body's shaders before there is any motion (in the background where
-   * the browser can), so that this happens while the model still loads, not in the first frame;
-   * the body then waits off stage for the first clip.
-   */
-  async warmUp(): Promise<void> {
-    const template = this.template;
-    if (!template || this.performers.length > 0) return;
-    const p = this.spare.pop() ?? new Performer(template, new Color(SAMPLE_COLORS[0]));
-    p.setShape(this.shape);
-    p.setVisibility(this.overlays.mesh, false, false); // trails and skeleton have no points yet
-    this.stage.content.add(p.group);
-    try {
-      await this.stage.renderer.compileAsync(this.stage.scene, this.stage.camera);
-    } finally {
-      p.detach();
-      this.spare.push(p);
-    }
-  }
-
-  /**
    * Shows these samples (replacing the previous ones) on the shared clock. Re-frames the camera
    * when the number of samples or the layout mode changed, not on every regeneration, so a
    * visitor's orbit survives slider drags.
