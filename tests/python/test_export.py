@@ -63,9 +63,9 @@ def test_onnxruntime_matches_torch_goldens():
     assert {(c["B"], c["T"]) for c in cases} == {(b, t) for b in (1, 8) for t in (40, 60, 120)}
     for c in cases:
         b, t = c["B"], c["T"]
-        feeds = {k: load(c[k], (b, 256)) for k in ("z", "gamma", "beta")}
-        feeds["length"] = np.array([t], dtype=np.int64)
-        out = session.run(["motion"], feeds)[0]
+        from umcvae.onnx_feeds import decoder_feeds
+        z, gamma, beta = (load(c[k], (b, 256)) for k in ("z", "gamma", "beta"))
+        out = session.run(["motion"], decoder_feeds(session, z, gamma, beta, t))[0]
         assert out.shape == (b, t, 147)
         assert np.abs(out - load(c["motion"], (b, t, 147))).max() <= 1e-4, c["name"]
 

@@ -118,10 +118,8 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
 
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "bandai10_phase1.json", "bandai10_phase2.json", "bandai10_phase3.json",
-             "bandai10_phase4.json", "bandai10_phase4_l2.json", "smoke.json",
-             "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
-    assert names <= set(os.listdir(folder))
+    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
+    assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
     assert cfgs["wo_film.json"].model.modulation == "bias"
