@@ -291,7 +291,9 @@ test('dice, keyboard and playback controls', async () => {
 test('the follow camera rides along with a walk; orbit stays put', async () => {
   const { page } = main;
   const walk = manifest.actions.find((a) => /walk|run/i.test(a.name)) ?? manifest.actions[0];
-  await regenerate(page, { action: walk.name, samples: 1, lengthFrames: 80, seed: 5, view: 'samples', camera: 'orbit', filmBlend: 0, zBlend: 0 });
+  // the training length: past it the shipped decoder's root can stall and jump (docs/model-card.md,
+  // limitations), which would test the model, not the camera
+  await regenerate(page, { action: walk.name, samples: 1, lengthFrames: 64, seed: 5, view: 'samples', camera: 'orbit', filmBlend: 0, zBlend: 0 });
   // pause, then scrub: every probe sees the pose of a known frame
   if ((await page.evaluate(() => window.__studio.clock())).playing) {
     await page.locator('canvas.stage-canvas').click({ position: { x: 5, y: 5 } });
@@ -306,21 +308,22 @@ test('the follow camera rides along with a walk; orbit stays put', async () => {
   };
   const xz = (a, b) => Math.hypot(a[0] - b[0], a[2] - b[2]);
   const o0 = await probeAt(0);
-  const o1 = await probeAt(76);
+  const o1 = await probeAt(60);
   assert(xz(o0.target, o1.target) < 0.01, `orbit: the target moved ${xz(o0.target, o1.target).toFixed(3)} m with the walk`);
   // Follow from frame 0 (a jump over 0.5 m, as at a loop restart, glides instead of following
   // at once): steps of 4 frames, about 0.3 m of walking each.
   await probeAt(0);
   await regenerate(page, { camera: 'follow' });
   const path = [];
-  for (let f = 0; f <= 76; f += 4) path.push(await probeAt(f));
+  for (let f = 0; f <= 60; f += 4) path.push(await probeAt(f));
   const first = path[0];
   const last = path[path.length - 1];
   assert(first.mode === 'follow', `camera mode ${first.mode}`);
   const travel = xz(first.follow, last.follow);
   assert(travel > 0.3, `${walk.name}: the root moved only ${travel.toFixed(2)} m, too little to test following`);
   const lag = Math.max(...path.map((p) => xz([p.target[0] - first.target[0], 0, p.target[2] - first.target[2]], [p.follow[0] - first.follow[0], 0, p.follow[2] - first.follow[2]])));
-  assert(lag < 0.1, `follow: the camera target drifted ${lag.toFixed(2)} m from the root's path`);
+  const steps = path.slice(1).map((p, i) => xz(p.follow, path[i].follow).toFixed(2)).join(' ');
+  assert(lag < 0.1, `follow: the camera target drifted ${lag.toFixed(2)} m from the root's path (root steps between probes: ${steps} m)`);
   const offset = (p) => [p.camera[0] - p.target[0], p.camera[1] - p.target[1], p.camera[2] - p.target[2]];
   const turn = xz(offset(first), offset(last)) + Math.abs(offset(first)[1] - offset(last)[1]);
   assert(turn < 0.05, `follow: the viewing offset changed by ${turn.toFixed(3)} m`);
