@@ -3,6 +3,7 @@
     python -m umcvae.train --config export/configs/bandai10.json [--name NAME] [--resume] [--minutes M]
     torchrun --nproc_per_node N -m umcvae.train --config ...      (DDP + DistributedSampler, gloo)
     python -m umcvae.train --release runs/bandai10 --out export/checkpoints/umcvae_bandai10.pt
+    python -m umcvae.train --release OLD_RELEASE.pt --out NEW.pt     (an older release, as float16)
 
 Writes runs/<name>/: train.jsonl (one line of losses per log interval), checkpoint.pt (atomic,
 every few minutes and at the end: model, optimizer, step, sampler position, every RNG state)
@@ -58,7 +59,8 @@ class Trainer:
                              f"{len(self.clips.action_names)} actions")
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
-                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows)
+                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
+                                     align_frames=tc.align_frames)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
@@ -134,23 +136,34 @@ class Trainer:
     def next_batch(self):
         if self.batch_index >= self.batches.batches_per_epoch:
             self.epoch, self.batch_index = self.epoch + 1, 0
-        motion, action, _ = self.batches.batch(self.epoch, self.batch_index)
+        motion, action, _, targets, valid = self.batches.batch_with_targets(self.epoch, self.batch_index)
         self.batch_index += 1
-        return motion, action
+        return motion, action, targets, valid
 
     def train_step(self) -> dict:
         tc = self.cfg.train
         self.net.train()
-        motion, action = self.next_batch()
+        motion, action, targets, valid = self.next_batch()
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
         optimizers = [o for o in (self.optimizer, self.adversary_optimizer) if o is not None]
         for o in optimizers:
             for g in o.param_groups:
                 g["lr"] = lr
-        out = self.net(motion, action, tc.prior_z_rate)
-        losses = compute_losses(out, motion, tc, self.vertex_body)
+        # the first train.autoencoder_steps: a plain autoencoder (pose L2 only), the setting in which
+        # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
+        plain = self.step < tc.autoencoder_steps
+        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
+        target, shift = motion, None
+        prior = out.get("from_prior")
+        if targets is not None and prior is not None and bool(prior.any()):
+            # the windows decoded from a prior z get the best-fitting later window as target
+            from umcvae.train_utils.alignment import aligned_target
+            aligned, shift = aligned_target(out["recon"], targets, valid)
+            target, shift = torch.where(prior[:, None, None], aligned, motion), shift[prior]
+        losses = compute_losses(out, target, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
+                                None if plain else self.vertex_body)
         backward = losses["total"]
-        if self.adversary is not None:
+        if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)
             backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
             losses.update(adv)
@@ -164,6 +177,8 @@ class Trainer:
         self.step += 1
         rec = {k: float(v.detach()) for k, v in losses.items()}
         rec["lr"] = lr
+        if shift is not None:
+            rec["shift"] = float(shift.float().mean())
         return rec
 
     # -- the loop ------------------------------------------------------------------------------
@@ -253,7 +268,7 @@ def main(argv=None) -> int:
     p.add_argument("--resume", action="store_true", help="continue runs/<name>/checkpoint.pt")
     p.add_argument("--minutes", type=float, help="wall-clock budget (overrides train.minutes)")
     p.add_argument("--runs", default=os.path.join(REPO_ROOT, "runs"), help="folder of runs")
-    p.add_argument("--release", metavar="RUN_DIR", help="write a weights-only checkpoint of RUN_DIR")
+    p.add_argument("--release", metavar="RUN_DIR", help="write a weights-only float16 checkpoint of RUN_DIR (or of an older release file)")
     p.add_argument("--out", help="with --release: output .pt path")
     args = p.parse_args(argv)
     if args.release:

@@ -85,6 +85,27 @@ def test_a_run_releases_one_phase_with_its_steps_and_minutes(dataset, tmp_path):
     rel = torch.load(release, weights_only=True)
     assert rel["steps"] == 3 and [p["steps"] for p in rel["phases"]] == [3]
     assert set(rel) >= {"config", "model", "train_minutes", "final_losses", "dataset"}
+    # float16 weights on disk; the loaded model computes in float32 with those values
+    assert rel["weights_dtype"] == "float16" and all(v.dtype == torch.float16 for v in rel["model"].values()
+                                                      if v.is_floating_point())
+    from umcvae.model import model_from_checkpoint
+    model, _ = model_from_checkpoint(release)
+    first = next(iter(k for k, v in rel["model"].items() if v.is_floating_point()))
+    loaded = model.state_dict()[first]
+    assert loaded.dtype == torch.float32 and torch.equal(loaded, rel["model"][first].float())
+    # an older float32 release is re-released as float16, everything else kept
+    old = {**rel, "model": {k: v.float() if v.is_floating_point() else v for k, v in rel["model"].items()}}
+    old.pop("weights_dtype")
+    torch.save(old, tmp_path / "old.pt")
+    assert main(["--release", str(tmp_path / "old.pt"), "--out", str(tmp_path / "new.pt")]) == 0
+    new = torch.load(tmp_path / "new.pt", weights_only=True)
+    assert new["weights_dtype"] == "float16" and new["steps"] == 3 and torch.equal(new["model"][first], rel["model"][first])
+
+
+def test_a_run_with_aligned_targets_logs_the_chosen_shift(dataset, tmp_path):
+    trainer = Trainer(small_config(dataset, align_frames=5, prior_z_rate=1.0), str(tmp_path / "al"), quiet=True)
+    rec = trainer.train_step()
+    assert 0 <= rec["shift"] <= 5 and math.isfinite(rec["total"])
 
 
 def test_seed_makes_runs_repeatable(dataset, tmp_path):
@@ -213,3 +234,14 @@ def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
     trainer.fit()
     assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
     assert "prior_spectrum" in trainer.last_losses
+
+
+def test_the_autoencoder_steps_train_on_pose_l2_alone_then_the_full_loss(dataset, tmp_path):
+    trainer = Trainer(small_config(dataset, autoencoder_steps=2, prior_z_rate=1.0, lambda_agnostic=0.1, lambda_kl=1.0),
+                      str(tmp_path / "ae"), quiet=True)
+    trainer.vertex_body = VertexLossBody(ToyBody(), count=16)
+    first = trainer.train_step()
+    assert first["total"] == first["pose"] and "vertex" not in first and "agnostic" not in first
+    trainer.train_step()
+    full = trainer.train_step()  # step 3: prior-z windows, KL, vertex loss and adversary
+    assert {"vertex", "agnostic"} <= set(full) and full["total"] > full["pose"] + full["kl"] * 0.99

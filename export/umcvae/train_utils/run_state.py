@@ -30,10 +30,14 @@ def set_rng_state(s: dict) -> None:
 
 
 def release_dict(state: dict) -> dict:
-    """Weights only: what export, evaluation and the bank need (one run: its steps and minutes)."""
+    """Weights only: what export, evaluation and the bank need (one run: its steps and minutes).
+
+    The weights are stored as float16 (half the file; loading casts them back to the model's
+    float32), so what evaluation, the bank and the export read is exactly what is committed."""
     minutes = round(state["elapsed_s"] / 60, 2)
     phases = [{"name": state["config"]["name"], "steps": state["step"], "minutes": minutes}]
-    return {"config": state["config"], "model": state["model"], "steps": state["step"],
+    weights = {k: v.half() if v.is_floating_point() else v for k, v in state["model"].items()}
+    return {"config": state["config"], "model": weights, "weights_dtype": "float16", "steps": state["step"],
             "train_minutes": minutes, "phases": phases,
             "final_losses": state.get("last_losses"),
             "dataset": state["config"]["train"]["dataset_name"], "fps": state.get("fps", 20),
@@ -42,8 +46,15 @@ def release_dict(state: dict) -> dict:
 
 
 def write_release(run_dir: str, out: str) -> dict:
-    state = load_checkpoint(os.path.join(run_dir, "checkpoint.pt"), "a training run checkpoint (--release RUN_DIR)",
-                            keys=("config", "model", "step", "elapsed_s"))
-    rel = release_dict(state)
+    """The release of a run folder, or of an older release file (its weights stored as float16)."""
+    if os.path.isfile(run_dir):
+        rel = load_checkpoint(run_dir, "a release checkpoint (--release FILE) or a run folder (--release RUN_DIR)",
+                              keys=("config", "model", "steps", "phases"))
+        rel = {**rel, "model": {k: v.half() if v.is_floating_point() else v for k, v in rel["model"].items()},
+               "weights_dtype": "float16"}
+    else:
+        state = load_checkpoint(os.path.join(run_dir, "checkpoint.pt"), "a training run checkpoint (--release RUN_DIR)",
+                                keys=("config", "model", "step", "elapsed_s"))
+        rel = release_dict(state)
     atomic_torch_save(rel, out)
     return rel
