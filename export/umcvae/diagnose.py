@@ -44,9 +44,10 @@ WINDOW = 64
 
 
 class LadderData:
-    """The two actions' clips: random training crops and 48 fixed probe windows."""
+    """The two actions' clips: random training crops and 48 fixed probe windows (of those two
+    actions); with every_action, the crops come from the clips of every action."""
 
-    def __init__(self, path: str, rung: str, seed: int = 0):
+    def __init__(self, path: str, rung: str, seed: int = 0, every_action: bool = False):
         d = np.load(path)
         self.names = [str(n) for n in d["action_names"]]
         missing = [a for a in ACTIONS if a not in self.names]
@@ -57,9 +58,9 @@ class LadderData:
         self.start, self.length, self.action = d["clip_start"], d["clip_length"], d["action"]
         train = np.where((d["split"] == 0) & np.isin(self.action, keep))[0]
         probe_pool = train if rung == "memorise" else np.where((d["split"] != 0) & np.isin(self.action, keep))[0]
-        self.train = train
+        self.train = np.where(d["split"] == 0)[0] if every_action else train
         self.rng = np.random.default_rng(seed)
-        pick = np.random.default_rng(seed + 1).choice(probe_pool, min(48, len(probe_pool)), replace=False)
+        pick = np.random.default_rng(1).choice(probe_pool, min(48, len(probe_pool)), replace=False)
         self.probe = self.windows(pick, random_offsets=False)
 
     def windows(self, idx: np.ndarray, random_offsets: bool):
@@ -121,12 +122,13 @@ def gradient_norms(model: UMCVAE) -> dict:
 
 
 def run(rung: str, model_overrides: dict, minutes: float, max_steps: int, lr: float, batch_size: int,
-        report_every: int, probe: bool, data_path: str, body_path: str, seed: int = 0, emit=print) -> dict:
+        report_every: int, probe: bool, data_path: str, body_path: str, seed: int = 0, emit=print,
+        every_action: bool = False) -> dict:
     """Train one rung; emit(JSON line) per report; -> the final report with "passed"."""
     from umcvae.motion_joints import JointsFromPoses
     torch.set_num_threads(1)
     torch.manual_seed(seed)
-    data = LadderData(data_path, rung, seed)
+    data = LadderData(data_path, rung, seed, every_action)
     joints = JointsFromPoses(body_path)
     probe_x, probe_a = data.probe
     real_joints = joints(probe_x.numpy())
@@ -220,6 +222,9 @@ def main(argv=None) -> int:
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--report-every", type=int, default=100)
     p.add_argument("--probe", action="store_true", help="gradient norms and the z -> spectrum probe")
+    p.add_argument("--seed", type=int, default=0, help="initial weights and crops (the probe windows stay the same)")
+    p.add_argument("--every-action", action="store_true",
+                   help="autoencode: train on crops of every action's clips (still scored on walk and wave-right-hand)")
     p.add_argument("--data", default="data/bandai10.npz")
     p.add_argument("--body", default="public/models/body.glb")
     args = p.parse_args(argv)
@@ -234,7 +239,7 @@ def main(argv=None) -> int:
         print(f"error: {args.data}: no such dataset (run python -m umcvae.data.prepare)", file=sys.stderr)
         return 2
     final = run(args.rung, overrides, minutes, args.steps, args.lr, args.batch_size, args.report_every,
-                args.probe, args.data, args.body)
+                args.probe, args.data, args.body, seed=args.seed, every_action=args.every_action)
     print(json.dumps({"summary": args.rung, "passed": final["passed"], "model": overrides}))
     return 0 if final["passed"] else 1
 

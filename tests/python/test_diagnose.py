@@ -60,3 +60,19 @@ def test_cli_refuses_a_bad_model_override_and_a_missing_dataset(tmp_path, capsys
         main(["memorise", "--model", "[1, 2]"])
     assert main(["memorise", "--data", str(tmp_path / "none.npz")]) == 2
     assert "none.npz" in capsys.readouterr().err
+
+
+def test_every_action_widens_the_crops_not_the_probe(tmp_path):
+    from umcvae.diagnose import LadderData
+    data = tiny_dataset(tmp_path / "d.npz")
+    d = np.load(data)
+    d = dict(d)
+    d["action"] = d["action"].copy()
+    d["action"][0] = 1  # one training clip of "run"
+    np.savez(tmp_path / "e.npz", **d)
+    two = LadderData(str(tmp_path / "e.npz"), "autoencode")
+    every = LadderData(str(tmp_path / "e.npz"), "autoencode", every_action=True)
+    assert 0 not in two.train and 0 in every.train
+    assert np.array_equal(two.probe[0].numpy(), every.probe[0].numpy())
+    other_seed = LadderData(str(tmp_path / "e.npz"), "autoencode", seed=3)
+    assert np.array_equal(two.probe[0].numpy(), other_seed.probe[0].numpy())  # the seed leaves the probe alone
