@@ -2,6 +2,8 @@
 
     python -m umcvae.sample --action walk --n 4 --out docs/samples/walk.png
     python -m umcvae.sample --all --out-dir docs/samples          (one image per action)
+    python -m umcvae.sample --sequence walk:60,wave-right-hand:60,run:40 --out docs/samples/sequence.png
+                                                                   (one pass with a FiLM schedule)
 
 Each row is one sample; the columns are evenly spaced frames, skeletons from the body's forward
 kinematics in a three-quarter view, each panel centred on the pelvis (the row's title gives the
@@ -52,8 +54,10 @@ def _side(name: str) -> str:
     return "#1f5fbf" if name.startswith("left") else "#c8322d" if name.startswith("right") else "#222222"
 
 
-def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, columns: int = 8) -> None:
-    """joints [n, T, 24, 3] -> PNG with n rows x `columns` panels."""
+def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, columns: int = 8,
+                   column_labels=None) -> None:
+    """joints [n, T, 24, 3] -> PNG with n rows x `columns` panels; column_labels(frame) -> the
+    caption above a column (default "frame N")."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -81,7 +85,7 @@ def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, c
             for s in ax.spines.values():
                 s.set_visible(False)
             if r == 0:
-                ax.set_title(f"frame {f}", fontsize=8)
+                ax.set_title(column_labels(int(f)) if column_labels else f"frame {f}", fontsize=8)
         axes[r, 0].set_ylabel(row_labels[r], fontsize=7)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
@@ -108,6 +112,46 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels)
 
 
+def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
+    """"walk:60,run:40" -> [("walk", 60), ("run", 40)] (the page's #seq grammar without styles)."""
+    out = []
+    for k, item in enumerate(text.split(",")):
+        name, _, frames = item.partition(":")
+        if name not in names:
+            raise ValueError(f"--sequence segment {k + 1} {item!r}: unknown action {name!r}; actions: {names}")
+        if not frames.isdigit() or not 20 <= int(frames) <= 200:
+            raise ValueError(f"--sequence segment {k + 1} {item!r}: expected action:frames with 20-200 frames")
+        out.append((name, int(frames)))
+    return out
+
+
+def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str) -> None:
+    """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
+    (umcvae.evaluate.sequence_ops.schedule: eased transitions of `transition` frames), one random
+    bank entry per segment and one z per sample."""
+    from umcvae.evaluate.sequence_ops import schedule
+    names = [str(a) for a in bank["action_names"]]
+    segments = parse_segments(text, names)
+    frames = [f for _, f in segments]
+    rng = np.random.default_rng(seed)
+    d = model.cfg.latent_dim
+    z = torch.randn(n, d, generator=torch.Generator().manual_seed(seed))
+    films = []
+    for _ in range(n):
+        rows = [rng.choice(np.flatnonzero(bank["action"] == names.index(a))) for a, _ in segments]
+        films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "smooth"))
+    film = torch.from_numpy(np.stack(films))
+    with torch.no_grad():
+        motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames))).numpy()
+    joints = joint_positions(motion, body)
+    starts = np.cumsum([0] + frames)
+    segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
+    labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
+              for i in range(n)]
+    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} in one pass ({transition}-frame transitions, seed {seed})",
+                   labels, columns=12, column_labels=lambda f: f"{f}: {segment_of(f)}")
+
+
 @command
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -116,6 +160,8 @@ def main(argv=None) -> int:
     p.add_argument("--body", default="public/models/body.glb")
     p.add_argument("--action", help="action name, e.g. walk")
     p.add_argument("--all", action="store_true", help="one image per action into --out-dir")
+    p.add_argument("--sequence", help="action:frames,... decoded in one pass (with --out)")
+    p.add_argument("--transition", type=int, default=12, help="with --sequence: transition frames (0-30)")
     p.add_argument("--out", help="PNG path (with --action)")
     p.add_argument("--out-dir", default="docs/samples")
     p.add_argument("--n", type=int, default=4)
@@ -124,8 +170,10 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     if not (16 <= args.frames <= 200) or args.n < 1:
         p.error("--frames must be in [16, 200] and --n >= 1")
-    if not args.all and not (args.action and args.out):
-        p.error("give --action and --out, or --all")
+    if not args.all and not ((args.action or args.sequence) and args.out):
+        p.error("give --action and --out, --sequence and --out, or --all")
+    if not 0 <= args.transition <= 30:
+        p.error("--transition must be in [0, 30]")
     for path in (args.checkpoint, args.bank):
         if not os.path.exists(path):
             print(f"error: {path}: no such file (python -m umcvae.train, then python -m umcvae.bank)", file=sys.stderr)
@@ -137,6 +185,8 @@ def main(argv=None) -> int:
             for name in bank["action_names"]:
                 render_action(model, bank, str(name), args.n, args.frames, args.seed,
                               os.path.join(args.out_dir, f"{name}.png"), args.body)
+        elif args.sequence:
+            render_sequence(model, bank, args.sequence, args.n, args.transition, args.seed, args.out, args.body)
         else:
             render_action(model, bank, args.action, args.n, args.frames, args.seed, args.out, args.body)
     except ValueError as e:
