@@ -5,9 +5,9 @@
 // the segments and the playing one, the bodies' label names it, and every export (BVH, glTF,
 // JSON, npy) holds the whole sequence as one clip that reads back to the motion on screen.
 // Headless Chromium from /usr/bin/chromium through playwright-core; prints one line per check.
-import { createServer } from 'node:http';
-import { existsSync, mkdirSync, readFileSync, statSync } from 'node:fs';
-import { extname, join, normalize, resolve, sep } from 'node:path';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { keepToOrigin, serveDist } from './distServer.mjs';
 import { chromium } from 'playwright-core';
 
 const DIST = resolve(process.env.E2E_DIST ?? 'dist');
@@ -24,16 +24,7 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
   process.exit(0);
 }
 
-const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.mjs': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.wasm': 'application/wasm' };
-const server = createServer((req, res) => {
-  let path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
-  if (path.endsWith('/')) path += 'index.html';
-  const file = normalize(join(DIST, path));
-  if (!file.startsWith(DIST + sep) || !existsSync(file) || !statSync(file).isFile()) return void res.writeHead(404).end('not found');
-  res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' }).end(readFileSync(file));
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const ORIGIN = `http://127.0.0.1:${server.address().port}`;
+const { server, origin: ORIGIN } = await serveDist(DIST);
 
 const results = [];
 async function check(name, fn) {
@@ -57,12 +48,7 @@ context.setDefaultTimeout(STEP_MS);
 context.setDefaultNavigationTimeout(READY_MS);
 const offOrigin = [];
 const problems = [];
-await context.route('**/*', (route) => {
-  const url = route.request().url();
-  if (url.startsWith(ORIGIN + '/') || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-  offOrigin.push(url);
-  return route.abort('blockedbyclient');
-});
+await keepToOrigin(context, ORIGIN, offOrigin);
 await context.addInitScript(() => {
   window.__studioTest = true;
   window.__studioTestFast = true;

@@ -15,10 +15,10 @@
 // (screenshots); dist/index.html carries a CSP without 'unsafe-eval'. The budgets (JS size, first
 // frame, dice latency) are measured and printed by tests/e2e/studio.e2e.mjs.
 // Artifacts go to test-results/share/. Skips (exit 0) when the model is not exported yet.
-import { createServer } from 'node:http';
 import { createHash } from 'node:crypto';
-import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
-import { extname, join, normalize, resolve, sep } from 'node:path';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { keepToOrigin, serveDist } from './distServer.mjs';
 import { chromium } from 'playwright-core';
 
 const DIST = resolve(process.env.E2E_DIST ?? 'dist');
@@ -42,28 +42,8 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
 // ---------------------------------------------------------------------------------------------
 // static server: dist at / and at SUBPATH; counts error responses
 
-const TYPES = {
-  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.mjs': 'text/javascript', '.css': 'text/css',
-  '.json': 'application/json', '.wasm': 'application/wasm', '.onnx': 'application/octet-stream',
-  '.bin': 'application/octet-stream', '.glb': 'model/gltf-binary', '.png': 'image/png', '.svg': 'image/svg+xml',
-};
-const served = { notFound: [] };
-const server = createServer((req, res) => {
-  let path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
-  if (path.startsWith(SUBPATH)) path = '/' + path.slice(SUBPATH.length);
-  if (path.endsWith('/')) path += 'index.html';
-  const file = normalize(join(DIST, path));
-  if (!file.startsWith(DIST + sep) || !existsSync(file) || !statSync(file).isFile()) {
-    served.notFound.push(req.url);
-    res.writeHead(404).end('not found');
-    return;
-  }
-  const body = readFileSync(file);
-  res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' });
-  res.end(body);
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const ORIGIN = `http://127.0.0.1:${server.address().port}`;
+const { server, origin: ORIGIN, notFound } = await serveDist(DIST, { subpath: SUBPATH });
+const served = { notFound };
 
 // ---------------------------------------------------------------------------------------------
 // harness
@@ -107,12 +87,7 @@ async function newContext(options = {}) {
   const context = await browser.newContext({ acceptDownloads: true, ...options });
   context.setDefaultTimeout(STEP_TIMEOUT_MS);
   context.setDefaultNavigationTimeout(READY_TIMEOUT_MS);
-  await context.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith(ORIGIN + '/') || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-    offOrigin.push(url);
-    return route.abort('blockedbyclient');
-  });
+  await keepToOrigin(context, ORIGIN, offOrigin);
   // Chromium also logs each CSP violation as a console error; this names the directive plainly.
   await context.addInitScript(() => {
     document.addEventListener('securitypolicyviolation', (e) => console.error(`CSP violation: ${e.violatedDirective} ${e.blockedURI}`));
