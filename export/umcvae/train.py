@@ -59,8 +59,7 @@ class Trainer:
                              f"{len(self.clips.action_names)} actions")
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
-                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
-                                     align_frames=tc.align_frames)
+                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
@@ -136,34 +135,23 @@ class Trainer:
     def next_batch(self):
         if self.batch_index >= self.batches.batches_per_epoch:
             self.epoch, self.batch_index = self.epoch + 1, 0
-        motion, action, _, targets, valid = self.batches.batch_with_targets(self.epoch, self.batch_index)
+        motion, action, _ = self.batches.batch(self.epoch, self.batch_index)
         self.batch_index += 1
-        return motion, action, targets, valid
+        return motion, action
 
     def train_step(self) -> dict:
         tc = self.cfg.train
         self.net.train()
-        motion, action, targets, valid = self.next_batch()
+        motion, action = self.next_batch()
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
         optimizers = [o for o in (self.optimizer, self.adversary_optimizer) if o is not None]
         for o in optimizers:
             for g in o.param_groups:
                 g["lr"] = lr
-        # the first train.autoencoder_steps: a plain autoencoder (pose L2 only), the setting in which
-        # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
-        plain = self.step < tc.autoencoder_steps
-        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
-        target, shift = motion, None
-        prior = out.get("from_prior")
-        if targets is not None and prior is not None and bool(prior.any()):
-            # the windows decoded from a prior z get the best-fitting later window as target
-            from umcvae.train_utils.alignment import aligned_target
-            aligned, shift = aligned_target(out["recon"], targets, valid)
-            target, shift = torch.where(prior[:, None, None], aligned, motion), shift[prior]
-        losses = compute_losses(out, target, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
-                                None if plain else self.vertex_body)
+        out = self.net(motion, action, tc.prior_z_rate)
+        losses = compute_losses(out, motion, tc, self.vertex_body)
         backward = losses["total"]
-        if self.adversary is not None and not plain:
+        if self.adversary is not None:
             adv = self.adversary.losses(out["mu"], action)
             backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
             losses.update(adv)
@@ -177,8 +165,6 @@ class Trainer:
         self.step += 1
         rec = {k: float(v.detach()) for k, v in losses.items()}
         rec["lr"] = lr
-        if shift is not None:
-            rec["shift"] = float(shift.float().mean())
         return rec
 
     # -- the loop ------------------------------------------------------------------------------

@@ -102,12 +102,6 @@ def test_a_run_releases_one_phase_with_its_steps_and_minutes(dataset, tmp_path):
     assert new["weights_dtype"] == "float16" and new["steps"] == 3 and torch.equal(new["model"][first], rel["model"][first])
 
 
-def test_a_run_with_aligned_targets_logs_the_chosen_shift(dataset, tmp_path):
-    trainer = Trainer(small_config(dataset, align_frames=5, prior_z_rate=1.0), str(tmp_path / "al"), quiet=True)
-    rec = trainer.train_step()
-    assert 0 <= rec["shift"] <= 5 and math.isfinite(rec["total"])
-
-
 def test_seed_makes_runs_repeatable(dataset, tmp_path):
     runs = []
     for name in ("a", "b"):  # one after the other: the noise comes from torch's global RNG
@@ -234,14 +228,3 @@ def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
     trainer.fit()
     assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
     assert "prior_spectrum" in trainer.last_losses
-
-
-def test_the_autoencoder_steps_train_on_pose_l2_alone_then_the_full_loss(dataset, tmp_path):
-    trainer = Trainer(small_config(dataset, autoencoder_steps=2, prior_z_rate=1.0, lambda_agnostic=0.1, lambda_kl=1.0),
-                      str(tmp_path / "ae"), quiet=True)
-    trainer.vertex_body = VertexLossBody(ToyBody(), count=16)
-    first = trainer.train_step()
-    assert first["total"] == first["pose"] and "vertex" not in first and "agnostic" not in first
-    trainer.train_step()
-    full = trainer.train_step()  # step 3: prior-z windows, KL, vertex loss and adversary
-    assert {"vertex", "agnostic"} <= set(full) and full["total"] > full["pose"] + full["kl"] * 0.99

@@ -49,14 +49,6 @@ class TrainConfig:
     # by magnitude only (train_utils.prior_loss.spectral_pose_loss): z fixes the phase of the slow
     # motion but not of a wave's oscillation, whose L2 optimum is no oscillation. 0: pose L2.
     phase_blind_hz: float = 0.0
-    # > 0: the windows decoded from a prior z (prior_z_rate) are scored, pose and vertex L2, against
-    # the real window starting 0..K frames later that fits them best (train_utils.alignment): a
-    # prior z cannot know where in its cycle the window's steps or swings are, so any phase of the
-    # right motion costs nothing. The encoder's windows keep their own target (their z can know).
-    align_frames: int = 0
-    # The first N steps train a plain autoencoder: pose L2 only (no KL, vertex loss, prior-z windows
-    # or adversary), which learns to carry the steps' phase in z; the full loss from step N on. 0: off.
-    autoencoder_steps: int = 0
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
     lambda_agnostic: float = 0.0
@@ -76,7 +68,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "align_frames", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows", "phase_blind_hz"):
+                     "warmup_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows", "phase_blind_hz"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:

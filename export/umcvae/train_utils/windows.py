@@ -62,19 +62,11 @@ class WindowBatches:
     """Batches of random windows from a set of clips, per epoch a DistributedSampler permutation.
 
     batch(epoch, index) -> (motion [B, T, 147], action [B], clip [B]); deterministic.
-
-    align_frames K > 0 (train.align_frames): each crop is K frames longer, the model reads its first
-    T frames, and batch_with_targets also gives the K + 1 windows of T frames that start 0..K frames
-    later (each canonicalised) with a mask of those that lie inside the clip: the targets the
-    aligned loss (train_utils.aligned_loss) chooses from.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
                  mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
-                 fixed_windows: int = 0, align_frames: int = 0):
-        if align_frames < 0:
-            raise ValueError(f"align_frames must be >= 0, got {align_frames}")
-        self.align_frames = int(align_frames)
+                 fixed_windows: int = 0):
         self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
         self.seed, self.rank, self.canonical = seed, rank, canonical
         self.mirror = mirror and clips.mirrored_frames is not None
@@ -96,9 +88,8 @@ class WindowBatches:
     def _windows(self, idx: np.ndarray, rng: np.random.Generator):
         c = self.clips
         length = c.length[idx]
-        span = self.window_frames + self.align_frames
-        offset = (rng.random(len(idx)) * np.maximum(length - span + 1, 1)).astype(np.int64)
-        t = offset[:, None] + np.arange(span)[None, :]
+        offset = (rng.random(len(idx)) * np.maximum(length - self.window_frames + 1, 1)).astype(np.int64)
+        t = offset[:, None] + np.arange(self.window_frames)[None, :]
         t = np.minimum(t, length[:, None] - 1)  # short clips: repeat the last frame
         rows = torch.from_numpy(c.start[idx][:, None] + t)
         action = c.action[idx].copy()
@@ -108,25 +99,11 @@ class WindowBatches:
             if flip.any():
                 motion[torch.from_numpy(flip)] = c.mirrored_frames[rows[torch.from_numpy(flip)]]
                 action[flip] = c.mirror_action[action[flip]]
-        targets, valid = None, None
-        if self.align_frames:
-            k, w = self.align_frames + 1, self.window_frames
-            targets = motion.unfold(1, w, 1).permute(0, 1, 3, 2)  # [B, K + 1, T, 147]
-            valid = torch.from_numpy(offset[:, None] + np.arange(k)[None, :] + w <= length[:, None])
-            valid[:, 0] = True  # the model's own window, even when the clip is shorter
-            if self.canonical:
-                targets = canonicalize(targets.reshape(-1, w, targets.shape[-1])).reshape(targets.shape)
-            motion = targets[:, 0].clone()
-        elif self.canonical:
+        if self.canonical:
             motion = canonicalize(motion)
-        return motion, torch.from_numpy(action).long(), torch.from_numpy(idx), targets, valid
+        return motion, torch.from_numpy(action).long(), torch.from_numpy(idx)
 
     def batch(self, epoch: int, index: int):
-        """-> (motion [B, T, 147], action [B], clip [B])."""
-        return self.batch_with_targets(epoch, index)[:3]
-
-    def batch_with_targets(self, epoch: int, index: int):
-        """-> (motion, action, clip, targets [B, K + 1, T, 147] or None, valid [B, K + 1] or None)."""
         if self.fixed is not None:
             return self.fixed
         if self._order_epoch != epoch:
