@@ -2,6 +2,9 @@
 and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 
     python -m umcvae.evaluate.sequences [--n 100] [--seed 0] [--md docs/sequences.md] [--json docs/sequences.json]
+                                        [--readme README.md]   (also fills its sequences table)
+    python -m umcvae.evaluate.sequences --render docs/sequences.json --readme README.md
+                                        (the documents again from a saved result, nothing decoded)
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with eased
@@ -213,6 +216,50 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def load_result(path: str) -> dict:
+    """A saved result (docs/sequences.json); InputError naming the file when it is not one."""
+    from umcvae.errors import InputError
+    try:
+        with open(path) as f:
+            result = json.load(f)
+    except FileNotFoundError:
+        raise InputError(path, "no such file, expected a result of python -m umcvae.evaluate.sequences") from None
+    except json.JSONDecodeError as e:
+        raise InputError(path, f"is not JSON ({e}), expected a result of python -m umcvae.evaluate.sequences") from None
+    missing = [k for k in ("protocol", "methods") if not isinstance(result, dict) or k not in result]
+    if missing:
+        raise InputError(path, f"lacks {missing}: not a result of python -m umcvae.evaluate.sequences")
+    return result
+
+
+README_MARKERS = ("<!-- sequences:start -->", "<!-- sequences:end -->")
+
+
+def readme_table(result: dict) -> str:
+    """The README's short form: the comparison table, with the command and the full document named."""
+    text = markdown(result).split("\n\nQuality by a segment's position")[0].rstrip()
+    return (f"{text}\n\n`python -m umcvae.evaluate.sequences` ({result['protocol']['seconds'] / 60:.0f} min on a 2-core CPU); "
+            "quality by a segment's position in 600-frame sequences: [docs/sequences.md](docs/sequences.md).")
+
+
+def write_documents(result: dict, md: str | None, json_path: str | None, readme: str | None) -> str:
+    """docs/sequences.md, docs/sequences.json and the README block from one result (atomic writes)."""
+    from umcvae.evaluate.table import replace_between_markers
+    from umcvae.io_utils import atomic_write_bytes
+    text = markdown(result)
+    docs = ((json_path, json.dumps(result, indent=1) + "\n"), (md, "# Action sequences: one pass vs cross-fade\n\n"
+            "Written by `python -m umcvae.evaluate.sequences` (see its docstring for the measures).\n\n" + text))
+    for path, body in docs:
+        if path:
+            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+            atomic_write_bytes(path, body.encode())
+    if readme:
+        with open(readme) as f:
+            current = f.read()
+        atomic_write_bytes(readme, replace_between_markers(current, readme_table(result), *README_MARKERS).encode())
+    return text
+
+
 def sha256(path: str) -> str:
     import hashlib
     with open(path, "rb") as f:
@@ -240,7 +287,13 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--md", default="docs/sequences.md")
     p.add_argument("--json", default="docs/sequences.json")
+    p.add_argument("--readme", default=None, help="a README with <!-- sequences:start/end --> markers to fill")
+    p.add_argument("--render", metavar="JSON", help="write the documents from this saved result; decode nothing")
     a = p.parse_args(argv)
+    if a.render:
+        result = load_result(a.render)
+        print(write_documents(result, a.md, None if os.path.abspath(a.json) == os.path.abspath(a.render) else a.json, a.readme))
+        return 0
     import torch
 
     from umcvae.evaluate.recognizer import load_recognizer
@@ -271,14 +324,7 @@ def main(argv=None) -> int:
     result = {"protocol": protocol, "methods": methods, "positions": positions}
     if real:
         result["real"] = {k: v for k, v in real.items() if k != "names"}
-    text = markdown(result)
-    for path, body in ((a.json, json.dumps(result, indent=1) + "\n"), (a.md, "# Action sequences: one pass vs cross-fade\n\n"
-                       "Written by `python -m umcvae.evaluate.sequences` (see its docstring for the measures).\n\n" + text)):
-        if path:
-            os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-            with open(path, "w") as f:
-                f.write(body)
-    print(text)
+    print(write_documents(result, a.md, a.json, a.readme))
     return 0
 
 

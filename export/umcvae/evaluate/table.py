@@ -82,8 +82,9 @@ def dynamics_table(rows: list[dict]) -> list[str]:
     return lines
 
 
-def replace_between_markers(text: str, body: str) -> str:
-    pattern = re.compile(re.escape(START) + ".*?" + re.escape(END), re.S)
+def replace_between_markers(text: str, body: str, start: str = START, end: str = END) -> str:
+    """text with the block between the two marker lines replaced by body (ValueError without them)."""
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
     if not pattern.search(text):
-        raise ValueError(f"README has no {START} ... {END} block to fill")
-    return pattern.sub(lambda _: f"{START}\n{body}\n{END}", text)
+        raise ValueError(f"README has no {start} ... {end} block to fill")
+    return pattern.sub(lambda _: f"{start}\n{body}\n{end}", text)

@@ -109,3 +109,20 @@ def test_command_on_a_tiny_case(tiny, capsys):
     md = (d / "sequences.md").read_text()
     assert "Peak Jerk" in md and "alone + cross-fade (baseline)" in md and "| 3 (80) |" in md
     assert "Peak Jerk" in capsys.readouterr().out
+    # the README block, and the documents again from the saved result without decoding
+    readme = d / "README.md"
+    readme.write_text("# x\n<!-- sequences:start -->\nold\n<!-- sequences:end -->\nrest\n")
+    assert main(["--render", str(d / "sequences.json"), "--md", str(d / "again.md"), "--readme", str(readme)]) == 0
+    assert (d / "again.md").read_text() == md
+    block = readme.read_text()
+    assert "old" not in block and "Peak Jerk" in block and "Quality by a segment's position" not in block
+    assert block.endswith("<!-- sequences:end -->\nrest\n")
+
+
+def test_render_names_a_file_that_is_not_a_result(tmp_path):
+    from umcvae.errors import InputError
+    from umcvae.evaluate.sequences import load_result
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"methods": []}')
+    with pytest.raises(InputError, match=r"bad.json: lacks \['protocol'\]"):
+        load_result(str(bad))
