@@ -238,8 +238,10 @@ README_MARKERS = ("<!-- sequences:start -->", "<!-- sequences:end -->")
 def readme_table(result: dict) -> str:
     """The README's short form: the comparison table, with the command and the full document named."""
     text = markdown(result).split("\n\nQuality by a segment's position")[0].rstrip()
+    dynamics = ("| limb speed", "| steps per second", "| foot skating")  # in docs/sequences.md
+    text = "\n".join(line for line in text.split("\n") if not line.startswith(dynamics))
     return (f"{text}\n\n`python -m umcvae.evaluate.sequences` ({result['protocol']['seconds'] / 60:.0f} min on a 2-core CPU); "
-            "quality by a segment's position in 600-frame sequences: [docs/sequences.md](docs/sequences.md).")
+            "the dynamics of each segment and its quality by position in 600-frame sequences: [docs/sequences.md](docs/sequences.md).")
 
 
 def write_documents(result: dict, md: str | None, json_path: str | None, readme: str | None) -> str:
@@ -292,7 +294,7 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     if a.render:
         result = load_result(a.render)
-        print(write_documents(result, a.md, None if os.path.abspath(a.json) == os.path.abspath(a.render) else a.json, a.readme))
+        print(write_documents(result, a.md, None, a.readme))  # the result itself is left as it is
         return 0
     import torch
 

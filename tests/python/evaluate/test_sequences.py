@@ -112,8 +112,9 @@ def test_command_on_a_tiny_case(tiny, capsys):
     # the README block, and the documents again from the saved result without decoding
     readme = d / "README.md"
     readme.write_text("# x\n<!-- sequences:start -->\nold\n<!-- sequences:end -->\nrest\n")
-    assert main(["--render", str(d / "sequences.json"), "--md", str(d / "again.md"), "--readme", str(readme)]) == 0
-    assert (d / "again.md").read_text() == md
+    assert main(["--render", str(d / "sequences.json"), "--md", str(d / "again.md"), "--json", str(d / "not.json"),
+                 "--readme", str(readme)]) == 0
+    assert (d / "again.md").read_text() == md and not (d / "not.json").exists()
     block = readme.read_text()
     assert "old" not in block and "Peak Jerk" in block and "Quality by a segment's position" not in block
     assert block.endswith("<!-- sequences:end -->\nrest\n")
