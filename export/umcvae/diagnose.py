@@ -21,6 +21,8 @@ of the 1-4 Hz bins of the ankle and wrist channels): whether z carries the phase
                  each action's limb speed (ankles for locomotion, wrists otherwise) and steps per second
                  as ratios to the real windows (umcvae.evaluate.dynamics), in seconds: a check during
                  training. The full measure is `python -m umcvae.evaluate` (its dynamics table).
+    terms CKPT   from a plain autoencoder's training checkpoint, train on with one or more of the
+                 recipe's terms added and compare `generate` before and after (umcvae.diagnose_terms)
 """
 from __future__ import annotations
 
@@ -204,6 +206,9 @@ def generate_rung(checkpoint: str, data_path: str, body_path: str, per_action: i
 def main(argv=None) -> int:
     import sys as _sys
     argv = list(_sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["terms"]:
+        from umcvae.diagnose_terms import main as terms_main
+        return terms_main(argv[1:])
     if argv[:1] == ["generate"]:
         g = argparse.ArgumentParser(prog="python -m umcvae.diagnose generate")
         g.add_argument("checkpoint")

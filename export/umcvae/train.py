@@ -148,10 +148,14 @@ class Trainer:
         for o in optimizers:
             for g in o.param_groups:
                 g["lr"] = lr
-        out = self.net(motion, action, tc.prior_z_rate)
-        losses = compute_losses(out, motion, tc, self.vertex_body)
+        # the first train.autoencoder_steps: a plain autoencoder (pose L2 only), the setting in which
+        # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
+        plain = self.step < tc.autoencoder_steps
+        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
+        losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0, phase_blind_hz=0.0) if plain else tc,
+                                None if plain else self.vertex_body)
         backward = losses["total"]
-        if self.adversary is not None:
+        if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)
             backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
             losses.update(adv)

@@ -228,3 +228,14 @@ def test_spectrum_prior_loss_trains_and_logs_its_term(dataset, tmp_path):
     trainer.fit()
     assert trainer.step == 3 and math.isfinite(trainer.last_losses["total"])
     assert "prior_spectrum" in trainer.last_losses
+
+
+def test_the_autoencoder_steps_train_on_pose_l2_alone_then_the_full_loss(dataset, tmp_path):
+    trainer = Trainer(small_config(dataset, autoencoder_steps=2, prior_z_rate=1.0, lambda_agnostic=0.1, lambda_kl=1.0),
+                      str(tmp_path / "ae"), quiet=True)
+    trainer.vertex_body = VertexLossBody(ToyBody(), count=16)
+    first = trainer.train_step()
+    assert first["total"] == first["pose"] and "vertex" not in first and "agnostic" not in first
+    trainer.train_step()
+    full = trainer.train_step()  # step 3: prior-z windows, KL, vertex loss and adversary
+    assert {"vertex", "agnostic"} <= set(full) and full["total"] > full["pose"] + full["kl"] * 0.99

@@ -1,0 +1,103 @@
+"""The whole CVAE (UMCVAE) used for training and inference, and its checkpoints."""
+from __future__ import annotations
+
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+from umcvae.model.agnostic_encoder import ActionAgnosticEncoder
+from umcvae.model.aware_encoder import ActionAwareEncoder, ActionBias, FiLMGenerator
+from umcvae.model.config import ModelConfig
+from umcvae.model.temporal_decoder import TemporalDecoder, length_tensor
+
+
+class UMCVAE(nn.Module):
+    def __init__(self, cfg: ModelConfig):
+        super().__init__()
+        self.cfg = cfg
+        if cfg.uses_aawe:
+            self.action_agnostic_encoder = ActionAgnosticEncoder(cfg)
+            self.action_aware_encoder = ActionAwareEncoder(cfg)
+            self.film_generator = FiLMGenerator(self.action_aware_encoder.out_channels, cfg.latent_dim,
+                                                cfg.film_gamma_dropout)
+        else:  # ACTOR-style: the encoder sees motion + one-hot label, modulation is a bias
+            self.action_agnostic_encoder = ActionAgnosticEncoder(cfg, extra_in_channels=cfg.num_actions)
+            self.action_bias = ActionBias(cfg.num_actions, cfg.latent_dim)
+        self.decoder = TemporalDecoder(cfg)
+
+    def encode(self, motion: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """-> mu, logvar [B, D]."""
+        x = motion
+        if not self.cfg.uses_aawe:
+            onehot = F.one_hot(action, self.cfg.num_actions).to(motion.dtype)
+            x = torch.cat((motion, onehot[:, None, :].expand(-1, motion.shape[1], -1)), dim=2)
+        return self.action_agnostic_encoder(x)
+
+    def modulation(self, motion: torch.Tensor | None, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """FiLM parameters gamma, beta [B, D] (motion is unused in the bias ablation)."""
+        if self.cfg.uses_aawe:
+            return self.film_generator(self.action_aware_encoder(motion, action))
+        return self.action_bias(action)
+
+    def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0) -> dict:
+        """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
+
+        prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
+        draw from the prior N(0, I), so the decoder is trained on the inference path itself
+        (prior z + the window's FiLM parameters) and must read the action from FiLM.
+        """
+        mu, logvar = self.encode(motion, action)
+        z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
+        from_prior = None
+        if self.training and prior_z_rate > 0:
+            from_prior = torch.rand(z.shape[0]) < prior_z_rate
+            z = torch.where(from_prior[:, None], torch.randn_like(z), z)
+        gamma, beta = self.modulation(motion, action)
+        recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
+        return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
+                "from_prior": from_prior}
+
+    @torch.no_grad()
+    def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,
+                 generator: torch.Generator | None = None) -> torch.Tensor:
+        """Paper 3.1 inference: z ~ N(0, I) modulated by bank entries gamma, beta [B, D] -> [B, T, 147]."""
+        z = torch.randn(gamma.shape, generator=generator, dtype=gamma.dtype)
+        return self.decoder(z, gamma, beta, length_tensor(frames))
+
+
+def count_parameters(module: nn.Module) -> int:
+    return sum(p.numel() for p in module.parameters())
+
+
+# Fields added after checkpoints were committed, with the value those checkpoints were trained with.
+_OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False}
+# Fields removed since (options no shipped or ablation model uses; docs/experiments.md): a checkpoint
+# that has one at this value is read without it, any other value is a model this code cannot build.
+_RETIRED_FIELDS = {"latent_time_modulation": False}
+
+
+def model_config_of(ckpt: dict) -> ModelConfig:
+    """The ModelConfig a release or run checkpoint was trained with (older files lack newer fields)."""
+    cfg_dict = dict(ckpt["config"]["model"] if "model" in ckpt["config"] else ckpt["config"])
+    for key, value in _OLDER_CHECKPOINT_DEFAULTS.items():
+        cfg_dict.setdefault(key, value)
+    for key, value in _RETIRED_FIELDS.items():
+        if key in cfg_dict and cfg_dict.pop(key) != value:
+            raise ValueError(f"the checkpoint's model uses {key}, an option this code no longer has "
+                             "(docs/experiments.md names the commit that does)")
+    return ModelConfig.from_dict(cfg_dict)
+
+
+def model_from_checkpoint(path, map_location="cpu") -> tuple[UMCVAE, dict]:
+    """Load a release or training checkpoint -> (model in eval mode, checkpoint dict), weights
+    only; CheckpointError naming the file when it is damaged or another kind of checkpoint."""
+    from umcvae.errors import first_line
+    from umcvae.io_utils import CheckpointError, load_checkpoint
+    ckpt = load_checkpoint(path, "a UM-CVAE model checkpoint", map_location=map_location)
+    try:
+        model = UMCVAE(model_config_of(ckpt))
+        model.load_state_dict(ckpt["model"])
+    except (AttributeError, KeyError, TypeError, ValueError, RuntimeError) as e:
+        raise CheckpointError(path, f"is not a UM-CVAE model checkpoint ({type(e).__name__}: {first_line(e)})") from e
+    model.eval()
+    return model, ckpt

@@ -1,0 +1,94 @@
+"""The temporal decoder (paper 3.1): time encoding, stacked GRUs with latent reinforcement, any length T."""
+from __future__ import annotations
+
+import math
+
+import torch
+import torch.nn as nn
+
+from umcvae.model.config import ModelConfig
+
+
+def film(z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor) -> torch.Tensor:
+    """Eq. (3): z' = gamma * z + beta."""
+    return gamma * z + beta
+
+
+class TemporalDecoder(nn.Module):
+    """z [B, D], gamma [B, D], beta [B, D], length (int64 tensor [1] = T) -> motion [B, T, 147].
+
+    gamma and beta may also be per-frame schedules [B, T, D] (ours: a sequence of actions decoded in
+    one pass, the modulation changing from frame to frame); a constant schedule is the [B, D] path.
+
+    z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
+    t = 0..T-1, projected by a Linear, and decoded by four separate GRU layers. Latent
+    reinforcement ADDS the unmodulated z to the inputs of GRU layers 2, 3 and 4, keeping the
+    decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
+    so that a traced/ONNX graph keeps T dynamic.
+    """
+
+    def __init__(self, cfg: ModelConfig):
+        super().__init__()
+        self.latent_reinforcement = cfg.latent_reinforcement
+        half = cfg.time_encoding_dim // 2
+        inv_freq = torch.exp(-math.log(cfg.time_encoding_max_period) * torch.arange(half) / half)
+        self.register_buffer("inv_freq", inv_freq, persistent=False)
+        self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
+        self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
+        self.input_mlp = None
+        if cfg.decoder_input == "mlp":  # the first Linear is z_to_input + time_to_input, as above
+            self.input_mlp = nn.Sequential(nn.GELU(), nn.Linear(cfg.decoder_hidden, cfg.decoder_hidden), nn.GELU(),
+                                           nn.Linear(cfg.decoder_hidden, cfg.decoder_hidden))
+        self.residual = cfg.decoder_residual
+        self.norms = nn.ModuleList(nn.LayerNorm(cfg.decoder_hidden) for _ in range(cfg.decoder_gru_layers)) \
+            if cfg.decoder_residual else None
+        self.initial_state = nn.Linear(cfg.latent_dim, cfg.decoder_hidden * cfg.decoder_gru_layers) \
+            if cfg.decoder_initial_state else None
+        self.grus = nn.ModuleList(
+            nn.GRU(cfg.decoder_hidden, cfg.decoder_hidden, batch_first=True)
+            for _ in range(cfg.decoder_gru_layers)
+        )
+        self.to_pose = nn.Linear(cfg.decoder_hidden, cfg.pose_channels)
+
+    def time_encoding(self, length: torch.Tensor) -> torch.Tensor:
+        """length int64 [1] -> [T, time_encoding_dim] (sin then cos)."""
+        t = torch.arange(length[0], device=self.inv_freq.device).to(self.inv_freq.dtype)
+        angles = t[:, None] * self.inv_freq[None, :]
+        return torch.cat((torch.sin(angles), torch.cos(angles)), dim=1)
+
+    def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
+                length: torch.Tensor) -> torch.Tensor:
+        if gamma.dim() == 3:  # per-frame schedules [B, T, D]
+            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length)
+        return self.decode_modulated(film(z, gamma, beta), z, length)
+
+    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor) -> torch.Tensor:
+        """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
+        latent reinforcement)."""
+        # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
+        te = self.time_encoding(length)
+        per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
+        h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
+        if self.input_mlp is not None:
+            h = self.input_mlp(h)
+        h0 = None
+        if self.initial_state is not None:  # [layers, B, H], from the first frame's z'
+            first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
+            h0 = torch.tanh(self.initial_state(first)).reshape(z.shape[0], len(self.grus), -1).transpose(0, 1)
+        for i, gru in enumerate(self.grus):
+            x = self.norms[i](h) if self.residual else h
+            if i > 0 and self.latent_reinforcement:
+                x = x + z[:, None, :]
+            y, _ = gru(x, None if h0 is None else h0[i:i + 1].contiguous())
+            h = h + y if self.residual else y
+        return self.to_pose(h)
+
+
+def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
+    """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""
+    return film_rows[:, None, :].expand(-1, int(frames), -1).contiguous()
+
+
+def length_tensor(frames: int) -> torch.Tensor:
+    """The decoder's length input: int64 tensor of shape [1]."""
+    return torch.tensor([int(frames)], dtype=torch.int64)
