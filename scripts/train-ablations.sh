@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained with the
-# same budget (train.max_steps of each config: 1,500 steps of batch 32 on one thread; MINUTES=N adds a
-# wall-clock cap), then released (weights only) to export/checkpoints/ablations/ with a small FiLM
-# bank (8 entries per action and style).
+# same budget and the shipped model's recipe (train.max_steps of each config: 1,500 steps of batch 32
+# on one thread, the first 900 a plain autoencoder; MINUTES=N adds a wall-clock cap), then released
+# (float16 weights only) to export/checkpoints/ablations/ with a FiLM bank of one entry per training
+# sequence (as the shipped one).
 #   bash scripts/train-ablations.sh                 all four rows, one after the other
 #   bash scripts/train-ablations.sh wo_in wo_lr     only these rows (run two lanes side by side)
 set -euo pipefail

@@ -152,7 +152,7 @@ class Trainer:
         # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
         plain = self.step < tc.autoencoder_steps
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
-        losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0, phase_blind_hz=0.0) if plain else tc,
+        losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
                                 None if plain else self.vertex_body)
         backward = losses["total"]
         if self.adversary is not None and not plain:

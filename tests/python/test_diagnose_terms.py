@@ -9,19 +9,18 @@ from umcvae.train_utils.config import TrainConfig
 from umcvae.train_utils.synthetic import make_synthetic_dataset
 
 RECIPE = {"lambda_kl": 1e-5, "prior_z_rate": 0.5, "lambda_agnostic": 0.01, "lambda_vertex": 1.0,
-          "phase_blind_hz": 1.5, "autoencoder_steps": 600, "min_lr_ratio": 0.05, "warmup_steps": 200}
+          "autoencoder_steps": 600, "min_lr_ratio": 0.05, "warmup_steps": 200}
 
 
 def test_only_the_named_terms_stay_on_at_a_constant_rate():
     tc = TrainConfig(**RECIPE)
     control = recipe_with(tc, set())
-    assert (control.lambda_kl, control.prior_z_rate, control.lambda_agnostic, control.lambda_vertex,
-            control.phase_blind_hz) == (0, 0, 0, 0, 0)
+    assert (control.lambda_kl, control.prior_z_rate, control.lambda_agnostic, control.lambda_vertex) == (0, 0, 0, 0)
     assert (control.autoencoder_steps, control.min_lr_ratio, control.warmup_steps) == (0, 1.0, 0)
     kl_prior = recipe_with(tc, {"kl", "prior"})
     assert (kl_prior.lambda_kl, kl_prior.prior_z_rate, kl_prior.lambda_agnostic) == (1e-5, 0.5, 0)
     every = recipe_with(tc, set(TERMS))
-    assert (every.lambda_vertex, every.phase_blind_hz, every.lambda_agnostic) == (1.0, 1.5, 0.01)
+    assert (every.lambda_vertex, every.lambda_kl, every.lambda_agnostic) == (1.0, 1e-5, 0.01)
 
 
 @pytest.mark.parametrize("terms", [set(), {"kl", "prior", "adversary"}])

@@ -45,12 +45,9 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
-    # > 0: the other windows' pose loss compares temporal spectrum bins at or above this frequency
-    # by magnitude only (train_utils.prior_loss.spectral_pose_loss): z fixes the phase of the slow
-    # motion but not of a wave's oscillation, whose L2 optimum is no oscillation. 0: pose L2.
-    phase_blind_hz: float = 0.0
-    # The first N steps train a plain autoencoder: pose L2 only (no KL, phase-blind band, vertex
-    # loss, prior-z windows or adversary), which learns to carry the steps' phase in z; the full loss from step N on. 0: off.
+    # The first N steps train a plain autoencoder: pose L2 only (no KL, vertex loss, prior-z windows
+    # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
+    # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
     autoencoder_steps: int = 0
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
@@ -71,7 +68,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows", "phase_blind_hz"):
+                     "warmup_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:

@@ -1,5 +1,5 @@
 """The training loss (paper 3.2): L = l_pr * L_pr + l_vr * L_vr + l_kl * L_kl, with the prior-z
-windows' phase-blind loss and the phase-blind pose loss of train_utils.prior_loss."""
+windows' phase-blind loss of train_utils.prior_loss."""
 from __future__ import annotations
 
 import torch
@@ -18,13 +18,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
     recon = out["recon"]
-    if tc.phase_blind_hz > 0:
-        from umcvae.skeleton import DEFAULT_FPS
-        from umcvae.train_utils.prior_loss import phase_bins_for, spectral_pose_loss
-        bins = phase_bins_for(tc.phase_blind_hz, motion.shape[1], DEFAULT_FPS)
-        row_pose = lambda r, m: spectral_pose_loss(r, m, bins)  # noqa: E731
-    else:
-        row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
+    row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
     keep = None  # rows under the pose loss and vertex L2 (None: all)
     if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
         from umcvae.train_utils.prior_loss import shift_invariant_loss

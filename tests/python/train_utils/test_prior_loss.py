@@ -5,7 +5,7 @@ import pytest
 import torch
 
 from umcvae.train import TrainConfig, compute_losses
-from umcvae.train_utils.prior_loss import phase_bins_for, shift_invariant_loss, spectral_pose_loss
+from umcvae.train_utils.prior_loss import shift_invariant_loss
 
 
 def wave(frames=64, phase=0.0, amplitude=1.0, offset=0.0, channels=5):
@@ -31,23 +31,6 @@ def test_the_phase_average_is_penalised():
     assert shift_invariant_loss(wave(offset=0.9, phase=0.3), target).item() == pytest.approx(0.16 * 64 / 33, rel=1e-3)
 
 
-def test_phase_bins_split_slow_from_fast_motion():
-    t = torch.arange(64, dtype=torch.float32)[None, :, None]
-    slow = torch.sin(2 * math.pi * 1 * t / 64).expand(1, 64, 3)  # bin 1: 0.31 Hz at 20 fps
-    fast = torch.sin(2 * math.pi * 8 * t / 64).expand(1, 64, 3)  # bin 8: 2.5 Hz
-    bins = phase_bins_for(1.25, 64, 20)
-    assert bins == 4 and phase_bins_for(0.01, 64, 20) == 1
-    # the slow motion's phase counts, the fast motion's does not
-    assert spectral_pose_loss(torch.roll(slow, 16, dims=1), slow, bins).item() > 0.1
-    assert spectral_pose_loss(torch.roll(fast, 3, dims=1), fast, bins).item() < 1e-10
-    assert spectral_pose_loss(torch.zeros_like(fast), fast, bins).item() > 0.01
-    # with every bin compared exactly it is pose L2 up to the one-sided spectrum's weights
-    full = spectral_pose_loss(torch.roll(fast, 3, dims=1), fast, 64).item()
-    assert 0.3 < full / torch.mean((torch.roll(fast, 3, dims=1) - fast) ** 2).item() < 1.0
-    with pytest.raises(ValueError, match="phase_bins"):
-        spectral_pose_loss(fast, fast, 0)
-
-
 def test_shapes_are_checked():
     with pytest.raises(ValueError, match=r"\[B, T, C\]"):
         shift_invariant_loss(torch.zeros(2, 8, 3), torch.zeros(2, 9, 3))
@@ -67,5 +50,3 @@ def test_compute_losses_uses_it_only_on_prior_rows():
     assert wrong["pose"].item() > 0.1  # row 1 is now under pose L2, which sees the shift
     with pytest.raises(ValueError, match="prior_loss"):
         TrainConfig(prior_loss="fft")
-    blind = compute_losses({**out, "from_prior": None}, motion, TrainConfig(body=None, phase_blind_hz=1.0))
-    assert blind["pose"].item() < 1e-10  # both rows' error is only a shift of a 1.25 Hz wave
