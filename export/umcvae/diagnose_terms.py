@@ -8,6 +8,7 @@ constant learning rate (CFG's train.lr), and print `diagnose generate`'s ratios 
     prior        train.prior_z_rate, prior_loss  windows decoded from a prior z (their own loss)
     adversary    train.lambda_agnostic           the action classifier on mu
     vertex       train.lambda_vertex             vertex L2 through the body's skinning
+    contact      train.lambda_foot_contact       planted feet stay put (train_utils.foot_contact)
 
 No term: the autoencoder trained on (the control). One JSON line per checkpoint ("before", "after").
 """
@@ -19,13 +20,14 @@ import json
 import os
 import tempfile
 
-TERMS = ("kl", "prior", "adversary", "vertex")
+TERMS = ("kl", "prior", "adversary", "vertex", "contact")
 
 
 def recipe_with(tc, terms) -> object:
     """tc with every term not in `terms` switched off, a constant lr and no plain-autoencoder steps."""
     off = {"kl": {"lambda_kl": 0.0}, "prior": {"prior_z_rate": 0.0}, "adversary": {"lambda_agnostic": 0.0},
-           "vertex": {"lambda_vertex": 0.0}}
+           "vertex": {"lambda_vertex": 0.0},
+           "contact": {"lambda_foot_contact": 0.0}}
     changes = {"autoencoder_steps": 0, "min_lr_ratio": 1.0, "warmup_steps": 0, "minutes": None}
     for term in TERMS:
         if term not in terms:
@@ -36,7 +38,6 @@ def recipe_with(tc, terms) -> object:
 def run_terms(checkpoint: str, config: str, terms, steps: int, data: str, body: str) -> list[dict]:
     import torch
     from umcvae.diagnose import generate_rung
-    from umcvae.io_utils import load_checkpoint
     from umcvae.train import Trainer, load_config
     torch.set_num_threads(1)
     cfg = load_config(config)
@@ -44,14 +45,7 @@ def run_terms(checkpoint: str, config: str, terms, steps: int, data: str, body: 
     rows = [{"at": "before", "terms": sorted(terms), **generate_rung(checkpoint, data, body)}]
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(cfg, run_dir, quiet=True)
-        s = load_checkpoint(checkpoint, "a training run checkpoint (runs/<name>/checkpoint.pt)",
-                            keys=("model", "optimizer", "step", "epoch", "batch_index"))
-        trainer.model.load_state_dict(s["model"])
-        trainer.optimizer.load_state_dict(s["optimizer"])
-        trainer.step, trainer.epoch, trainer.batch_index = s["step"], s["epoch"], s["batch_index"]
-        if trainer.adversary is not None and "adversary" in s:  # else: a fresh classifier on mu
-            trainer.adversary.load_state_dict(s["adversary"])
-            trainer.adversary_optimizer.load_state_dict(s["adversary_optimizer"])
+        trainer.restore(checkpoint, fresh_adversary=True)  # a plain autoencoder has no classifier on mu
         start = trainer.step
         trainer.planned_steps = start + steps
         for _ in range(steps):

@@ -60,7 +60,11 @@ class Trainer:
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows)
-        self.vertex_body = None
+        self.vertex_body, self.foot_contact = None, None
+        if tc.lambda_foot_contact > 0:
+            from umcvae.body.asset import load_body as load_body_asset
+            from umcvae.train_utils.foot_contact import FootContactLoss
+            self.foot_contact = FootContactLoss(load_body_asset(repo_path(tc.body)).joints_rest)
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
             self.vertex_body.requires_grad_(False)
@@ -80,7 +84,7 @@ class Trainer:
         self.elapsed_s, self.planned_steps, self.seconds_per_step = 0.0, None, None
         self.last_losses = None
         if resume:
-            self._load(os.path.join(run_dir, "checkpoint.pt"))
+            self.restore(os.path.join(run_dir, "checkpoint.pt"))
         elif self.rank == 0:
             os.makedirs(run_dir, exist_ok=True)
             for f in ("train.jsonl", "final.json"):
@@ -99,7 +103,9 @@ class Trainer:
                 **({"adversary": self.adversary.state_dict(), "adversary_optimizer": self.adversary_optimizer.state_dict()}
                    if self.adversary is not None else {})}
 
-    def _load(self, path: str) -> None:
+    def restore(self, path: str, fresh_adversary: bool = False) -> None:
+        """Restore a run from its checkpoint; fresh_adversary: a checkpoint trained without
+        lambda_agnostic starts this run's action classifier from its initial weights."""
         s = load_checkpoint(path, "a training run checkpoint (--resume continues runs/<name>/checkpoint.pt)",
                             keys=("config", "model", "optimizer", "step", "epoch", "batch_index", "rng"))
         if model_config_of(s).to_dict() != self.cfg.model.to_dict():
@@ -109,11 +115,11 @@ class Trainer:
         self.step, self.epoch, self.batch_index = s["step"], s["epoch"], s["batch_index"]
         self.elapsed_s, self.planned_steps = s["elapsed_s"], s["planned_steps"]
         self.seconds_per_step, self.last_losses = s["seconds_per_step"], s["last_losses"]
-        if self.adversary is not None:
-            if "adversary" not in s:
-                raise ValueError(f"--resume: {path} was trained without lambda_agnostic")
+        if self.adversary is not None and "adversary" in s:
             self.adversary.load_state_dict(s["adversary"])
             self.adversary_optimizer.load_state_dict(s["adversary_optimizer"])
+        elif self.adversary is not None and not fresh_adversary:
+            raise ValueError(f"--resume: {path} was trained without lambda_agnostic")
         if self.world == 1:
             set_rng_state(s["rng"])
         else:  # each rank's own noise stream, deterministic from the step
@@ -153,7 +159,8 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
-                                None if plain else self.vertex_body)
+                                None if plain else self.vertex_body,
+                                None if plain else self.foot_contact)
         backward = losses["total"]
         if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)
