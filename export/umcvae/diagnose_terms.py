@@ -8,7 +8,6 @@ constant learning rate (CFG's train.lr), and print `diagnose generate`'s ratios 
     prior        train.prior_z_rate, prior_loss  windows decoded from a prior z (their own loss)
     adversary    train.lambda_agnostic           the action classifier on mu
     vertex       train.lambda_vertex             vertex L2 through the body's skinning
-    contact      train.lambda_foot_contact       planted feet stay put (train_utils.foot_contact)
 
 No term: the autoencoder trained on (the control). One JSON line per checkpoint ("before", "after").
 """
@@ -20,14 +19,13 @@ import json
 import os
 import tempfile
 
-TERMS = ("kl", "prior", "adversary", "vertex", "contact")
+TERMS = ("kl", "prior", "adversary", "vertex")
 
 
 def recipe_with(tc, terms) -> object:
     """tc with every term not in `terms` switched off, a constant lr and no plain-autoencoder steps."""
     off = {"kl": {"lambda_kl": 0.0}, "prior": {"prior_z_rate": 0.0}, "adversary": {"lambda_agnostic": 0.0},
-           "vertex": {"lambda_vertex": 0.0},
-           "contact": {"lambda_foot_contact": 0.0}}
+           "vertex": {"lambda_vertex": 0.0}}
     changes = {"autoencoder_steps": 0, "min_lr_ratio": 1.0, "warmup_steps": 0, "minutes": None}
     for term in TERMS:
         if term not in terms:

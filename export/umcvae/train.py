@@ -60,11 +60,7 @@ class Trainer:
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows)
-        self.vertex_body, self.foot_contact = None, None
-        if tc.lambda_foot_contact > 0:
-            from umcvae.body.asset import load_body as load_body_asset
-            from umcvae.train_utils.foot_contact import FootContactLoss
-            self.foot_contact = FootContactLoss(load_body_asset(repo_path(tc.body)).joints_rest)
+        self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
             self.vertex_body.requires_grad_(False)
@@ -159,8 +155,7 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
-                                None if plain else self.vertex_body,
-                                None if plain else self.foot_contact)
+                                None if plain else self.vertex_body)
         backward = losses["total"]
         if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)

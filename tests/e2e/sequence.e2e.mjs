@@ -2,7 +2,8 @@
 // Browser end-to-end checks of action sequences (issue 17) on the built site (E2E_DIST, default
 // dist/), served here on 127.0.0.1: the link `#seq=walk:60,wave-right-hand:60,run:40&tr=12&seed=7`
 // gives one 160-frame motion, its root moves continuously across the seams, the timeline shows
-// the segments and the playing one, the bodies' label names it, and every export (BVH, glTF,
+// the segments and the playing one, the bodies' label names it, a segment moves from the keyboard
+// (Alt+arrows) and by dragging its block onto another, and every export (BVH, glTF,
 // JSON, npy) holds the whole sequence as one clip that reads back to the motion on screen.
 // Headless Chromium from /usr/bin/chromium through playwright-core; prints one line per check.
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
@@ -114,6 +115,17 @@ await check('reordering from the keyboard moves the segment and regenerates the 
   assert(seq === 'walk,run,wave-right-hand', `order ${seq}`);
   const hash = await page.evaluate(() => new Promise((r) => setTimeout(() => r(location.hash), 600)));
   assert(hash.includes('seq=walk:60,run:40,wave-right-hand:60'), `the link was not updated: ${hash}`);
+});
+
+await check('dragging a block onto another moves it there and regenerates the sequence', async () => {
+  const gen = await page.evaluate(() => window.__studio.generation);
+  // by the block's number (its selects and fields take the mouse for themselves), a real mouse drag
+  await page.locator('.seq-block .seq-index').nth(2).dragTo(page.locator('.seq-block .seq-index').nth(1));
+  await page.waitForFunction((n) => window.__studio.generation > n && window.__studio.settled(), gen, { polling: 100 });
+  const seq = await page.evaluate(() => window.__studio.state().sequence.segments.map((s) => s.action).join(','));
+  assert(seq === 'walk,wave-right-hand,run', `order after the drag ${seq}`);
+  const frames = await page.evaluate(() => window.__studio.lastMotion()?.dims?.[1]);
+  assert(frames === 160, `the regenerated sequence has ${frames} frames`);
   await page.goto(ORIGIN + '/' + LINK);
   await page.waitForFunction(() => window.__studio?.ready === true && window.__studio.settled(), null, { timeout: READY_MS, polling: 100 });
   motion = await page.evaluate(() => window.__studio.lastMotion());

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
@@ -41,12 +40,6 @@ class ModelConfig:
     # minus its mean over the window, over its std) and averaged over pairs of frames: a path that
     # carries the phase of each step and swing to z from the first step of training.
     aage_window_skip: bool = False
-    # Ours: the encoder's log-variance is bounded from above, softly, at this value: logvar_max -
-    # softplus(logvar_max - logvar) (None: the paper, no bound). 0 keeps every posterior dimension
-    # no wider than the prior's; without a bound, dimensions of
-    # logvar near +5 let one noisy z blow the pose loss up to ~80 and the KL to 1e6 within 50 steps
-    # of the switch from the autoencoder steps (docs/experiments.md, "Skating feet and still hands").
-    logvar_max: float | None = None
 
     # Modulation: "film" (the paper) or "bias" (ablation "w/o FiLM": ACTOR's action bias,
     # no AAWE, the label is given to the AAGE, no instance norm)
@@ -113,8 +106,6 @@ class ModelConfig:
         for name in ("gagcn_gating_dropout", "film_gamma_dropout"):
             if not 0.0 <= getattr(self, name) < 1.0:
                 raise ValueError(f"model.{name} must be in [0, 1), got {getattr(self, name)}")
-        if self.logvar_max is not None and not (isinstance(self.logvar_max, (int, float)) and math.isfinite(self.logvar_max)):
-            raise ValueError(f"model.logvar_max must be a finite number or null, got {self.logvar_max!r}")
         if self.pose_channels != self.num_joints * 6 + 3:
             raise ValueError("pose_channels must be num_joints * 6 + 3")
 

@@ -45,9 +45,6 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
-    # Weight of the feet's horizontal steps where the target's foot is planted (train_utils.foot_contact),
-    # on the rows under pose L2, after the plain-autoencoder steps. 0 = off.
-    lambda_foot_contact: float = 0.0
     # The first N steps train a plain autoencoder: pose L2 only (no KL, vertex loss, prior-z windows
     # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
     # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
@@ -70,7 +67,7 @@ class TrainConfig:
         for name in ("lr", "checkpoint_minutes"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "lambda_foot_contact", "weight_decay", "grad_clip",
+        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
                      "warmup_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
@@ -78,8 +75,6 @@ class TrainConfig:
             raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
         if self.prior_loss not in ("l2", "spectrum"):
             raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
-        if self.lambda_foot_contact > 0 and not self.body:
-            raise ValueError("train.lambda_foot_contact needs train.body (the rest skeleton of the joints)")
         if not 0 <= self.min_lr_ratio <= 1:
             raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
         if self.minutes is not None and not self.minutes > 0:

@@ -12,12 +12,11 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     return (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(dim=1)).mean()
 
 
-def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None, foot_contact=None) -> dict:
+def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None) -> dict:
     """Pose L2 on the 147 channels, vertex L2 through the body's skinning, KL; mean squared errors
     as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
-    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum"). foot_contact
-    (train_utils.foot_contact, with tc.lambda_foot_contact > 0) scores the same rows as pose L2."""
+    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
     recon = out["recon"]
     row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
     keep = None  # rows under the pose loss and vertex L2 (None: all)
@@ -36,9 +35,6 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     if keep is not None:
         losses["prior_spectrum"] = spectrum
         total = total + tc.lambda_pose * spectrum
-    if foot_contact is not None and tc.lambda_foot_contact > 0 and len(motion):
-        losses["foot_contact"] = foot_contact(recon, motion).sum()
-        total = total + tc.lambda_foot_contact * losses["foot_contact"]
     if vertex_body is not None and tc.lambda_vertex > 0 and len(motion):
         if 0 < tc.vertex_frames < motion.shape[1]:
             # Skinning every frame costs more than the rest of the step on 2 cores (measured

@@ -121,21 +121,3 @@ def test_initial_state_and_residual_decoder_export_to_onnx(tmp_path):
     out = sess.run(None, {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
                           "length": length_tensor(90).numpy()})[0]
     assert abs(out - ref).max() < 1e-4
-
-
-def test_logvar_max_bounds_the_posterior_softly_and_none_is_the_papers_encoder():
-    torch.manual_seed(0)
-    paper = UMCVAE(ModelConfig(num_actions=3))
-    bounded = UMCVAE(ModelConfig(num_actions=3, logvar_max=0.0))
-    bounded.load_state_dict(paper.state_dict())  # the bound has no weights of its own
-    x, a = torch.randn(4, 64, 147) * 3, torch.tensor([0, 1, 2, 0])
-    paper.action_agnostic_encoder.to_logvar.bias.data += 6.0  # a posterior far wider than the prior
-    bounded.action_agnostic_encoder.to_logvar.bias.data += 6.0
-    mu_p, lv_p = paper.encode(x, a)
-    mu_b, lv_b = bounded.encode(x, a)
-    assert torch.equal(mu_p, mu_b) and lv_p.max() > 3
-    assert lv_b.max() < 0 and torch.allclose(lv_b, -torch.nn.functional.softplus(-lv_p))
-    lv_b.sum().backward()  # soft: the gradient still reaches the head above the bound
-    assert bounded.action_agnostic_encoder.to_logvar.bias.grad.abs().min() > 0
-    with pytest.raises(ValueError, match="logvar_max"):
-        ModelConfig(logvar_max=float("inf"))
