@@ -18,7 +18,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
     recon = out["recon"]
-    row_pose = lambda r, m: ((r - m) ** 2).mean((1, 2))  # noqa: E731
+    row_pose = ((recon - motion) ** 2).mean((1, 2))
     keep = None  # rows under the pose loss and vertex L2 (None: all)
     if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
         from umcvae.train_utils.prior_loss import shift_invariant_loss
@@ -26,9 +26,9 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
         keep = ~prior
         spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
     if keep is None:
-        pose = row_pose(recon, motion).mean()
+        pose = row_pose.mean()
     else:
-        pose = row_pose(recon[keep], motion[keep]).sum() / len(keep)
+        pose = row_pose[keep].sum() / len(keep)
         recon, motion = recon[keep], motion[keep]
     losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
     total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
