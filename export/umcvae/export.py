@@ -21,6 +21,7 @@ import torch
 from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
 
@@ -152,6 +153,11 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "entries": [{"action": int(a), "style": int(s), "clip": str(c), "start": int(w)}
                         for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], bank["window_start"])],
         },
+        "foot_lock": {**FOOT_LOCK, "detail": "after decoding, the root moves horizontally so that a planted "
+                      "foot stays put: in each frame pair where a listed joint is below height_m in both frames (and "
+                      "slower than max_speed_ms, null: any speed), the root's step is the one that keeps the slower "
+                      "such foot in place, that correction averaged over smooth_frames frames (umcvae.foot_lock, "
+                      "web/body/footLock.ts)"},
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),

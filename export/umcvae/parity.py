@@ -3,8 +3,10 @@
 `python -m umcvae.parity [--checkpoint export/checkpoints/umcvae_bandai10.pt] [--out tests/fixtures/parity]`
 
 Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {40, 60, 120} and
-B in {1, 8}, and `index.json` listing them. pytest checks onnxruntime (Python) against them and
-Vitest checks onnxruntime-web (Node, wasm) against the same files; rerun after every re-export.
+B in {1, 8}, `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
+umcvae.foot_lock with the manifest's settings), and `index.json` listing them. pytest checks
+onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
+web/body/footLock.ts against the same files; rerun after every re-export.
 """
 import argparse
 import json
@@ -16,10 +18,14 @@ import torch
 from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.motion_joints import JointsFromPoses
+from umcvae.skeleton import TRANSLATION_SLICE
 
 
-def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, seed: int = 7) -> list:
+def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: str = "public/models/body.glb",
+                          seed: int = 7) -> list:
     model, _ = model_from_checkpoint(checkpoint)
     dim = model.cfg.latent_dim
     gen = torch.Generator().manual_seed(seed)
@@ -38,8 +44,14 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, seed: in
                 atomic_write_bytes(os.path.join(out, file), tensor.numpy().astype("<f4").tobytes())
                 entry[key] = file
             index.append(entry)
+    joints_fn = JointsFromPoses(body)
     for entry in index:
         entry["decoder_sha256"] = sha256_file(decoder_onnx)
+        # the foot lock's golden (web/body/footLock.ts against umcvae.foot_lock): the locked root
+        motion = np.fromfile(os.path.join(out, entry["motion"]), dtype="<f4").reshape(entry["B"], entry["T"], -1)
+        locked, _ = lock_feet(motion, joints_fn(motion))
+        entry["foot_lock_root"] = file = f"{entry['name']}.foot_lock_root.f32"
+        atomic_write_bytes(os.path.join(out, file), locked[..., TRANSLATION_SLICE].astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "index.json"), index)
     return index
 

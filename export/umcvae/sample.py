@@ -7,7 +7,8 @@
 
 Each row is one sample; the columns are evenly spaced frames, skeletons from the body's forward
 kinematics in a three-quarter view, each panel centred on the pelvis (the row's title gives the
-distance the root travelled). Left limbs blue, right limbs red.
+distance the root travelled). Left limbs blue, right limbs red. The motions go through the page's
+foot lock (umcvae.foot_lock) unless --no-foot-lock is given.
 """
 from __future__ import annotations
 
@@ -96,13 +97,23 @@ def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, c
     os.replace(tmp, out)
 
 
-def render_action(model, bank, action_name: str, n: int, frames: int, seed: int, out: str, body: str) -> None:
+def locked(motion: np.ndarray, body: str, foot_lock: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(motion, joints) with the page's foot lock applied (umcvae.foot_lock), or as decoded."""
+    joints = joint_positions(motion, body)
+    if not foot_lock:
+        return motion, joints
+    from umcvae.foot_lock import lock_feet
+    return lock_feet(motion, joints)
+
+
+def render_action(model, bank, action_name: str, n: int, frames: int, seed: int, out: str, body: str,
+                  foot_lock: bool = True) -> None:
     names = [str(a) for a in bank["action_names"]]
     if action_name not in names:
         raise ValueError(f"unknown action {action_name!r}; actions: {names}")
     a = names.index(action_name)
     motion, rows = generate(model, bank, a, n, frames, seed)
-    joints = joint_positions(motion, body)
+    _, joints = locked(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
     labels = []
     for i, row in enumerate(rows):
@@ -125,7 +136,8 @@ def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
     return out
 
 
-def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str) -> None:
+def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str,
+                    foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
     (umcvae.evaluate.sequence_ops.schedule: eased transitions of `transition` frames), one random
     bank entry per segment and one z per sample."""
@@ -143,7 +155,7 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     film = torch.from_numpy(np.stack(films))
     with torch.no_grad():
         motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames))).numpy()
-    joints = joint_positions(motion, body)
+    _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
     labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
@@ -167,6 +179,8 @@ def main(argv=None) -> int:
     p.add_argument("--n", type=int, default=4)
     p.add_argument("--frames", type=int, default=64)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-foot-lock", dest="foot_lock", action="store_false",
+                   help="the decoder's motion as it is, without the page's foot lock (umcvae.foot_lock)")
     args = p.parse_args(argv)
     if not (16 <= args.frames <= 200) or args.n < 1:
         p.error("--frames must be in [16, 200] and --n >= 1")
@@ -184,11 +198,12 @@ def main(argv=None) -> int:
         if args.all:
             for name in bank["action_names"]:
                 render_action(model, bank, str(name), args.n, args.frames, args.seed,
-                              os.path.join(args.out_dir, f"{name}.png"), args.body)
+                              os.path.join(args.out_dir, f"{name}.png"), args.body, args.foot_lock)
         elif args.sequence:
-            render_sequence(model, bank, args.sequence, args.n, args.transition, args.seed, args.out, args.body)
+            render_sequence(model, bank, args.sequence, args.n, args.transition, args.seed, args.out, args.body,
+                            args.foot_lock)
         else:
-            render_action(model, bank, args.action, args.n, args.frames, args.seed, args.out, args.body)
+            render_action(model, bank, args.action, args.n, args.frames, args.seed, args.out, args.body, args.foot_lock)
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

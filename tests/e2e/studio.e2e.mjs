@@ -107,6 +107,29 @@ test('the same seed gives the same pose data after a reload', async () => {
   assert(digest(after) === digest(before), `reload changed the motion (${digest(before)} vs ${digest(after)})`);
 });
 
+test('the foot lock: on by default; its switch gives the decoder\'s own root, the same rotations', async () => {
+  const { page } = main;
+  if (!manifest.foot_lock) return 'skipped: the manifest has no foot lock';
+  const locked = await regenerate(page, { action: 'walk', samples: 1, view: 'samples', lengthFrames: 60, seed: 11, filmBlend: 0, zBlend: 0 });
+  assert(await page.evaluate(() => window.__studio.state().footLock), 'the foot lock should be on by default');
+  const own = await regenerate(page, () => page.locator('[data-control="foot-lock"]').click());
+  assert(!(await page.evaluate(() => window.__studio.state().footLock)), 'the switch did not turn the foot lock off');
+  const [, T, C] = own.dims;
+  let rotation = 0;
+  let root = 0;
+  for (let i = 0; i < own.data.length; i++) {
+    const d = Math.abs(own.data[i] - locked.data[i]);
+    if (i % C < C - 3) rotation = Math.max(rotation, d);
+    else root = Math.max(root, d);
+  }
+  assert(rotation === 0, `the foot lock changed a joint rotation by ${rotation}`);
+  assert(root > 0.05, `the lock moved the walk's root by only ${root.toFixed(3)} m over ${T} frames`);
+  await page.waitForTimeout(600); // the URL is written throttled
+  assert(page.url().includes('lock=0'), `the link does not keep the switch: ${page.url()}`);
+  await regenerate(page, { footLock: true });
+  return `root moved by up to ${root.toFixed(2)} m, rotations unchanged`;
+});
+
 test('dice, keyboard and playback controls', async () => {
   const { page } = main;
   await regenerate(page, { samples: 1, lengthFrames: 60 });

@@ -59,10 +59,23 @@ export interface Manifest {
     readonly entries: readonly BankEntry[];
   };
   readonly body: { readonly file: string; readonly license?: string; readonly credit?: string };
+  /** the step after decoding that keeps a planted foot in place (web/body/footLock); absent: none */
+  readonly foot_lock?: FootLockSettings;
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
   readonly files: Readonly<Record<string, FileInfo>>;
+}
+
+export interface FootLockSettings {
+  /** the foot joints tested for contact, by name */
+  readonly joints: readonly string[];
+  /** a joint below this height (m) in both frames of a pair is on the ground */
+  readonly height_m: number;
+  /** ... if it moves slower than this (m/s); null: at any speed */
+  readonly max_speed_ms: number | null;
+  /** the root's correction is averaged over this many frames (odd; 1: exact) */
+  readonly smooth_frames: number;
 }
 
 /** Input names the decoder graph must take (docs/architecture.md). */
@@ -181,6 +194,20 @@ export function validateManifest(json: unknown): Manifest {
 
   const body = obj(m.body, 'body');
   relativeFile(body.file, 'body.file');
+
+  if (m.foot_lock !== undefined) {
+    const lock = obj(m.foot_lock, 'foot_lock');
+    const feet = arr(lock.joints, 'foot_lock.joints');
+    if (feet.length === 0) fail('foot_lock.joints', 'must name at least one joint');
+    feet.forEach((j, i) => {
+      if (!joints.includes(str(j, `foot_lock.joints[${i}]`))) fail(`foot_lock.joints[${i}]`, `"${String(j)}" is not a skeleton joint`);
+    });
+    if (typeof lock.height_m !== 'number' || !(lock.height_m > 0)) fail('foot_lock.height_m', 'must be a positive number');
+    if (lock.max_speed_ms !== null && (typeof lock.max_speed_ms !== 'number' || !(lock.max_speed_ms > 0))) {
+      fail('foot_lock.max_speed_ms', 'must be a positive number or null');
+    }
+    if (int(lock.smooth_frames, 'foot_lock.smooth_frames', 1) % 2 !== 1) fail('foot_lock.smooth_frames', 'must be odd');
+  }
 
   const files = obj(m.files, 'files');
   for (const f of [dec.file, bank.file, body.file] as string[]) {

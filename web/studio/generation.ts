@@ -6,7 +6,8 @@
  */
 import type { GeneratedMotions, MotionGenerator } from '../generator/client';
 import { GenerationError } from '../generator/errors';
-import type { Manifest } from '../generator/manifest';
+import type { FootLockSettings, Manifest } from '../generator/manifest';
+import { lockFeet, type FootLockSkeleton } from '../body/footLock';
 import { GenerationTiming } from '../perf/stages';
 import { FrameHold } from './frameHold';
 import { requestsFor } from '../ui/requests';
@@ -44,8 +45,16 @@ export class Generations {
   private awaiting: GenerationTiming | null = null;
   private readonly hold = new FrameHold();
 
+  /** the manifest's foot lock, applied to each answer before it is shown or downloaded */
+  private readonly lock: { skeleton: FootLockSkeleton; settings: FootLockSettings } | null;
+
   constructor(private readonly o: GenerationOptions) {
     this.schedule = throttle(() => void this.regenerate(), REGENERATE_INTERVAL_MS);
+    const m = o.manifest;
+    this.lock = m.foot_lock ? {
+      settings: m.foot_lock,
+      skeleton: { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d },
+    } : null;
   }
 
   /** No regeneration scheduled or running, and the latest motion is on screen. */
@@ -73,6 +82,7 @@ export class Generations {
       if (id < this.shownSeq) return; // a newer result is already on screen
       const motions = concatMotions(results);
       if (!motions) return;
+      if (this.lock && state.footLock) lockFeet(motions.data, motions.dims, this.lock.skeleton, this.lock.settings, manifest.fps);
       this.shownSeq = id;
       this.current = motions;
       const labels = sampleLabels(manifest, motions);

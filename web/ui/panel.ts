@@ -111,6 +111,16 @@ export class ControlPanel {
       return t.el;
     };
 
+    // the foot lock (web/body/footLock), only where the manifest has one
+    let footLock: HTMLElement | null = null;
+    if (opts.manifest.foot_lock) {
+      const t = toggle('Foot lock', (on) => set({ footLock: on }));
+      t.el.dataset.control = 'foot-lock';
+      t.el.title = 'After decoding, move the body so that a planted foot stays put (off: the decoder\'s own root)';
+      this.syncs.push((s) => (t.input.checked = s.footLock));
+      footLock = t.el;
+    }
+
     // --- Blend -----------------------------------------------------------------------------
     const filmItems = this.filmOptions();
     const filmA = h('select', { class: 'select', 'data-control': 'film-a' });
@@ -184,7 +194,7 @@ export class ControlPanel {
           field('Samples', samples.el),
           field('Seed', h('div', { class: 'seed-row' }, seed, dice)),
         ),
-        section('View', view.el, h('div', { class: 'row' }, camera.el, reset), h('div', { class: 'toggles' }, overlayToggle('mesh', 'Body'), overlayToggle('skel', 'Skeleton'), overlayToggle('trails', 'Trails'))),
+        section('View', view.el, h('div', { class: 'row' }, camera.el, reset), h('div', { class: 'toggles' }, overlayToggle('mesh', 'Body'), overlayToggle('skel', 'Skeleton'), overlayToggle('trails', 'Trails'), footLock)),
         section(
           'Blend FiLM (γ, β)',
           field('Source A', filmA),

@@ -16,6 +16,7 @@
  *   ft     FiLM blend weight t in [0, 1]     zs     second seed for the z blend (uint32)
  *   zt     z blend weight in [0, 1]          cam    camera mode          view  view mode
  *   speed  playback speed                    loop   0/1                  show  overlays, e.g. "mesh.skel"
+ *   lock   0/1: the foot lock after decoding (on by default)
  *   shape.<name>  body shape value           m      model id (first 12 hex of the checkpoint sha256)
  *   seq, tr, ease  an action sequence (see sequenceLink.ts)
  */
@@ -59,6 +60,8 @@ export interface StudioState {
   camera: CameraMode;
   speed: number;
   loop: boolean;
+  /** the manifest's foot lock after decoding (web/body/footLock); off: the decoder's own root */
+  footLock: boolean;
   view: ViewMode;
   overlays: Overlay[];
   /** an action sequence, shown instead of the view's samples; null = none */
@@ -111,7 +114,7 @@ const MAX_INPUT_CHARS = 8192;
 const MAX_VALUE_CHARS = 200;
 const MAX_NOTICES = 20;
 const UINT32_MAX = 4294967295;
-const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'view', 'show', 'm', 'seq', 'tr', 'ease']);
+const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'lock', 'view', 'show', 'm', 'seq', 'tr', 'ease']);
 const SHAPE_PREFIX = 'shape.';
 
 /** First 12 hex digits of a sha256: short enough for a URL, long enough to tell models apart. */
@@ -137,6 +140,7 @@ export function defaultState(ctx: UrlStateContext): StudioState {
     camera: 'orbit',
     speed: 1,
     loop: true,
+    footLock: true,
     view: 'samples',
     overlays: ['mesh'],
     sequence: null,
@@ -198,6 +202,7 @@ export function serializeState(state: StudioState, ctx: UrlStateContext): string
   if (state.camera !== 'orbit') p.set('cam', state.camera);
   if (state.speed !== 1) p.set('speed', numToString(state.speed));
   if (!state.loop) p.set('loop', '0');
+  if (!state.footLock) p.set('lock', '0');
   if (state.view !== 'samples') p.set('view', state.view);
   if (state.overlays.length !== 1 || state.overlays[0] !== 'mesh') p.set('show', state.overlays.join('.') || 'none');
   writeSequence(p, state.sequence);
@@ -289,7 +294,9 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   }
   take('cam', (v) => oneOf(v, CAMERA_MODES, 'not a camera mode'), (v) => (s.camera = v));
   take('speed', (v) => readNum(v, spMin, spMax), (v) => (s.speed = v));
-  take('loop', (v): Read<boolean> => (v === '1' ? ok(true) : v === '0' ? ok(false) : fail('expected 0 or 1')), (v) => (s.loop = v));
+  const zeroOne = (v: string): Read<boolean> => (v === '1' ? ok(true) : v === '0' ? ok(false) : fail('expected 0 or 1'));
+  take('loop', zeroOne, (v) => (s.loop = v));
+  take('lock', zeroOne, (v) => (s.footLock = v));
   take('view', (v) => oneOf(v, VIEW_MODES, 'not a view mode'), (v) => (s.view = v));
   take('show', readOverlays, (v) => (s.overlays = v));
   s.sequence = parseSequence(values.get('seq'), values.get('tr'), values.get('ease'), ctx, (k, v, reason) => note(k, v, reason, orderOf.get(k)));

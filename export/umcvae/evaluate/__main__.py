@@ -28,7 +28,7 @@ def train_record(name: str, manifest: dict, ablations: str) -> tuple:
     for an ablation, none for the real data."""
     if name == "real":
         return None, None
-    if name == "umcvae":
+    if name in ("umcvae", "umcvae_no_lock"):
         model = manifest.get("model") or {}
         return model.get("train_minutes"), model.get("steps")
     from umcvae.io_utils import load_checkpoint
@@ -89,7 +89,9 @@ def main(argv=None) -> int:
                         threads=cores if args.workers == 1 else max(1, cores // args.workers))
     present = [n for n in ABLATIONS if os.path.exists(ablation_files(args.ablations, n)[0])]
     missing = [n for n in ABLATIONS if n not in present]
-    row_names = ("real", "umcvae", *present)
+    with open(os.path.join(args.models, "manifest.json")) as f:
+        locked = json.load(f).get("foot_lock") is not None
+    row_names = ("real", "umcvae", *(("umcvae_no_lock",) if locked else ()), *present)
     tasks = [("rep", s, row_names) for s in range(reps)]
     compliance_ckpts = [] if args.quick else [c for c in args.compliance if os.path.exists(c)]
     tasks += [("compliance", c) for c in compliance_ckpts]
@@ -102,6 +104,9 @@ def main(argv=None) -> int:
     done = run_tasks(tasks, settings, min(args.workers, len(tasks)))
 
     rows = table_rows(done, row_names, reps, os.path.join(args.models, "manifest.json"), args.ablations)
+    for row in rows:
+        if row["name"] == "umcvae":
+            row["foot_lock"] = locked
     _, rec_blob = load_recognizer(args.recognizer)
     result = {
         "dataset": os.path.splitext(os.path.basename(args.data))[0],

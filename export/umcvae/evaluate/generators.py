@@ -104,3 +104,16 @@ class TorchGenerator(BankGenerator):
                     self.torch.from_numpy(z[i:i + self.batch]), f[:, :self.latent_dim], f[:, self.latent_dim:],
                     length_tensor(length)).numpy()
         return out
+
+
+class FootLocked:
+    """A generator whose motions go through the foot lock (umcvae.foot_lock), as the page's do."""
+
+    def __init__(self, inner, joints_fn, height: float, max_speed: float | None, smooth: int):
+        self.inner, self.joints_fn = inner, joints_fn
+        self.height, self.max_speed, self.smooth = height, max_speed, smooth
+
+    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
+        from umcvae.foot_lock import lock_feet
+        motion = self.inner.generate(actions, length, rng)
+        return lock_feet(motion, self.joints_fn(motion), self.height, self.max_speed, self.smooth)[0]

@@ -5,11 +5,17 @@ START, END = "<!-- metrics:start -->", "<!-- metrics:end -->"
 ROW_TITLES = {
     "real": "Real data (test vs train)",
     "umcvae": "UM-CVAE (shipped model: ONNX decoder + FiLM bank)",
+    "umcvae_no_lock": "the shipped decoder without the foot lock",
     "umcvae_equal_budget": "UM-CVAE, equal budget",
     "wo_in": "w/o IN, equal budget",
     "wo_film": "w/o FiLM (ACTOR's action bias), equal budget",
     "wo_lr": "w/o LR, equal budget",
 }
+
+
+def title(row: dict) -> str:
+    base = ROW_TITLES.get(row["name"], row["name"])
+    return base[:-1] + " + foot lock)" if row.get("foot_lock") and base.endswith(")") else base
 
 
 def fmt(cell: dict, scale: float = 1.0, digits: int = 3) -> str:
@@ -28,7 +34,7 @@ def markdown_table(result: dict) -> str:
     for row in result["rows"]:
         minutes = "" if row.get("train_minutes") is None else f"{row['train_minutes']:.0f}"
         steps = "" if row.get("train_steps") is None else f"{row['train_steps']:,}"
-        lines.append(f"| {ROW_TITLES.get(row['name'], row['name'])} | {minutes} | {steps} | {fmt(row['fid_tr'])} | "
+        lines.append(f"| {title(row)} | {minutes} | {steps} | {fmt(row['fid_tr'])} | "
                      f"{fmt(row['fid_te'])} | {fmt(row['acc'], 100, 1)} | {fmt(row['div'])} | {fmt(row['mm'])} |")
     for missing in result.get("missing_rows", []):
         lines.append(f"| {ROW_TITLES.get(missing, missing)} | not trained yet | | | | | | |")
@@ -78,7 +84,7 @@ def dynamics_table(rows: list[dict]) -> list[str]:
                          else f"{value:.2f} ({value / ref:.2f}x)")
         skate, ref = dyn["all"]["skating"], real["all"]["skating"]
         cells.append(f"{skate * 100:.1f}" if row["name"] == "real" or not ref else f"{skate * 100:.1f} ({skate / ref:.2f}x)")
-        lines.append(f"| {ROW_TITLES.get(row['name'], row['name'])} | " + " | ".join(cells) + " |")
+        lines.append(f"| {title(row)} | " + " | ".join(cells) + " |")
     return lines
 
 

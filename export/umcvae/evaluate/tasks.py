@@ -70,13 +70,19 @@ class Context:
         self._generators = {}
 
     def generator(self, name: str):
-        """"real" -> None; "umcvae" -> the ONNX decoder + bank the page loads; else an ablation checkpoint."""
+        """"real" -> None; "umcvae" -> the ONNX decoder + bank the page loads, with the manifest's foot
+        lock as the page applies it; "umcvae_no_lock" -> the same decoder alone; else an ablation checkpoint."""
         if name == "real":
             return None
         if name not in self._generators:
-            from umcvae.evaluate.generators import OnnxGenerator, TorchGenerator
-            if name == "umcvae":
+            from umcvae.evaluate.generators import FootLocked, OnnxGenerator, TorchGenerator
+            if name == "umcvae_no_lock":
                 self._generators[name] = OnnxGenerator(self.settings.models, threads=self.settings.threads)
+            elif name == "umcvae":
+                decoder = self.generator("umcvae_no_lock")
+                lock = decoder.manifest.get("foot_lock")
+                self._generators[name] = decoder if lock is None else FootLocked(
+                    decoder, self.joints_fn, lock["height_m"], lock["max_speed_ms"], lock["smooth_frames"])
             else:
                 ckpt, bank = ablation_files(self.settings.ablations, name)
                 self._generators[name] = TorchGenerator(ckpt, bank if os.path.exists(bank) else None)

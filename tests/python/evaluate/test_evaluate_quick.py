@@ -42,10 +42,15 @@ def test_quick_evaluation_runs_end_to_end(two_workers):
     result = two_workers
     assert result["protocol"]["workers"] == 2 and result["protocol"]["threads_per_worker"] >= 1
     names = [r["name"] for r in result["rows"]]
-    assert names == ["real", "umcvae"]
+    # the committed manifest has a foot lock: the shipped row has it, and the decoder alone its own row
+    assert names == ["real", "umcvae", "umcvae_no_lock"]
     assert set(result["missing_rows"]) == {"umcvae_equal_budget", "wo_in", "wo_film", "wo_lr"}
-    real, model = result["rows"]
-    for row in (real, model):
+    real, model, unlocked = result["rows"]
+    assert model["foot_lock"] is True and "foot_lock" not in unlocked
+    # the lock moves the root only: the limbs relative to the pelvis are the same, the skating less
+    assert model["dynamics"]["walk"]["ankles"] == pytest.approx(unlocked["dynamics"]["walk"]["ankles"], rel=1e-4)
+    assert model["dynamics"]["all"]["skating"] < 0.8 * unlocked["dynamics"]["all"]["skating"]
+    for row in (real, model, unlocked):
         for key in ("fid_tr", "fid_te", "acc", "div", "mm"):
             assert row[key]["mean"] == row[key]["mean"], f"{row['name']}.{key} is NaN"
     # On real data the recognizer must do far better than chance (10 classes).

@@ -14,7 +14,14 @@ function codeOf(fn: () => unknown): string {
   return 'no error';
 }
 
+const footLock = { joints: ['left_hip'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 };
+
 describe('validateManifest', () => {
+  it('accepts a foot lock on skeleton joints', () => {
+    const m = { ...makeManifest(), foot_lock: footLock };
+    expect(validateManifest(JSON.parse(JSON.stringify(m))).foot_lock).toEqual(footLock);
+  });
+
   it('accepts a well-formed manifest', () => {
     const m = makeManifest();
     expect(validateManifest(JSON.parse(JSON.stringify(m)))).toEqual(m);
@@ -37,6 +44,10 @@ describe('validateManifest', () => {
     ['escaping path', (m) => (m.decoder.file = '../secret.onnx'), /relative/],
     ['other origin', (m) => (m.body.file = 'https://example.com/b.glb'), /relative/],
     ['length range', (m) => (m.decoder.length_range = [100, 10]), /length_range/],
+    ['foot lock on an unknown joint', (m) => (m.foot_lock = { ...footLock, joints: ['left_toe'] }), /foot_lock\.joints\[0\] "left_toe" is not a skeleton joint/],
+    ['foot lock height', (m) => (m.foot_lock = { ...footLock, height_m: -1 }), /foot_lock\.height_m/],
+    ['foot lock speed', (m) => (m.foot_lock = { ...footLock, max_speed_ms: 'fast' }), /foot_lock\.max_speed_ms must be a positive number or null/],
+    ['foot lock smoothing', (m) => (m.foot_lock = { ...footLock, smooth_frames: 2 }), /foot_lock\.smooth_frames must be odd/],
   ];
   for (const [name, mutate, re] of breakers) {
     it(`rejects: ${name}`, () => {

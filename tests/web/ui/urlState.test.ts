@@ -50,6 +50,7 @@ function violations(s: StudioState): string[] {
   if (!VIEW_MODES.includes(s.view)) bad.push(`view ${s.view}`);
   if (!(Number.isFinite(s.speed) && s.speed >= 0.25 && s.speed <= 2)) bad.push(`speed ${s.speed}`);
   if (typeof s.loop !== 'boolean') bad.push(`loop ${String(s.loop)}`);
+  if (typeof s.footLock !== 'boolean') bad.push(`footLock ${String(s.footLock)}`);
   for (const o of s.overlays) if (!OVERLAYS.includes(o)) bad.push(`overlay ${o}`);
   bad.push(...sequenceViolations(s.sequence, ctx));
   if (Object.keys(s).sort().join() !== STATE_KEYS) bad.push(`keys ${Object.keys(s).join()}`);
@@ -85,6 +86,7 @@ function randomState(rand: () => number): StudioState {
     camera: pick(CAMERA_MODES),
     speed: rand() < 0.3 ? 1 : 0.25 + rand() * 1.75,
     loop: rand() < 0.5,
+    footLock: rand() < 0.5,
     view: pick(VIEW_MODES),
     overlays: OVERLAYS.filter(() => rand() < 0.5),
     sequence: rand() < 0.5 ? null : randomSequence(rand, ctx),
@@ -103,7 +105,7 @@ describe('urlState', () => {
 
   it('reads every control', () => {
     const r = parseState(
-      '#a=run&st=elderly&len=80&n=4&seed=7&fa=12&fb=dance&ft=0.25&zs=99&zt=0.5&shape.height=0.3&cam=follow&speed=0.5&loop=0&view=review_actions&show=mesh.skel&m=0123456789ab',
+      '#a=run&st=elderly&len=80&n=4&seed=7&fa=12&fb=dance&ft=0.25&zs=99&zt=0.5&shape.height=0.3&cam=follow&speed=0.5&loop=0&lock=0&view=review_actions&show=mesh.skel&m=0123456789ab',
       ctx,
     );
     expect(r.notices).toEqual([]);
@@ -123,17 +125,21 @@ describe('urlState', () => {
       camera: 'follow',
       speed: 0.5,
       loop: false,
+      footLock: false,
       view: 'review_actions',
       overlays: ['mesh', 'skel'],
     });
+    expect(parseState('#lock=1', ctx).state.footLock).toBe(true);
+    expect(defaultState(ctx).footLock).toBe(true);
   });
 
   it('falls back per parameter and says why', () => {
-    const r = parseState('a=fly&len=500&seed=-3&ft=NaN&speed=1e9&fa=37&cam=drone&zz=1&seed=5&shape.arms=1', ctx);
+    const r = parseState('a=fly&len=500&seed=-3&ft=NaN&speed=1e9&fa=37&cam=drone&zz=1&seed=5&shape.arms=1&lock=yes', ctx);
     const d = defaultState(ctx);
     expect(r.state).toEqual(d);
     const byKey = new Map(r.notices.map((n) => [n.key, n.reason]));
     expect(byKey.get('a')).toMatch(/not an action/);
+    expect(byKey.get('lock')).toMatch(/expected 0 or 1/);
     expect(byKey.get('len')).toMatch(/out of range 40-120/);
     expect(byKey.get('ft')).toMatch(/not a number/);
     expect(byKey.get('speed')).toMatch(/out of range/);
