@@ -9,6 +9,7 @@ import { Bone, BufferGeometry, Color, Group, MeshStandardMaterial, SkinnedMesh, 
 import { BodyAssetError, parseBody, type BodyAsset } from '../body/asset';
 import { blendShapes } from '../body/lbs';
 import { SkinnedBody } from '../body/skinnedBody';
+import { loadSimplifier, simplifiedGeometry } from './bodyLod';
 
 export interface ShapeTarget {
   readonly name: string;
@@ -27,6 +28,7 @@ export class BodyTemplate {
   readonly restJoints: readonly Vector3[];
   readonly shapes: readonly ShapeTarget[];
   private sharedGeometry: BufferGeometry | null = null;
+  private lowGeometry: Promise<BufferGeometry> | null = null;
 
   private constructor(
     readonly asset: BodyAsset,
@@ -60,6 +62,12 @@ export class BodyTemplate {
   geometry(): BufferGeometry {
     this.sharedGeometry ??= SkinnedBody.geometry(this.asset);
     return this.sharedGeometry;
+  }
+
+  /** The shared geometry with a simplified triangle list (web/viewer/bodyLod), made once. */
+  lowDetailGeometry(): Promise<BufferGeometry> {
+    this.lowGeometry ??= loadSimplifier().then((s) => simplifiedGeometry(this.geometry(), s));
+    return this.lowGeometry;
   }
 }
 
@@ -95,6 +103,11 @@ export class BodyInstance {
     this.body.setShape(values);
     const joints = blendShapes(asset.jointsRest, asset.shapeJointDirs, values);
     toVectors(joints).forEach((v, j) => (this.restJoints[j] as Vector3).copy(v));
+  }
+
+  /** Draws `geometry` (the template's low-detail one) instead of the full mesh; null: the full mesh. */
+  setDetailGeometry(geometry: BufferGeometry | null): void {
+    this.mesh.geometry = geometry ?? this.template.geometry();
   }
 
   /** Rest position of the root joint (pelvis) for the current shape. */

@@ -10,6 +10,7 @@ import {
   Group,
   HemisphereLight,
   Mesh,
+  MeshBasicMaterial,
   MeshStandardMaterial,
   PCFShadowMap,
   PerspectiveCamera,
@@ -97,6 +98,10 @@ export class Stage {
   private readonly resizeObserver: ResizeObserver;
   /** drawing-buffer scale on top of the pixel ratio (dynamic resolution) */
   private renderScale = 1;
+  private readonly ground: Mesh;
+  private readonly groundLit: MeshStandardMaterial;
+  private groundFlat: MeshBasicMaterial | null = null;
+  private shadows = true;
 
   constructor(container: HTMLElement, options: StageOptions = {}) {
     this.container = container;
@@ -137,7 +142,9 @@ export class Stage {
     rim.position.set(-4, 3, -5);
     this.scene.add(rim);
 
-    const ground = new Mesh(new PlaneGeometry(60, 60), groundMaterial());
+    this.groundLit = groundMaterial();
+    const ground = new Mesh(new PlaneGeometry(60, 60), this.groundLit);
+    this.ground = ground;
     ground.rotation.x = -Math.PI / 2;
     ground.receiveShadow = true;
     ground.name = 'ground';
@@ -181,6 +188,24 @@ export class Stage {
     if (scale === this.renderScale) return;
     this.renderScale = scale;
     this.resize();
+  }
+
+  /**
+   * Cheap lighting for slow renderers (web/viewer/renderQuality): no shadow map (the performers'
+   * contact shadows stay) and an unlit floor with the same vignette. Each switch recompiles the
+   * scene's shaders, so the quality levels change it rarely (one step per window of frames).
+   */
+  setCheapLighting(cheap: boolean): void {
+    if (cheap === !this.shadows) return;
+    this.shadows = !cheap;
+    this.renderer.shadowMap.enabled = this.shadows;
+    // brighter than the texture: the lit floor's hemisphere and key light, roughly
+    this.groundFlat ??= new MeshBasicMaterial({ map: this.groundLit.map, color: new Color(1.9, 1.9, 1.9) });
+    this.ground.material = cheap ? this.groundFlat : this.groundLit;
+    this.scene.traverse((o) => {
+      const m = (o as Mesh).material;
+      if (m) for (const mat of Array.isArray(m) ? m : [m]) mat.needsUpdate = true;
+    });
   }
 
   resize(): void {

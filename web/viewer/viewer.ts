@@ -2,7 +2,7 @@
  * The 3D view of the studio: a Stage, the performers (one per sample) on one shared clock, their
  * layout (side by side, or a review grid), overlays, labels and the camera rig.
  */
-import { Color, Vector3 } from 'three';
+import { Color, Vector3, type BufferGeometry } from 'three';
 import { CSS2DRenderer } from 'three/examples/jsm/renderers/CSS2DRenderer.js';
 import type { BodyTemplate } from './bodyTemplate';
 import { CameraRig, type CameraMode } from './cameraRig';
@@ -10,7 +10,7 @@ import { PlaybackClock } from './clock';
 import { extentOfPath, layoutGrid, layoutRow, type Extent } from './layout';
 import type { MotionClip } from './motionClip';
 import { Performer, type PerformerLabel } from './performer';
-import { RenderScale } from './renderScale';
+import { RenderQuality, type QualityLevel } from './renderQuality';
 import { Stage, type StageOptions } from './stage';
 
 /** Sample colours (muted, tell-apart on the dark floor); the labels use the same swatches. */
@@ -43,11 +43,14 @@ export class Viewer {
   private layoutKey = '';
   private readonly followPoint = new Vector3();
   private readonly tmp = new Vector3();
-  private readonly scale: RenderScale | null;
+  private readonly quality: RenderQuality | null;
+  /** the simplified body while the quality level asks for it (loaded on first use), else null */
+  private detailGeometry: BufferGeometry | null = null;
+  private lowDetail = false;
 
   constructor(container: HTMLElement, options: StageOptions = {}) {
     this.stage = new Stage(container, options);
-    this.scale = options.adaptiveResolution === false ? null : new RenderScale();
+    this.quality = options.adaptiveResolution === false ? null : new RenderQuality();
     this.labels = new CSS2DRenderer();
     this.labels.domElement.className = 'labels-layer';
     Object.assign(this.labels.domElement.style, { position: 'absolute', inset: '0', pointerEvents: 'none' });
@@ -59,7 +62,9 @@ export class Viewer {
 
   setTemplate(template: BodyTemplate): void {
     this.template = template;
+    this.detailGeometry = null;
     for (const p of this.spare.splice(0)) p.dispose();
+    if (this.lowDetail) this.setLowDetail(true);
   }
 
   /**
@@ -80,6 +85,7 @@ export class Viewer {
     while (this.performers.length < samples.length) {
       const p = this.spare.pop() ?? new Performer(template, new Color(SAMPLE_COLORS[this.performers.length % SAMPLE_COLORS.length]));
       p.setShape(this.shape);
+      p.body.setDetailGeometry(this.detailGeometry);
       this.stage.content.add(p.group);
       this.performers.push(p);
     }
@@ -149,10 +155,32 @@ export class Viewer {
     };
   }
 
-  /** The last two frames were drawn `ms` apart: adapts the resolution to the frame time. */
+  /** The last two frames were drawn `ms` apart: adapts the resolution and detail to the frame time. */
   frameInterval(ms: number): void {
-    const scale = this.scale?.frame(ms);
-    if (scale !== undefined && scale !== null) this.stage.setRenderScale(scale);
+    const level = this.quality?.frame(ms);
+    if (level) this.applyQuality(level);
+  }
+
+  applyQuality(level: QualityLevel): void {
+    this.stage.setRenderScale(level.scale);
+    this.stage.setCheapLighting(level.cheapLighting);
+    this.setLowDetail(level.lowDetail);
+  }
+
+  /** Bodies drawn with the simplified mesh (web/viewer/bodyLod) or the full one. */
+  private setLowDetail(low: boolean): void {
+    this.lowDetail = low;
+    const template = this.template;
+    if (!low || !template) {
+      this.detailGeometry = null;
+      for (const p of [...this.performers, ...this.spare]) p.body.setDetailGeometry(null);
+      return;
+    }
+    void template.lowDetailGeometry().then((g) => {
+      if (!this.lowDetail || this.template !== template) return; // changed while it loaded
+      this.detailGeometry = g;
+      for (const p of [...this.performers, ...this.spare]) p.body.setDetailGeometry(g);
+    }, () => undefined); // no simplifier (no WebAssembly): the full mesh stays
   }
 
   render(): void {
