@@ -5,7 +5,7 @@
  * rejects with a GenerationError.
  */
 import { GenerationError, type GenerationErrorJSON } from './errors';
-import type { Manifest } from './manifest';
+import type { FootLockSettings, Manifest } from './manifest';
 import type { FromWorker, LoadTimings, ToWorker } from './protocol';
 import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
 import { validateSequenceRequest } from './schedule';
@@ -23,6 +23,8 @@ export interface GeneratedMotions {
   readonly planMs: number;
   /** of which: the decoder's session run */
   readonly runMs: number;
+  /** the foot lock the page applied to the root after decoding (web/body/footLock); absent: none */
+  readonly footLock?: FootLockSettings;
 }
 
 export interface LoadOptions {

@@ -1,6 +1,7 @@
 /**
- * Raw data for researchers: the generated 6D poses and root translation exactly as the decoder
- * produced them, with the manifest's layout description and everything needed to reproduce them.
+ * Raw data for researchers: the generated 6D poses and root translation as the page shows them
+ * (the decoder's output; the root after the foot lock when it was on, recorded as `foot_lock`),
+ * with the manifest's layout description and everything needed to reproduce them.
  *
  *   JSON  (`umcvae-motion/1`): metadata + `samples[i].motion` as [T][147] numbers (float32 values,
  *         9 significant digits, which read back to the same float32).
@@ -68,6 +69,7 @@ export function motionDocument(motions: GeneratedMotions, manifest: Manifest, ex
     pose: manifest.pose,
     skeleton: manifest.skeleton,
     request: motions.request,
+    foot_lock: motions.footLock ?? null,
     model: {
       checkpoint_sha256: typeof model.checkpoint_sha256 === 'string' ? model.checkpoint_sha256 : null,
       decoder_sha256: fileSha(manifest.decoder.file),

@@ -80,9 +80,11 @@ export class Generations {
       timing.received = performance.now();
       this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
-      const motions = concatMotions(results);
-      if (!motions) return;
-      if (this.lock && state.footLock) lockFeet(motions.data, motions.dims, this.lock.skeleton, this.lock.settings, manifest.fps);
+      const decoded = concatMotions(results);
+      if (!decoded) return;
+      const lock = state.footLock ? this.lock : null;
+      if (lock) lockFeet(decoded.data, decoded.dims, lock.skeleton, lock.settings, manifest.fps);
+      const motions: GeneratedMotions = lock ? { ...decoded, footLock: lock.settings } : decoded;
       this.shownSeq = id;
       this.current = motions;
       const labels = sampleLabels(manifest, motions);

@@ -35,6 +35,10 @@ describe('rawExport', () => {
     // one frame per line
     expect(text.split('\n').filter((l) => l.trim().startsWith('[')).length).toBeGreaterThanOrEqual(10);
     expect(motionDocument(motions, manifest)).not.toHaveProperty('share_url');
+    // the decoder's own root: no foot lock recorded; a locked one records the settings it used
+    expect(doc.foot_lock).toBeNull();
+    const footLock = { joints: ['left_foot', 'right_foot'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 };
+    expect(motionDocument({ ...motions, footLock }, manifest).foot_lock).toEqual(footLock);
   });
 
   it('.npy holds [count, T, 147] float32 in C order', () => {
