@@ -131,6 +131,26 @@ def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
         Config.from_dict({"train": {"batch_size": 0}})
 
 
+def test_a_config_takes_the_recipe_of_its_base(tmp_path):
+    (tmp_path / "recipe.json").write_text(json.dumps({"name": "r", "model": {"instance_norm": False},
+                                                      "train": {"lr": 0.002, "batch_size": 16, "minutes": 5}}))
+    sub = tmp_path / "rows"
+    sub.mkdir()
+    (sub / "row.json").write_text(json.dumps({"name": "row", "base": "../recipe.json", "model": {"modulation": "bias"},
+                                              "train": {"minutes": None, "max_steps": 9}}))
+    cfg = load_config(str(sub / "row.json"))
+    assert (cfg.name, cfg.train.lr, cfg.train.batch_size, cfg.train.minutes, cfg.train.max_steps) == ("row", 0.002, 16, None, 9)
+    assert cfg.model.modulation == "bias" and cfg.model.instance_norm  # the model block is the row's own
+    (tmp_path / "loop.json").write_text(json.dumps({"base": "loop.json"}))
+    with pytest.raises(ValueError, match="comes back to itself"):
+        load_config(str(tmp_path / "loop.json"))
+    (tmp_path / "lost.json").write_text(json.dumps({"base": "nowhere.json"}))
+    with pytest.raises(ValueError, match="lost.json: its base .*nowhere.json does not exist"):
+        load_config(str(tmp_path / "lost.json"))
+    with pytest.raises(ValueError, match="read by load_config"):
+        Config.from_dict({"base": "recipe.json"})
+
+
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
@@ -143,6 +163,10 @@ def test_shipped_configs_parse():
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.num_threads)  # noqa: E731
     rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
+    # ... which they take from it: the shipped train block with the equal budget's step count
+    same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in ("max_steps", "minutes", "release_checkpoint")}  # noqa: E731
+    assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)
+    assert cfgs["bandai10_equal_budget.json"].train.release_checkpoint is None
     # the shipped model is one from-scratch run within the 150-minute budget, released where the page's export reads
     shipped = cfgs["bandai10.json"].train
     assert shipped.minutes is not None and shipped.minutes <= 150

@@ -92,9 +92,11 @@ class Config:
 
     @classmethod
     def from_dict(cls, d: dict) -> "Config":
-        unknown = sorted(set(d) - {"name", "model", "train", "comment"})
+        unknown = sorted(set(d) - {"name", "model", "train", "comment", "base"})
         if unknown:
-            raise ValueError(f"unknown config key(s) {unknown}; allowed top-level keys: name, model, train, comment")
+            raise ValueError(f"unknown config key(s) {unknown}; allowed top-level keys: name, model, train, comment, base")
+        if "base" in d:
+            raise ValueError("a config's \"base\" is read by load_config (it names another config file)")
         train = dict(d.get("train", {}))
         t_known = {f.name for f in dataclasses.fields(TrainConfig)}
         bad = sorted(set(train) - t_known)
@@ -104,20 +106,37 @@ class Config:
                    train=TrainConfig(**train))
 
 
-def load_config(path: str) -> Config:
+def _read(path: str, seen: tuple = ()) -> dict:
+    """The config file as a dict, its "base" resolved: `"base": "other.json"` (a path relative to
+    this file) takes the other config's train block, the recipe, with this file's train keys over
+    it; the model block and the name are this file's own (the rows of one recipe differ in model)."""
+    if os.path.abspath(path) in seen:
+        raise ValueError(f"{path}: its \"base\" chain comes back to itself")
     with open(path) as f:
         try:
             d = json.load(f)
         except json.JSONDecodeError as e:
             raise ValueError(f"{path}: not valid JSON ({e})") from None
+    if not isinstance(d, dict):
+        raise ValueError(f"{path}: expected a JSON object")
+    base = d.pop("base", None)
+    if base is None:
+        return d
+    if not isinstance(base, str):
+        raise ValueError(f"{path}: \"base\" must be the path of another config file")
+    base_path = os.path.join(os.path.dirname(path), base)
+    if not os.path.exists(base_path):
+        raise ValueError(f"{path}: its base {base_path} does not exist")
+    inherited = _read(base_path, seen + (os.path.abspath(path),))
+    return {**d, "train": {**inherited.get("train", {}), **d.get("train", {})}}
+
+
+def load_config(path: str) -> Config:
+    d = _read(path)
     try:
         return Config.from_dict(d)
     except (ValueError, TypeError) as e:
         raise ValueError(f"{path}: {e}") from None
-
-
-def repo_path(p: str) -> str:
-    return p if os.path.isabs(p) else os.path.join(REPO_ROOT, p)
 
 
 def repo_path(p: str) -> str:
