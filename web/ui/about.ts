@@ -69,12 +69,18 @@ export interface MetricsTable {
 const ROW_LABELS: Readonly<Record<string, string>> = {
   real: 'Real data (test vs train)',
   umcvae: 'UM-CVAE (this model)',
+  umcvae_no_lock: 'the same decoder, no foot lock',
   umcvae_equal_budget: 'UM-CVAE (equal budget)',
   wo_in: 'w/o instance norm',
   wo_film: 'w/o FiLM (action bias)',
   wo_lr: 'w/o latent reinforcement',
 };
 const ROW_ORDER = Object.keys(ROW_LABELS);
+/** A row's readable name; a row evaluated through the foot lock says so. */
+const rowLabel = (name: string, footLock: boolean): string => {
+  const label = ROW_LABELS[name] ?? name;
+  return footLock && label.endsWith(')') ? `${label.slice(0, -1)}, with the foot lock)` : label;
+};
 
 export const METRIC_HEADERS = ['Model', 'Training (min)', 'FID train \u2193', 'FID test \u2193', 'Accuracy \u2191', 'Diversity \u2192', 'Multimodality \u2192'] as const;
 
@@ -108,7 +114,7 @@ export function metricsTable(metrics: unknown): MetricsTable {
   const rows = [...rowsIn]
     .sort((a, b) => rank(a.name) - rank(b.name))
     .map((r) => [
-      typeof r.name === 'string' ? (ROW_LABELS[r.name] ?? r.name) : '?',
+      typeof r.name === 'string' ? rowLabel(r.name, r.foot_lock === true) : '?',
       isFiniteNumber(r.train_minutes) ? String(Math.round(r.train_minutes)) : '\u2014',
       formatMetric(r.fid_tr, 'fid'),
       formatMetric(r.fid_te, 'fid'),

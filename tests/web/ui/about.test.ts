@@ -23,6 +23,11 @@ describe('about: metrics table (pure)', () => {
     expect(formatMetric({ mean: Infinity, ci95: 1 }, 'fid')).toBe('—');
   });
 
+  it('names the foot lock where a row was evaluated through it, and the decoder-alone row', () => {
+    const rows = [{ name: 'umcvae_no_lock', acc: { mean: 0.95 } }, { name: 'umcvae', foot_lock: true, acc: { mean: 0.94 } }];
+    expect(metricsTable({ rows }).rows.map((r) => r[0])).toEqual(['UM-CVAE (this model, with the foot lock)', 'the same decoder, no foot lock']);
+  });
+
   it('builds rows in the paper order with readable names and notes', () => {
     const t = metricsTable(metrics);
     expect(t.status).toBe('ok');
