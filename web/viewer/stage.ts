@@ -32,7 +32,7 @@ export interface StageOptions {
   readonly shadowMapSize?: number;
   /** Multisample anti-aliasing (on by default; software renderers in tests pay dearly for it). */
   readonly antialias?: boolean;
-  /** Scale the drawing buffer with the frame time (web/viewer/renderScale; on by default). */
+  /** Scale the drawing buffer with the frame time and drop the scene's detail when frames stay slow (web/viewer/renderQuality; on by default). */
   readonly adaptiveResolution?: boolean;
 }
 
