@@ -1,9 +1,11 @@
 /**
  * Adaptive render quality: the drawing buffer's scale, then the scene's detail, follow the frame
  * time, so a slow renderer (software WebGL, a weak GPU) keeps its frame rate and a fast one keeps
- * full quality. One step down when the median frame of a window is over the budget; one step up
- * when the upper level's predicted frame stays well within it. Pure: fed frame intervals in ms,
- * returns the level.
+ * full quality. One step down when the median frame of a window is over the budget; when frames are
+ * far over it (FAR_OVER times), a decision after a few frames and a jump to the first level predicted
+ * to fit, so a renderer at 3 frames per second reaches its level in seconds, not one level per
+ * window; one step up when the upper level's predicted frame stays well within the budget. Pure: fed
+ * frame intervals in ms, returns the level.
  *
  * The levels' order and costs come from measurements on SwiftShader (docs/page-bench.md): pixels
  * go first (a weak GPU is fill-bound), but a software renderer pays mostly per triangle, so the
@@ -47,6 +49,10 @@ export interface RenderQualityOptions {
 
 /** Intervals this short are the display's own rate: the frame's real cost is unknown, but low. */
 const VSYNC_MS = 20;
+/** Frames this many times over the budget are far over it: decide early and skip levels. */
+export const FAR_OVER = 3;
+/** Frames per decision while every one of them is far over the budget. */
+const FAR_WINDOW = 3;
 
 export class RenderQuality {
   private index = 0;
@@ -76,19 +82,28 @@ export class RenderQuality {
   frame(ms: number): QualityLevel | null {
     if (!(ms > 0) || !Number.isFinite(ms)) return null;
     this.recent.push(ms);
-    if (this.recent.length < this.window) return null;
+    const far = this.recent.length >= FAR_WINDOW && this.recent.every((t) => t > this.budgetMs * FAR_OVER);
+    if (this.recent.length < this.window && !far) return null;
     const sorted = [...this.recent].sort((a, b) => a - b);
     const median = sorted[sorted.length >> 1] as number;
     this.recent.length = 0;
     this.waited += 1;
     const up = QUALITY_LEVELS[this.index - 1];
     if (median > this.budgetMs * 1.1 && this.index < this.floor) {
-      this.index += 1;
+      this.index = far ? this.firstFitting(median) : this.index + 1;
       this.cooldown = Math.min(32, this.cooldown * 2);
     } else if (up !== undefined && this.waited >= this.cooldown && (median < VSYNC_MS || (median * up.cost) / this.level.cost < this.budgetMs * 0.75)) {
       this.index -= 1;
     } else return null;
     this.waited = 0;
     return this.level;
+  }
+
+  /** The first level below the current one whose predicted frame fits the budget, else the floor. */
+  private firstFitting(median: number): number {
+    const cost = this.level.cost;
+    let next = this.index + 1;
+    while (next < this.floor && (median * (QUALITY_LEVELS[next] as QualityLevel).cost) / cost > this.budgetMs) next += 1;
+    return next;
   }
 }
