@@ -114,6 +114,10 @@ class FootLocked:
         self.height, self.max_speed, self.smooth = height, max_speed, smooth
 
     def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
+        return self.generate_joints(actions, length, rng)[0]
+
+    def generate_joints(self, actions: np.ndarray, length: int, rng: np.random.Generator):
+        """-> (motion, its joints): the lock runs forward kinematics once; the protocol takes both."""
         from umcvae.foot_lock import lock_feet
         motion = self.inner.generate(actions, length, rng)
-        return lock_feet(motion, self.joints_fn(motion), self.height, self.max_speed, self.smooth)[0]
+        return lock_feet(motion, self.joints_fn(motion), self.height, self.max_speed, self.smooth)
