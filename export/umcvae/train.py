@@ -19,6 +19,7 @@ import os
 import sys
 import time
 
+import numpy as np
 import torch
 import torch.distributed as dist
 from tqdm import tqdm
@@ -57,9 +58,15 @@ class Trainer:
         if len(self.clips.action_names) != cfg.model.num_actions:
             raise ValueError(f"model.num_actions = {cfg.model.num_actions} but the dataset has "
                              f"{len(self.clips.action_names)} actions")
+        names = list(self.clips.action_names)
+        unknown = sorted(set(tc.action_repeats) - set(names))
+        if unknown:
+            raise ValueError(f"train.action_repeats names {unknown}, not actions of {tc.dataset} ({names})")
+        repeats = np.array([tc.action_repeats.get(n, 1) for n in names], np.int64)
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
-                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows)
+                                     num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
+                                     repeats=repeats)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)

@@ -199,6 +199,28 @@ def test_windows_pad_short_clips_and_start_canonical(dataset):
     assert torch.equal(m[0, n:], m[0, n - 1:n].expand(200 - n, -1))
 
 
+def test_action_repeats_put_each_clip_of_an_action_that_many_times_in_an_epoch(dataset):
+    clips = load_clips(dataset, "train", mirror=False)
+    plain = WindowBatches(clips, 32, 2, seed=0, canonical=False)
+    repeats = np.ones(len(clips.action_names), np.int64)
+    repeats[1] = 3
+    heavy = WindowBatches(clips, 32, 2, seed=0, canonical=False, repeats=repeats)
+    seen = np.concatenate([heavy.batch(0, i)[2].numpy() for i in range(heavy.batches_per_epoch)])
+    counts = np.bincount(seen, minlength=len(clips))
+    expected = np.where(clips.action == 1, 3, 1)
+    usable = heavy.batches_per_epoch * 2  # drop_last: the epoch's last partial batch is left out
+    assert usable >= len(heavy.pool) - 1 and (counts <= expected).all() and counts.sum() == usable
+    assert heavy.batches_per_epoch > plain.batches_per_epoch
+    assert (heavy.batch(0, 0)[2] == heavy.batch(0, 0)[2]).all()  # deterministic
+
+
+def test_action_repeats_are_checked(dataset, tmp_path):
+    with pytest.raises(ValueError, match="whole numbers >= 1"):
+        small_config(dataset, action_repeats={"a": 0})
+    with pytest.raises(ValueError, match="not actions of"):
+        Trainer(small_config(dataset, action_repeats={"no-such-action": 2}), str(tmp_path / "run"), quiet=True)
+
+
 def test_mirroring_twice_is_identity_and_canonical_heading_is_forward():
     frames = torch.from_numpy(np.load if False else identity_pose(3).numpy())
     x = torch.randn(2, 10, 147)

@@ -22,6 +22,10 @@ class TrainConfig:
     seed: int = 0
     batch_size: int = 32
     mirror: bool = True  # random left/right mirroring of train windows (labels swapped)
+    # {action name: n}: each clip of that action appears n times in an epoch's permutation (others
+    # once). The waves, 21% of the training clips, are learnt long after the steps are
+    # (docs/experiments.md): repeating them gives the decoder their swings sooner. {}: off.
+    action_repeats: dict = field(default_factory=dict)
     canonical_windows: bool = True  # each window re-based to start at the origin facing +Z
     max_steps: int = 7000  # the LR schedule's length when no time budget is given
     minutes: float | None = None  # wall-clock budget: the schedule is fitted to it (see plan_steps)
@@ -77,6 +81,10 @@ class TrainConfig:
             raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
         if not 0 <= self.min_lr_ratio <= 1:
             raise ValueError(f"train.min_lr_ratio must be in [0, 1], got {self.min_lr_ratio}")
+        if not isinstance(self.action_repeats, dict) or not all(
+                isinstance(k, str) and isinstance(v, int) and not isinstance(v, bool) and v >= 1
+                for k, v in self.action_repeats.items()):
+            raise ValueError(f"train.action_repeats must map action names to whole numbers >= 1, got {self.action_repeats!r}")
         if self.minutes is not None and not self.minutes > 0:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
 

@@ -62,15 +62,18 @@ class WindowBatches:
     """Batches of random windows from a set of clips, per epoch a DistributedSampler permutation.
 
     batch(epoch, index) -> (motion [B, T, 147], action [B], clip [B]); deterministic.
+    repeats [A] (per action, default 1): each clip of action a is in the permutation repeats[a] times.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
                  mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
-                 fixed_windows: int = 0):
+                 fixed_windows: int = 0, repeats: np.ndarray | None = None):
         self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
         self.seed, self.rank, self.canonical = seed, rank, canonical
         self.mirror = mirror and clips.mirrored_frames is not None
-        self.sampler = DistributedSampler(range(len(clips)), num_replicas=num_replicas, rank=rank,
+        per_clip = np.ones(len(clips), np.int64) if repeats is None else np.asarray(repeats, np.int64)[clips.action]
+        self.pool = np.repeat(np.arange(len(clips)), per_clip)  # permutation position -> clip
+        self.sampler = DistributedSampler(range(len(self.pool)), num_replicas=num_replicas, rank=rank,
                                           shuffle=True, seed=seed, drop_last=True)
         self.fixed = None
         self._order_epoch, self._order = None, None
@@ -109,6 +112,6 @@ class WindowBatches:
         if self._order_epoch != epoch:
             self.sampler.set_epoch(epoch)
             self._order_epoch, self._order = epoch, list(iter(self.sampler))
-        idx = np.asarray(self._order[index * self.batch_size:(index + 1) * self.batch_size], dtype=np.int64)
+        idx = self.pool[np.asarray(self._order[index * self.batch_size:(index + 1) * self.batch_size], dtype=np.int64)]
         rng = np.random.default_rng((self.seed, epoch, self.rank, index))
         return self._windows(idx, rng)
