@@ -39,6 +39,8 @@ if (!Number.isInteger(latent)) {
 // A decoder exported with per-frame schedules declares gamma [B, T, latent_dim].
 const gMeta = session.inputMetadata.find((m) => m.name === 'gamma');
 const schedules = !!gMeta && gMeta.isTensor && gMeta.shape.length === 3;
+// A decoder exported with a clock takes each frame's time index [T] instead of length [1].
+const clocked = session.inputNames.includes('clock');
 
 /** FiLM rows: one per sample ([B, D]) or, for a schedule, one per frame ([B, T, D]) from `row(t)`. */
 function feeds(B, T, row = () => 1) {
@@ -52,7 +54,9 @@ function feeds(B, T, row = () => 1) {
     z: new ort.Tensor('float32', z, [B, latent]),
     gamma: new ort.Tensor('float32', gamma, shape),
     beta: new ort.Tensor('float32', new Float32Array(B * rows * latent), shape),
-    length: new ort.Tensor('int64', BigInt64Array.from([BigInt(T)]), [1]),
+    ...(clocked
+      ? { clock: new ort.Tensor('float32', Float32Array.from({ length: T }, (_, t) => t), [T]) }
+      : { length: new ort.Tensor('int64', BigInt64Array.from([BigInt(T)]), [1]) }),
   };
 }
 

@@ -22,7 +22,8 @@ from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.foot_lock import FOOT_LOCK
-from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.evaluate.sequence_ops import segment_clock
+from umcvae.model import clip_clock, length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
 
 DECODER_FILE = "decoder.onnx"
@@ -39,19 +40,30 @@ BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny pa
                "code Apache-2.0), re-rigged to SMPL's 24 joints by umcvae.body.build")
 
 
+class ClockedDecoder(torch.nn.Module):
+    """The graph's signature: (z, gamma, beta, clock [T, 3]) -> motion; T is the clock's length."""
+
+    def __init__(self, decoder: torch.nn.Module):
+        super().__init__()
+        self.decoder = decoder
+
+    def forward(self, z, gamma, beta, clock):
+        return self.decoder(z, gamma, beta, None, clock)
+
+
 def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
     decoder.eval()
-    frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D]
+    frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D], the clock as [T, 3]
     args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
-            length_tensor(frames))
+            clip_clock(frames))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, DECODER_FILE)
         torch.onnx.export(
-            decoder, args, path, dynamo=False, opset_version=17,
-            input_names=["z", "gamma", "beta", "length"], output_names=["motion"],
+            ClockedDecoder(decoder), args, path, dynamo=False, opset_version=17,
+            input_names=["z", "gamma", "beta", "clock"], output_names=["motion"],
             dynamic_axes={"z": {0: "B"}, "gamma": {0: "B", 1: "T"}, "beta": {0: "B", 1: "T"},
-                          "motion": {0: "B", 1: "T"}},
+                          "clock": {0: "T"}, "motion": {0: "B", 1: "T"}},
         )
         model = onnx.load(path)
     # Drop what varies between runs or machines, so a re-export gives the same bytes.
@@ -63,7 +75,8 @@ def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
 
 def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, seed: int = 0) -> float:
     """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES, for one (gamma, beta)
-    row per sample and for a schedule that changes every frame; raises above tolerance."""
+    row per sample and for a schedule that changes every frame with a clock that restarts halfway
+    (a two-segment sequence); raises above tolerance."""
     import onnxruntime as ort
     session = ort.InferenceSession(onnx_bytes, providers=["CPUExecutionProvider"])
     gen = torch.Generator().manual_seed(seed)
@@ -77,10 +90,13 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
             ramp = torch.linspace(0, 1, frames)[None, :, None]
             g2 = gamma[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
             b2 = beta[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
-            for g, b in ((gamma, beta), (g2, b2)):
+            restart = torch.from_numpy(segment_clock([frames // 2, frames - frames // 2], 8, "smooth"))
+            for g, b, clock in ((gamma, beta, None), (g2, b2, restart)):
                 with torch.no_grad():
-                    ref = decoder(z, g, b, length_tensor(frames)).numpy()
-                out = session.run(["motion"], decoder_feeds(session, z.numpy(), g.numpy(), b.numpy(), frames))[0]
+                    ref = decoder(z, g, b, length_tensor(frames), clock).numpy()
+                feeds = decoder_feeds(session, z.numpy(), g.numpy(), b.numpy(), frames,
+                                      None if clock is None else clock.numpy())
+                out = session.run(["motion"], feeds)[0]
                 if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
                     raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
                 worst = max(worst, float(np.abs(out - ref).max()))
@@ -142,7 +158,8 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                        "gamma": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim],
                                  "detail": "per-frame schedule: one row per output frame (a clip repeats one row)"},
                        "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]},
-                       "length": {"dtype": "int64", "shape": [1]}},
+                       "clock": {"dtype": "float32", "shape": ["T", 3],
+                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions"}},
             "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
         },

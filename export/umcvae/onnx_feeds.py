@@ -1,6 +1,7 @@
 """The inputs of decoder.onnx for onnxruntime: z [B, D], gamma and beta as per-frame schedules
 [B, T, D] (the exported graph's form; a file exported before schedules existed takes [B, D]),
-length [1] int64."""
+clock [T, 3] float32 (each frame's time encoding as (t, t_next, w); a file exported before the clock
+takes length [1] int64)."""
 import numpy as np
 
 
@@ -9,8 +10,15 @@ def takes_schedules(session) -> bool:
     return len(next(i for i in session.get_inputs() if i.name == "gamma").shape) == 3
 
 
-def decoder_feeds(session, z: np.ndarray, gamma: np.ndarray, beta: np.ndarray, frames: int) -> dict:
-    """gamma, beta [B, D] (one clip: the same row every frame) or [B, T, D] -> the feed dict."""
+def takes_clock(session) -> bool:
+    """Whether the session takes each frame's clock [T, 3] rather than length [1]."""
+    return any(i.name == "clock" for i in session.get_inputs())
+
+
+def decoder_feeds(session, z: np.ndarray, gamma: np.ndarray, beta: np.ndarray, frames: int,
+                  clock: np.ndarray | None = None) -> dict:
+    """gamma, beta [B, D] (one clip: the same row every frame) or [B, T, D]; clock [T, 3] (default
+    (t, t, 0) for t = 0..T-1, one clip) -> the feed dict."""
     gamma, beta = np.asarray(gamma, np.float32), np.asarray(beta, np.float32)
     if takes_schedules(session) and gamma.ndim == 2:
         gamma, beta = (np.ascontiguousarray(np.broadcast_to(x[:, None, :], (len(x), frames, x.shape[1])))
@@ -18,5 +26,17 @@ def decoder_feeds(session, z: np.ndarray, gamma: np.ndarray, beta: np.ndarray, f
     elif gamma.ndim == 3 and not takes_schedules(session):
         raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample, not a per-frame schedule: "
                          "re-export it with python -m umcvae.export")
-    return {"z": np.asarray(z, np.float32), "gamma": gamma, "beta": beta,
-            "length": np.array([frames], dtype=np.int64)}
+    feeds = {"z": np.asarray(z, np.float32), "gamma": gamma, "beta": beta}
+    if takes_clock(session):
+        if clock is None:
+            t = np.arange(frames, dtype=np.float32)
+            clock = np.stack((t, t, np.zeros_like(t)), axis=1)
+        feeds["clock"] = np.ascontiguousarray(clock, np.float32)
+        if feeds["clock"].shape != (frames, 3):
+            raise ValueError(f"clock must have one (t, t_next, w) row per frame ({frames}, 3), got shape {feeds['clock'].shape}")
+    elif clock is not None:
+        raise ValueError("this decoder.onnx takes no clock (it was exported before sequences had one): "
+                         "re-export it with python -m umcvae.export")
+    else:
+        feeds["length"] = np.array([frames], dtype=np.int64)
+    return feeds

@@ -3,7 +3,8 @@
 `python -m umcvae.parity [--checkpoint export/checkpoints/umcvae_bandai10.pt] [--out tests/fixtures/parity]`
 
 Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {40, 60, 120} and
-B in {1, 8}, `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
+B in {1, 8}, one case more whose decoder clock restarts halfway (`<name>.clock.f32`, a two-segment
+sequence's clock: umcvae.evaluate.sequence_ops.segment_clock), `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
 umcvae.foot_lock with the manifest's settings), and `index.json` listing them. pytest checks
 onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
 web/body/footLock.ts against the same files; rerun after every re-export.
@@ -18,6 +19,7 @@ import torch
 from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.evaluate.sequence_ops import segment_clock
 from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.motion_joints import JointsFromPoses
@@ -30,20 +32,21 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
     dim = model.cfg.latent_dim
     gen = torch.Generator().manual_seed(seed)
     index = []
-    for frames in PARITY_LENGTHS:
-        for batch in PARITY_BATCHES:
-            name = f"b{batch}_t{frames}"
-            z = torch.randn(batch, dim, generator=gen)
-            gamma = 1 + 0.3 * torch.randn(batch, dim, generator=gen)
-            beta = 0.3 * torch.randn(batch, dim, generator=gen)
-            with torch.no_grad():
-                motion = model.decoder(z, gamma, beta, length_tensor(frames))
-            entry = {"name": name, "B": batch, "T": frames}
-            for key, tensor in (("z", z), ("gamma", gamma), ("beta", beta), ("motion", motion)):
-                file = f"{name}.{key}.f32"
-                atomic_write_bytes(os.path.join(out, file), tensor.numpy().astype("<f4").tobytes())
-                entry[key] = file
-            index.append(entry)
+    cases = [(f"b{b}_t{t}", b, t, None) for t in PARITY_LENGTHS for b in PARITY_BATCHES]
+    cases.append(("b1_t120_clock", 1, 120, torch.from_numpy(segment_clock([60, 60], 12, "smooth"))))
+    for name, batch, frames, clock in cases:
+        z = torch.randn(batch, dim, generator=gen)
+        gamma = 1 + 0.3 * torch.randn(batch, dim, generator=gen)
+        beta = 0.3 * torch.randn(batch, dim, generator=gen)
+        with torch.no_grad():
+            motion = model.decoder(z, gamma, beta, length_tensor(frames), clock)
+        entry = {"name": name, "B": batch, "T": frames}
+        tensors = (("z", z), ("gamma", gamma), ("beta", beta), ("motion", motion))
+        for key, tensor in tensors + ((("clock", clock),) if clock is not None else ()):
+            file = f"{name}.{key}.f32"
+            atomic_write_bytes(os.path.join(out, file), tensor.numpy().astype("<f4").tobytes())
+            entry[key] = file
+        index.append(entry)
     joints_fn = JointsFromPoses(body)
     for entry in index:
         entry["decoder_sha256"] = sha256_file(decoder_onnx)

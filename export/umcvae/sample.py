@@ -139,9 +139,10 @@ def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
 def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str,
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
-    (umcvae.evaluate.sequence_ops.schedule: eased transitions of `transition` frames), one random
+    (umcvae.evaluate.sequence_ops.schedule: eased transitions of `transition` frames) and the segments'
+    clock (sequence_ops.segment_clock), one random
     bank entry per segment and one z per sample."""
-    from umcvae.evaluate.sequence_ops import schedule
+    from umcvae.evaluate.sequence_ops import schedule, segment_clock
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
@@ -154,7 +155,8 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
         films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "smooth"))
     film = torch.from_numpy(np.stack(films))
     with torch.no_grad():
-        motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames))).numpy()
+        motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
+                               torch.from_numpy(segment_clock(frames, transition, "smooth"))).numpy()
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731

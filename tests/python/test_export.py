@@ -61,11 +61,13 @@ def test_onnxruntime_matches_torch_goldens():
     session = ort.InferenceSession(decoder, providers=["CPUExecutionProvider"])
     load = lambda name, shape: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape)
     assert {(c["B"], c["T"]) for c in cases} == {(b, t) for b in (1, 8) for t in (40, 60, 120)}
+    assert any("clock" in c for c in cases), "no case with a sequence's clock"
     for c in cases:
         b, t = c["B"], c["T"]
         from umcvae.onnx_feeds import decoder_feeds
         z, gamma, beta = (load(c[k], (b, 256)) for k in ("z", "gamma", "beta"))
-        out = session.run(["motion"], decoder_feeds(session, z, gamma, beta, t))[0]
+        clock = load(c["clock"], (t, 3)) if "clock" in c else None
+        out = session.run(["motion"], decoder_feeds(session, z, gamma, beta, t, clock))[0]
         assert out.shape == (b, t, 147)
         assert np.abs(out - load(c["motion"], (b, t, 147))).max() <= 1e-4, c["name"]
 
@@ -76,13 +78,15 @@ def test_torch_checkpoint_reproduces_goldens():
     from umcvae.model import length_tensor, model_from_checkpoint
     model, _ = model_from_checkpoint(os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt"))
     with open(os.path.join(PARITY, "index.json")) as f:
-        case = json.load(f)[0]
+        cases = json.load(f)
     load = lambda name, shape: torch.from_numpy(np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape))
-    b, t = case["B"], case["T"]
-    with torch.no_grad():
-        out = model.decoder(load(case["z"], (b, 256)), load(case["gamma"], (b, 256)), load(case["beta"], (b, 256)),
-                            length_tensor(t)).numpy()
-    assert np.abs(out - load(case["motion"], (b, t, 147)).numpy()).max() <= 1e-5
+    for case in (cases[0], next(c for c in cases if "clock" in c)):
+        b, t = case["B"], case["T"]
+        clock = load(case["clock"], (t, 3)) if "clock" in case else None
+        with torch.no_grad():
+            out = model.decoder(load(case["z"], (b, 256)), load(case["gamma"], (b, 256)), load(case["beta"], (b, 256)),
+                                length_tensor(t), clock).numpy()
+        assert np.abs(out - load(case["motion"], (b, t, 147)).numpy()).max() <= 1e-5, case["name"]
 
 
 def test_reexport_gives_identical_files(tmp_path):

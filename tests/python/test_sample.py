@@ -30,8 +30,11 @@ def test_a_sequence_is_drawn_from_one_decoding_pass(tmp_path, monkeypatch):
             "action_names": np.array(["walk", "run"])}
     lengths = []
     decode = model.decoder.forward
-    monkeypatch.setattr(model.decoder, "forward", lambda z, g, b, n: lengths.append((int(n[0]), tuple(g.shape))) or decode(z, g, b, n))
+    clocks = []
+    monkeypatch.setattr(model.decoder, "forward", lambda z, g, b, n, c: lengths.append((int(n[0]), tuple(g.shape)))
+                        or clocks.append(c) or decode(z, g, b, n, c))
     out = tmp_path / "seq.png"
     render_sequence(model, bank, "walk:30,run:20", 2, 8, 0, str(out), BODY)
     assert lengths == [(50, (2, 50, 256))]  # one call, the whole sequence, a FiLM row per frame
+    assert clocks[0][[0, 29, 49], 0].tolist() == [0, 29, 23]  # the second segment's clock from its transition's start
     assert out.stat().st_size > 1000

@@ -1,8 +1,9 @@
 /**
  * The temporal decoder as an onnxruntime InferenceSession: inputs z [B, latent_dim], gamma and beta
  * as per-frame schedules [B, T, latent_dim] (a decoder exported before schedules existed takes
- * [B, latent_dim]; the manifest says which) float32, and length [1] int64; output [B, T, channels]
- * float32 (names from the manifest). A batch with one (gamma, beta) row per sample is repeated over
+ * [B, latent_dim]; the manifest says which) float32, and clock [T, 3] float32 (each frame's time
+ * encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), a sequence's
+ * comes from schedule.ts's segmentClock); output [B, T, channels] float32 (names from the manifest). A batch with one (gamma, beta) row per sample is repeated over
  * its frames when the decoder takes schedules.
  * The runtime module is passed in, so the same code runs in the worker (onnxruntime-web, wasm)
  * and in Node tests.
@@ -33,6 +34,16 @@ function openFailure(err: unknown, modelFile: string): GenerationError {
     return new GenerationError('wasm-unsupported', `onnxruntime's WebAssembly runtime (${RUNTIME_WASM}) could not start in this browser: ${detail}`);
   }
   return new GenerationError('file-unreadable', `${modelFile} could not be opened by onnxruntime: ${detail}`);
+}
+
+/** One clip's clock [T, 3]: (t, t, 0) for t = 0..T-1. */
+export function clipClock(frames: number): Float32Array {
+  const out = new Float32Array(frames * 3);
+  for (let t = 0; t < frames; t++) {
+    out[3 * t] = t;
+    out[3 * t + 1] = t;
+  }
+  return out;
 }
 
 /** [B, D] rows -> [B, T, D]: each sample's row on every frame. */
@@ -90,11 +101,13 @@ export class Decoder {
       this.takesSchedules
         ? new Tensor('float32', perFrame ? rows : repeatOverFrames(rows, batch.batch, batch.length, d), [batch.batch, batch.length, d])
         : new Tensor('float32', rows, [batch.batch, d]);
+    const clock = batch.clock ?? clipClock(batch.length);
+    if (clock.length !== batch.length * 3) throw new GenerationError('bad-request', `the clock has ${clock.length / 3} frames, the batch ${batch.length}`);
     const feeds = {
       z: new Tensor('float32', batch.z, [batch.batch, d]),
       gamma: film(batch.gamma),
       beta: film(batch.beta),
-      length: new Tensor('int64', BigInt64Array.from([BigInt(batch.length)]), [1]),
+      clock: new Tensor('float32', clock, [batch.length, 3]),
     };
     let out: OrtModule.InferenceSession.OnnxValueMapType;
     try {

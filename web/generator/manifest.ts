@@ -79,7 +79,7 @@ export interface FootLockSettings {
 }
 
 /** Input names the decoder graph must take (docs/architecture.md). */
-export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'length'] as const;
+export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'clock'] as const;
 
 function fail(field: string, why: string): never {
   throw new GenerationError('manifest-invalid', `manifest.json: ${field} ${why}`);

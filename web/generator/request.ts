@@ -70,6 +70,8 @@ export interface DecoderBatch {
   readonly z: Float32Array;
   readonly gamma: Float32Array;
   readonly beta: Float32Array;
+  /** each frame's time encoding [T, 3] as (t, t_next, w) (schedule.ts's segmentClock); (t, t, 0) for one clip when absent */
+  readonly clock?: Float32Array;
   readonly samples: readonly SampleInfo[];
 }
 

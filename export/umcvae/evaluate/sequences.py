@@ -8,7 +8,11 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with eased
-(smoothstep) and with linear transitions, and the baseline: segments decoded alone over their
+(smoothstep) and with linear transitions, each segment's time encoding counted from its own first
+frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock: what
+the page does); the eased schedule
+with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows after the
+first segment); and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the
 root re-based to continue where the motion so far is, heading included (sequence_ops.crossfade).
 
@@ -29,12 +33,16 @@ import numpy as np
 
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, schedule, segment_spans
+from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans
 from umcvae.skeleton import TRANSLATION_SLICE
 
-METHODS = (("schedule", "smooth"), ("schedule", "linear"), ("crossfade", "smooth"))
-LABELS = {("schedule", "smooth"): "one pass, schedule (eased)", ("schedule", "linear"): "one pass, schedule (linear)",
-          ("crossfade", "smooth"): "alone + cross-fade (baseline)"}
+CLOCKS = ("segments", "one")
+METHODS = (("schedule", "smooth", "segments"), ("schedule", "linear", "segments"), ("schedule", "smooth", "one"),
+           ("crossfade", "smooth", "segments"))
+LABELS = {("schedule", "smooth", "segments"): "one pass, schedule (eased)",
+          ("schedule", "linear", "segments"): "one pass, schedule (linear)",
+          ("schedule", "smooth", "one"): "one pass (eased), one clock",
+          ("crossfade", "smooth", "segments"): "alone + cross-fade (baseline)"}
 
 
 class SequenceDecoder:
@@ -49,19 +57,25 @@ class SequenceDecoder:
         self.gen = OnnxGenerator(models, threads=threads) if models else TorchGenerator(checkpoint, bank)
         self.d = self.gen.latent_dim
 
-    def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str) -> np.ndarray:
+    def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
+                 clock: str = "segments") -> np.ndarray:
+        """clock "segments": each segment's time encoding from its own first frame (what the page
+        does); "one": one clock over the whole sequence (t = 0..T-1)."""
         from umcvae.model import length_tensor
         from umcvae.onnx_feeds import decoder_feeds, takes_schedules
+        if clock not in CLOCKS:
+            raise ValueError(f"clock must be one of {CLOCKS}, got {clock!r}")
         film = schedule(rows, frames, transition, easing)[None]
+        times = segment_clock(frames, transition, easing) if clock == "segments" else segment_clock([film.shape[1]], 0, easing)
         if hasattr(self.gen, "session"):
             if not takes_schedules(self.gen.session):
                 raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
-            feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1])
+            feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1], times)
             return self.gen.session.run(["motion"], feeds)[0][0]
         film = self.torch.from_numpy(film)
         with self.torch.no_grad():
             out = self.gen.model.decoder(self.torch.from_numpy(z[None]), film[..., :self.d], film[..., self.d:],
-                                         length_tensor(film.shape[1]))
+                                         length_tensor(film.shape[1]), self.torch.from_numpy(times))
         return out[0].numpy()
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int) -> np.ndarray:
@@ -135,12 +149,13 @@ def real_reference(data: str, joints_fn, win: int, rng: np.random.Generator, rec
 
 
 def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, win, recognizer, names, real) -> dict:
-    kind, easing = method
+    kind, easing, clock = method
     ratios, peaks, areas, dists, inside, windows, labels = [], [], [], [], [], [], []
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = (dec.one_pass if kind == "schedule" else dec.crossfaded)(s["z"], rows, s["frames"], transition, easing)
+        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock) if kind == "schedule"
+                else dec.crossfaded(s["z"], rows, s["frames"], transition, easing))
         joints = joints_fn(pose)
         ratios.append(sm.rotation_ratio(pose_rotations(pose), s["frames"], transition))
         for peak, area in sm.seam_jerk(joints, s["frames"], reference):
@@ -151,7 +166,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
         inside.append(rest)
         windows += middle_windows(joints, pose, s["frames"], win)
         labels += s["actions"]
-    out = {"method": LABELS[method], "kind": kind, "easing": easing,
+    out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
            "peak_jerk": float(np.mean(peaks)), "auj": float(np.mean(areas)),
            "transition_distance_cm": float(np.mean(dists)), "inside_step_cm": float(np.mean(inside))}
@@ -160,13 +175,15 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
 
 
 def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recognizer, names, real) -> list[dict]:
-    """Per position in the long sequences: one pass vs the same segments alone."""
-    per = {"one_pass": {}, "alone": {}}
+    """Per position in the long sequences: one pass (segment clocks, and one clock) vs the same
+    segments alone."""
+    per = {"one_pass": {}, "one_clock": {}, "alone": {}}
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = dec.one_pass(s["z"], rows, s["frames"], transition, "smooth")
-        for k, w in enumerate(middle_windows(joints_fn(pose), pose, s["frames"], win)):
-            per["one_pass"].setdefault(k, []).append((w, s["actions"][k]))
+        for key, clock in (("one_pass", "segments"), ("one_clock", "one")):
+            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "smooth", clock)
+            for k, w in enumerate(middle_windows(joints_fn(pose), pose, s["frames"], win)):
+                per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
             alone = dec.alone(s["z"], row, f)
             w = middle_windows(joints_fn(alone), alone, [f], win)[0]
@@ -206,13 +223,16 @@ def markdown(result: dict) -> str:
     line("foot skating / real", lambda r: fmt(r.get("skating_over_real")), "1")
     pos = result.get("positions") or []
     if pos:
+        keys = [k for k in ("one_pass", "one_clock", "alone") if k in pos[0]]
+        names = {"one_pass": "one pass", "one_clock": "one pass, one clock", "alone": "alone"}
         lines += ["", f"Quality by a segment's position in {p['long_sequences']} sequences of {p['long_segments']} x "
-                  f"{p['long_frames']} frames, one pass, next to the same segments decoded alone:", "",
-                  "| position (first frame) | accuracy, one pass | accuracy, alone | limb speed / real, one pass | limb speed / real, alone |",
-                  "|---|---|---|---|---|"]
+                  f"{p['long_frames']} frames, one pass (each segment's clock from its first frame; and one clock over "
+                  "the sequence), next to the same segments decoded alone:", "",
+                  "| position (first frame) | " + " | ".join(f"accuracy, {names[k]}" for k in keys) + " | "
+                  + " | ".join(f"limb speed / real, {names[k]}" for k in keys) + " |", "|---" * (1 + 2 * len(keys)) + "|"]
         for r in pos:
-            lines.append(f"| {r['position']} ({r['start_frame']}) | {100 * r['one_pass']['accuracy']:.1f}% | {100 * r['alone']['accuracy']:.1f}% | "
-                         f"{fmt(r['one_pass'].get('limb_over_real'))} | {fmt(r['alone'].get('limb_over_real'))} |")
+            lines.append(f"| {r['position']} ({r['start_frame']}) | " + " | ".join(f"{100 * r[k]['accuracy']:.1f}%" for k in keys)
+                         + " | " + " | ".join(fmt(r[k].get("limb_over_real")) for k in keys) + " |")
     return "\n".join(lines) + "\n"
 
 

@@ -19,6 +19,11 @@ class TemporalDecoder(nn.Module):
 
     gamma and beta may also be per-frame schedules [B, T, D] (ours: a sequence of actions decoded in
     one pass, the modulation changing from frame to frame); a constant schedule is the [B, D] path.
+    `clock` [T, 3] (float) gives each frame's time encoding as (t, t_next, w): (1 - w) TE(t) +
+    w TE(t_next). A sequence passes each segment's own time (restarting per segment, so every
+    segment's encoding stays in the range the decoder was trained on, docs/sequences.md) and, over
+    a transition, the next segment's time and the schedule's weight; a clip is (t, t, 0), t = 0..T-1,
+    the default.
 
     z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
     t = 0..T-1, projected by a Linear, and decoded by four separate GRU layers. Latent
@@ -50,23 +55,30 @@ class TemporalDecoder(nn.Module):
         )
         self.to_pose = nn.Linear(cfg.decoder_hidden, cfg.pose_channels)
 
-    def time_encoding(self, length: torch.Tensor) -> torch.Tensor:
-        """length int64 [1] -> [T, time_encoding_dim] (sin then cos)."""
-        t = torch.arange(length[0], device=self.inv_freq.device).to(self.inv_freq.dtype)
-        angles = t[:, None] * self.inv_freq[None, :]
+    def encode_time(self, t: torch.Tensor) -> torch.Tensor:
+        """[T] time indices -> [T, time_encoding_dim] (sin then cos)."""
+        angles = t.to(self.inv_freq.dtype)[:, None] * self.inv_freq[None, :]
         return torch.cat((torch.sin(angles), torch.cos(angles)), dim=1)
 
-    def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
-                length: torch.Tensor) -> torch.Tensor:
-        if gamma.dim() == 3:  # per-frame schedules [B, T, D]
-            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length)
-        return self.decode_modulated(film(z, gamma, beta), z, length)
+    def time_encoding(self, length: torch.Tensor | None, clock: torch.Tensor | None = None) -> torch.Tensor:
+        """length int64 [1] (t = 0..T-1) or clock [T, 3] (t, t_next, w) -> [T, time_encoding_dim]."""
+        if clock is None:
+            return self.encode_time(torch.arange(length[0], device=self.inv_freq.device))
+        w = clock[:, 2:3].to(self.inv_freq.dtype)
+        return (1 - w) * self.encode_time(clock[:, 0]) + w * self.encode_time(clock[:, 1])
 
-    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor) -> torch.Tensor:
+    def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
+                length: torch.Tensor | None, clock: torch.Tensor | None = None) -> torch.Tensor:
+        if gamma.dim() == 3:  # per-frame schedules [B, T, D]
+            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length, clock)
+        return self.decode_modulated(film(z, gamma, beta), z, length, clock)
+
+    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
+                         clock: torch.Tensor | None = None) -> torch.Tensor:
         """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
         latent reinforcement)."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
-        te = self.time_encoding(length)
+        te = self.time_encoding(length, clock)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
         if self.input_mlp is not None:
@@ -87,6 +99,12 @@ class TemporalDecoder(nn.Module):
 def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
     """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""
     return film_rows[:, None, :].expand(-1, int(frames), -1).contiguous()
+
+
+def clip_clock(frames: int) -> torch.Tensor:
+    """The clock of one clip, float32 [T, 3]: (t, t, 0) for t = 0..T-1 (what the exported decoder takes)."""
+    t = torch.arange(int(frames), dtype=torch.float32)
+    return torch.stack((t, t, torch.zeros_like(t)), dim=1)
 
 
 def length_tensor(frames: int) -> torch.Tensor:

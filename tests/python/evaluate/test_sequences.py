@@ -8,7 +8,8 @@ import pytest
 import torch
 
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.evaluate.sequence_ops import crossfade, frame_weights, heading, layout, schedule, segment_spans, to_pose
+from umcvae.evaluate.sequence_ops import (crossfade, frame_weights, heading, layout, schedule, segment_clock, segment_spans,
+                                         to_pose)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 torch.set_num_threads(1)
@@ -25,6 +26,21 @@ def test_schedule_is_the_pages():
     rows = np.array([[1.0], [5.0], [3.0]])
     s = schedule(rows, [60, 60, 40], 12, "linear")
     assert s[0, 0] == 1 and s[70, 0] == 5 and s[159, 0] == 3 and 1 < s[60, 0] < 5
+
+
+def test_segment_clock_restarts_per_segment_and_blends_over_the_transition():
+    clock = segment_clock([60, 60, 40], 12, "smooth")
+    assert clock.dtype == np.float32 and clock.shape == (160, 3)
+    t, t_next, w = clock.T
+    _, weight = frame_weights([60, 60, 40], 12, "smooth")
+    assert (w == weight.astype(np.float32)).all()  # the FiLM schedule's weight
+    # the first segment runs on until its transition ends; the second starts at its transition's first frame
+    assert t[:66].tolist() == list(range(66)) and t_next[54:66].tolist() == list(range(12))
+    assert t[66] == 12 and t[113] == 59 and t_next[114] == 0 and t[126] == 12 and t[159] == 45
+    assert (t_next[w == 0] == t[w == 0]).all()
+    one = segment_clock([5], 12, "smooth")  # a clip: (t, t, 0)
+    assert one.tolist() == [[i, i, 0] for i in range(5)]
+    assert (segment_clock([30, 20], 0, "smooth")[:, 0] == np.r_[np.arange(30), np.arange(20)]).all()  # no transition
 
 
 def walker(frames, yaw, speed, height=0.0):
@@ -100,12 +116,17 @@ def test_command_on_a_tiny_case(tiny, capsys):
             "--md", str(d / "sequences.md"), "--json", str(d / "sequences.json")]
     assert main(argv) == 0
     result = json.loads((d / "sequences.json").read_text())
-    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (eased)", "one pass, schedule (linear)", "alone + cross-fade (baseline)"]
+    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (eased)", "one pass, schedule (linear)",
+                                                         "one pass (eased), one clock", "alone + cross-fade (baseline)"]
+    assert [m["clock"] for m in result["methods"]] == ["segments", "segments", "one", "segments"]
     for m in result["methods"]:
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
         assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
     assert result["real"]["jerk_reference"] > 0
     assert [p["position"] for p in result["positions"]] == [1, 2, 3]
+    assert all({"one_pass", "one_clock", "alone"} <= set(p) for p in result["positions"])
+    first = result["positions"][0]  # the first segment's clock is the same either way
+    assert first["one_pass"]["accuracy"] == first["one_clock"]["accuracy"]
     md = (d / "sequences.md").read_text()
     assert "Peak Jerk" in md and "alone + cross-fade (baseline)" in md and "| 3 (80) |" in md
     assert "Peak Jerk" in capsys.readouterr().out

@@ -46,7 +46,7 @@ export function makeManifest(): Manifest {
         z: { dtype: 'float32', shape: ['B', LATENT] },
         gamma: { dtype: 'float32', shape: ['B', LATENT] },
         beta: { dtype: 'float32', shape: ['B', LATENT] },
-        length: { dtype: 'int64', shape: [1] },
+        clock: { dtype: 'float32', shape: ['T'] },
       },
       output: { name: 'motion', dtype: 'float32', shape: ['B', 'T', joints.length * 6 + 3] },
       latent_dim: LATENT,

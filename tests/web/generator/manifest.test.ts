@@ -35,7 +35,7 @@ describe('validateManifest', () => {
     ['channels mismatch', (m) => (m.pose.channels = 147), /pose\.channels/],
     ['bad rot6d', (m) => (m.pose.rot6d = 'diag'), /rot6d/],
     ['parent after child', (m) => (m.skeleton.parents = [-1, 2, 0]), /parents\[1\]/],
-    ['missing decoder input', (m) => delete m.decoder.inputs.length, /decoder\.inputs\.length/],
+    ['missing decoder input', (m) => delete m.decoder.inputs.clock, /decoder\.inputs\.clock/],
     ['entry count', (m) => m.film_bank.entries.pop(), /film_bank\.entries/],
     ['entry action out of range', (m) => (m.film_bank.entries[0].action = 9), /entries\[0\]\.action/],
     ['bank dim', (m) => (m.film_bank.dim = 7), /film_bank\.dim/],

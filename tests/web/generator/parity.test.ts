@@ -1,13 +1,14 @@
 /**
  * Parity: onnxruntime-web in Node against the torch goldens of tests/fixtures/parity/
- * (index.json = [{name, B, T, z, gamma, beta, motion}], raw little-endian float32 files,
- * written by the Python export's parity command). max |web - torch| <= 1e-4.
+ * (index.json = [{name, B, T, z, gamma, beta, motion, clock?}], raw little-endian float32 files,
+ * written by the Python export's parity command; a case without a clock decodes t = 0..T-1).
+ * max |web - torch| <= 1e-4.
  */
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
-import { repeatOverFrames } from '../../../web/generator/decoder';
+import { clipClock, repeatOverFrames } from '../../../web/generator/decoder';
 import { decodeFloat32LE } from '../../../web/generator/float16';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
@@ -30,6 +31,7 @@ interface Case {
   gamma: string;
   beta: string;
   motion: string;
+  clock?: string;
 }
 
 function f32(file: string, count: number): Float32Array {
@@ -51,7 +53,10 @@ describe.skipIf(!present)('parity with torch', async () => {
   const session = present ? await ort.InferenceSession.create(new Uint8Array(readFileSync(model)), { executionProviders: ['wasm'] }) : null;
   const out = session?.outputNames[0] ?? 'motion';
 
-  it('has cases', () => expect(cases.length).toBeGreaterThan(0));
+  it('has cases, one of them with a clock that restarts (a sequence)', () => {
+    expect(cases.length).toBeGreaterThan(0);
+    expect(cases.some((c) => c.clock)).toBe(true);
+  });
 
   for (const c of cases) {
     it(`${c.name}: B=${c.B} T=${c.T} max abs diff <= 1e-4`, async () => {
@@ -60,7 +65,7 @@ describe.skipIf(!present)('parity with torch', async () => {
         z: new ort.Tensor('float32', f32(c.z, c.B * d), [c.B, d]),
         gamma: film(f32(c.gamma, c.B * d), c, d),
         beta: film(f32(c.beta, c.B * d), c, d),
-        length: new ort.Tensor('int64', BigInt64Array.from([BigInt(c.T)]), [1]),
+        clock: new ort.Tensor('float32', c.clock ? f32(c.clock, c.T * 3) : clipClock(c.T), [c.T, 3]),
       };
       const res = (await session!.run(feeds))[out]!;
       expect(res.dims[0]).toBe(c.B);
