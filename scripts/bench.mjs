@@ -39,7 +39,7 @@ if (!Number.isInteger(latent)) {
 // A decoder exported with per-frame schedules declares gamma [B, T, latent_dim].
 const gMeta = session.inputMetadata.find((m) => m.name === 'gamma');
 const schedules = !!gMeta && gMeta.isTensor && gMeta.shape.length === 3;
-// A decoder exported with a clock takes each frame's time index [T] instead of length [1].
+// A decoder exported with a clock takes each frame's (t, t_next, w) [T, 3] instead of length [1]: a clip's (t, t, 0).
 const clocked = session.inputNames.includes('clock');
 
 /** FiLM rows: one per sample ([B, D]) or, for a schedule, one per frame ([B, T, D]) from `row(t)`. */
@@ -55,7 +55,7 @@ function feeds(B, T, row = () => 1) {
     gamma: new ort.Tensor('float32', gamma, shape),
     beta: new ort.Tensor('float32', new Float32Array(B * rows * latent), shape),
     ...(clocked
-      ? { clock: new ort.Tensor('float32', Float32Array.from({ length: T }, (_, t) => t), [T]) }
+      ? { clock: new ort.Tensor('float32', Float32Array.from({ length: 3 * T }, (_, i) => (i % 3 === 2 ? 0 : Math.floor(i / 3))), [T, 3]) }
       : { length: new ort.Tensor('int64', BigInt64Array.from([BigInt(T)]), [1]) }),
   };
 }
