@@ -139,8 +139,8 @@ def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
 def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str,
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
-    (umcvae.evaluate.sequence_ops.schedule: eased transitions of `transition` frames) and the segments'
-    clock (sequence_ops.segment_clock), one random
+    (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
+    default) and the segments' clock (sequence_ops.segment_clock), one random
     bank entry per segment and one z per sample."""
     from umcvae.evaluate.sequence_ops import schedule, segment_clock
     names = [str(a) for a in bank["action_names"]]
@@ -152,11 +152,11 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     films = []
     for _ in range(n):
         rows = [rng.choice(np.flatnonzero(bank["action"] == names.index(a))) for a, _ in segments]
-        films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "smooth"))
+        films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "linear"))
     film = torch.from_numpy(np.stack(films))
     with torch.no_grad():
         motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
-                               torch.from_numpy(segment_clock(frames, transition, "smooth"))).numpy()
+                               torch.from_numpy(segment_clock(frames, transition, "linear"))).numpy()
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731

@@ -28,10 +28,15 @@ export const MAX_SEQUENCE_FRAMES = 1200;
 export const TRANSITION_FRAMES: readonly [number, number] = [0, 30];
 export const DEFAULT_TRANSITION = 12;
 
-/** How the schedule moves from one segment's row to the next: straight, or smoothstep (3u^2 - 2u^3). */
+/**
+ * How the schedule moves from one segment's row to the next: straight, or smoothstep (3u^2 - 2u^3).
+ * Straight by default: on the evaluation's 100 sequences its seams move less on every measure
+ * (rotation change 2.87 vs 3.20 x the inside p99, Peak Jerk 1,892 vs 2,251 m/s^3, transition
+ * distance 2.32 vs 2.98 cm) at the same per-segment accuracy (docs/sequences.md).
+ */
 export const EASINGS = ['smooth', 'linear'] as const;
 export type Easing = (typeof EASINGS)[number];
-export const DEFAULT_EASING: Easing = 'smooth';
+export const DEFAULT_EASING: Easing = 'linear';
 
 export interface SequenceSegment {
   readonly action: number | string;

@@ -5,7 +5,7 @@
  *         "any", entry a bank row (omitted = a seeded random entry of the action and style);
  *         at most MAX_SEGMENTS segments and MAX_SEQUENCE_FRAMES frames in all
  *   tr    transition length in frames (TRANSITION_FRAMES, default DEFAULT_TRANSITION)
- *   ease  "smooth" (default) or "linear"
+ *   ease  "linear" (default) or "smooth"
  *
  * A bad segment falls back and yields a notice naming it: an unknown action leaves the segment
  * out, a bad length becomes DEFAULT_SEGMENT_FRAMES, a bad style "any", a bad entry a random one;

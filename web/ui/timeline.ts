@@ -9,7 +9,7 @@
  */
 import './timeline.css';
 import { displayName, type Manifest } from '../generator/manifest';
-import { DEFAULT_TRANSITION, EASINGS, SEGMENT_FRAMES, TRANSITION_FRAMES, type Easing } from '../generator/schedule';
+import { DEFAULT_EASING, DEFAULT_TRANSITION, EASINGS, SEGMENT_FRAMES, TRANSITION_FRAMES, type Easing } from '../generator/schedule';
 import type { PlaybackClock } from '../viewer/clock';
 import { h } from './dom';
 import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, updateSegment } from './sequenceEdit';
@@ -54,7 +54,7 @@ export class Timeline {
       else {
         const first: SegmentState = { action: s.action, frames: Math.max(SEGMENT_FRAMES[0], Math.min(SEGMENT_FRAMES[1], s.lengthFrames)), style: s.style, entry: null };
         const next = o.manifest.actions.find((a) => a.name !== s.action)?.name ?? s.action;
-        store.set({ sequence: addSegment({ segments: [first], transition: DEFAULT_TRANSITION, easing: 'smooth' }, { action: next, frames: DEFAULT_SEGMENT_FRAMES, style: 'any', entry: null }) });
+        store.set({ sequence: addSegment({ segments: [first], transition: DEFAULT_TRANSITION, easing: DEFAULT_EASING }, { action: next, frames: DEFAULT_SEGMENT_FRAMES, style: 'any', entry: null }) });
       }
     });
     this.add = h('button', { type: 'button', class: 'button', 'data-control': 'add-segment', title: 'Add a segment at the end' }, '+ Segment');
@@ -63,7 +63,7 @@ export class Timeline {
     this.transition = h('input', { type: 'range', class: 'range', min: tLo, max: tHi, step: 1, value: DEFAULT_TRANSITION, 'aria-label': 'Transition length (frames)', 'data-control': 'transition' });
     this.transitionOut = h('output', { class: 'mono readout-small' });
     this.transition.addEventListener('input', () => this.edit((q) => setTransition(q, Number(this.transition.value))));
-    this.easing = select(EASINGS.map((e) => ({ value: e, label: e === 'smooth' ? 'Eased' : 'Linear' })), 'smooth', 'Transition easing', 'easing');
+    this.easing = select(EASINGS.map((e) => ({ value: e, label: e === 'smooth' ? 'Eased' : 'Linear' })), DEFAULT_EASING, 'Transition easing', 'easing');
     this.easing.addEventListener('change', () => this.edit((q) => ({ ...q, easing: this.easing.value as Easing })));
     this.total = h('span', { class: 'mono readout-small', 'data-role': 'sequence-total' });
     this.strip = h('div', { class: 'seq-strip', role: 'list', 'aria-label': 'Segments' });

@@ -7,10 +7,10 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
                                         (the documents again from a saved result, nothing decoded)
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
-entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with eased
-(smoothstep) and with linear transitions, each segment's time encoding counted from its own first
+entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with linear
+(the page's default) and with eased (smoothstep) transitions, each segment's time encoding counted from its own first
 frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock: what
-the page does); the eased schedule
+the page does); the linear schedule
 with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows after the
 first segment); and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the
@@ -37,11 +37,11 @@ from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, sche
 from umcvae.skeleton import TRANSLATION_SLICE
 
 CLOCKS = ("segments", "one")
-METHODS = (("schedule", "smooth", "segments"), ("schedule", "linear", "segments"), ("schedule", "smooth", "one"),
+METHODS = (("schedule", "linear", "segments"), ("schedule", "smooth", "segments"), ("schedule", "linear", "one"),
            ("crossfade", "smooth", "segments"))
-LABELS = {("schedule", "smooth", "segments"): "one pass, schedule (eased)",
-          ("schedule", "linear", "segments"): "one pass, schedule (linear)",
-          ("schedule", "smooth", "one"): "one pass (eased), one clock",
+LABELS = {("schedule", "linear", "segments"): "one pass, schedule (linear: the page's)",
+          ("schedule", "smooth", "segments"): "one pass, schedule (eased)",
+          ("schedule", "linear", "one"): "one pass (linear), one clock",
           ("crossfade", "smooth", "segments"): "alone + cross-fade (baseline)"}
 
 
@@ -181,7 +181,7 @@ def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recogniz
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
         for key, clock in (("one_pass", "segments"), ("one_clock", "one")):
-            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "smooth", clock)
+            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock)
             for k, w in enumerate(middle_windows(joints_fn(pose), pose, s["frames"], win)):
                 per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):

@@ -116,8 +116,8 @@ def test_command_on_a_tiny_case(tiny, capsys):
             "--md", str(d / "sequences.md"), "--json", str(d / "sequences.json")]
     assert main(argv) == 0
     result = json.loads((d / "sequences.json").read_text())
-    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (eased)", "one pass, schedule (linear)",
-                                                         "one pass (eased), one clock", "alone + cross-fade (baseline)"]
+    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (linear: the page's)", "one pass, schedule (eased)",
+                                                         "one pass (linear), one clock", "alone + cross-fade (baseline)"]
     assert [m["clock"] for m in result["methods"]] == ["segments", "segments", "one", "segments"]
     for m in result["methods"]:
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1

@@ -106,9 +106,9 @@ describe('planSequence', () => {
     expect(b.beta[(0 * 160 + 66) * LATENT]).toBe(-4);
     expect(b.sequence.segments.map((s) => [s.action, s.start, s.frames])).toEqual([[0, 0, 60], [2, 60, 60], [1, 120, 40]]);
     expect(b.sequence.seams).toEqual([{ frame: 60, width: 12 }, { frame: 120, width: 12 }]);
-    expect(b.sequence.easing).toBe('smooth');
+    expect(b.sequence.easing).toBe('linear'); // the default
     expect(b.samples[1]!.sequence).toBe(b.sequence);
-    expect(Array.from(b.clock!)).toEqual(Array.from(segmentClock([60, 60, 40], 12, 'smooth')));
+    expect(Array.from(b.clock!)).toEqual(Array.from(segmentClock([60, 60, 40], 12, 'linear')));
   });
 
   it('segmentClock: each segment\'s own time, blended over the transitions with the schedule\'s weight', () => {

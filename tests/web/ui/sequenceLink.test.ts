@@ -22,16 +22,16 @@ describe('sequence link', () => {
         { action: 'run', frames: 40, style: 'any', entry: null },
       ],
       transition: 12,
-      easing: 'smooth',
+      easing: 'linear',
     });
   });
 
   it('reads styles, entries, the easing and percent-escaped separators', () => {
-    const r = parseState('seq=walk%3A60%3Aelderly%2Crun:40:any:36&tr=0&ease=linear', ctx);
+    const r = parseState('seq=walk%3A60%3Aelderly%2Crun:40:any:36&tr=0&ease=smooth', ctx);
     expect(r.notices).toEqual([]);
     expect(r.state.sequence!.segments.map((s) => [s.style, s.entry])).toEqual([['elderly', null], ['any', 36]]);
     expect(r.state.sequence!.transition).toBe(0);
-    expect(r.state.sequence!.easing).toBe('linear');
+    expect(r.state.sequence!.easing).toBe('smooth');
   });
 
   it('writes readable links that read back', () => {
@@ -52,7 +52,7 @@ describe('sequence link', () => {
       { action: 'run', frames: 20, style: 'any', entry: 1 },
     ]);
     expect(r.state.sequence!.transition).toBe(12);
-    expect(r.state.sequence!.easing).toBe('smooth');
+    expect(r.state.sequence!.easing).toBe('linear');
     const lines = r.notices.map(formatNotice);
     expect(lines).toEqual([
       'Ignored "seq=fly:60": segment 2: not an action of this model; the segment was left out.',
