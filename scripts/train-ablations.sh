@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained with the
-# same budget and the shipped model's recipe (train.max_steps of each config: 1,500 steps of batch 32
-# on one thread, the first 900 a plain autoencoder; MINUTES=N adds a wall-clock cap), then released
+# same budget and one recipe (train.max_steps of each config: 1,500 steps of batch 32 on one thread,
+# the first 900 a plain autoencoder; the shipped model's train block with the earlier schedule and KL
+# weight pinned in bandai10_equal_budget.json; MINUTES=N adds a wall-clock cap), then released
 # (float16 weights only) to export/checkpoints/ablations/ with a FiLM bank of one entry per training
 # sequence (as the shipped one).
 #   bash scripts/train-ablations.sh                 all four rows, one after the other

@@ -34,6 +34,10 @@ class TrainConfig:
     lr: float = 5e-4  # 1e-3 let the FiLM parameters drift far from the scale of z
     min_lr_ratio: float = 0.05  # cosine decay to lr * min_lr_ratio
     warmup_steps: int = 200
+    # The LR stays at `lr` for the first N steps (after the warm-up), then decays (cosine) over the
+    # rest: a plain-autoencoder phase at a constant LR learns the waves by ~3,000 steps, under a
+    # cosine already decaying it did not (docs/experiments.md). 0: decay from the warm-up's end.
+    lr_hold_steps: int = 0
     weight_decay: float = 0.01
     grad_clip: float = 1.0
     lambda_pose: float = 1.0
@@ -53,6 +57,10 @@ class TrainConfig:
     # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
     # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
     autoencoder_steps: int = 0
+    # After the plain-autoencoder phase, the KL weight, the prior-z rate and the adversary's weight
+    # rise linearly from 0 to their values over N steps: switched on at once, the KL term (then
+    # ~1,600 nats, 8x the pose loss) flattened the motion within 250 steps (docs/experiments.md). 0: at once.
+    full_loss_ramp_steps: int = 0
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
     lambda_agnostic: float = 0.0
@@ -72,7 +80,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "full_loss_ramp_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:

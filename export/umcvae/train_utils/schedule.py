@@ -7,10 +7,11 @@ from umcvae.train_utils.config import TrainConfig
 
 
 def learning_rate(step: int, planned_steps: int, tc: TrainConfig) -> float:
-    """Linear warm-up, then cosine decay to lr * min_lr_ratio at planned_steps."""
+    """Linear warm-up, `lr` held for lr_hold_steps, then cosine decay to lr * min_lr_ratio at planned_steps."""
     if step < tc.warmup_steps:
         return tc.lr * (step + 1) / tc.warmup_steps
-    progress = min(1.0, (step - tc.warmup_steps) / max(1, planned_steps - tc.warmup_steps))
+    start = tc.warmup_steps + tc.lr_hold_steps
+    progress = min(1.0, max(0, step - start) / max(1, planned_steps - start))
     return tc.lr * (tc.min_lr_ratio + (1 - tc.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress)))
 
 
@@ -21,3 +22,13 @@ def plan_steps(tc: TrainConfig, seconds_per_step: float | None, step: int = 0, e
         return tc.max_steps
     more = int(max(0.0, tc.minutes * 60 - elapsed_s) / seconds_per_step)
     return max(step + 1, min(tc.max_steps, step + more))
+
+
+def full_loss_weight(step: int, tc: TrainConfig) -> float:
+    """How much of the full loss's extra terms (KL, prior-z windows, adversary) a step carries:
+    0 in the plain-autoencoder phase, then a linear ramp over full_loss_ramp_steps to 1."""
+    if step < tc.autoencoder_steps:
+        return 0.0
+    if tc.full_loss_ramp_steps == 0:
+        return 1.0
+    return min(1.0, (step - tc.autoencoder_steps + 1) / tc.full_loss_ramp_steps)
