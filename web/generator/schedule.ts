@@ -83,6 +83,11 @@ export function ease(u: number, easing: Easing): number {
   return easing === 'linear' ? x : x * x * (3 - 2 * x);
 }
 
+/** The first frame of a seam's transition window (it straddles the seam, the larger half after it). */
+export function transitionStart(s: Seam): number {
+  return s.frame - Math.floor(s.width / 2);
+}
+
 /** Segment starts and seams (with clipped transition widths) of a list of segment lengths. */
 export function layout(frames: readonly number[], transition: number): { starts: number[]; seams: Seam[]; total: number } {
   const starts: number[] = [];
@@ -109,7 +114,7 @@ export function frameWeights(frames: readonly number[], transition: number, easi
   frames.forEach((f, k) => from.fill(k, starts[k] as number, (starts[k] as number) + f));
   seams.forEach((s, i) => {
     if (s.width === 0) return;
-    const lo = s.frame - Math.floor(s.width / 2);
+    const lo = transitionStart(s);
     for (let t = lo; t < lo + s.width; t++) {
       from[t] = i;
       weight[t] = ease((t - lo + 0.5) / s.width, easing);
@@ -127,7 +132,7 @@ export function frameWeights(frames: readonly number[], transition: number, easi
  */
 export function segmentClock(frames: readonly number[], transition: number, easing: Easing): Float32Array {
   const { seams } = layout(frames, transition);
-  const origin = [0, ...seams.map((s) => s.frame - Math.floor(s.width / 2))];
+  const origin = [0, ...seams.map(transitionStart)];
   const { from, weight } = frameWeights(frames, transition, easing);
   const clock = new Float32Array(from.length * 3);
   for (let t = 0; t < from.length; t++) {

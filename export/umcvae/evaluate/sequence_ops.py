@@ -71,7 +71,7 @@ def segment_clock(frames, transition: int, easing: str) -> np.ndarray:
     FiLM schedule's weight. One clock over the whole sequence takes the time encoding past the
     64-frame windows the decoder was trained on and later segments lose their action; restarting it
     per segment keeps every segment in that range (docs/sequences.md). A clip: (t, t, 0)."""
-    starts, seams = layout(frames, transition)
+    _, seams = layout(frames, transition)
     origin = np.array([0] + [window(s)[0] for s in seams], dtype=np.float64)
     src, w = frame_weights(frames, transition, easing)
     t = np.arange(len(src), dtype=np.float64)
