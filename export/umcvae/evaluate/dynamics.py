@@ -1,6 +1,6 @@
 """Motion dynamics: do the hands and feet move as a person's do? (the recognizer cannot tell)
 
-Three measures of joint positions [N, T, 24, 3] (metres, Y up, 20 fps), for real windows and for
+Four measures of joint positions [N, T, 24, 3] (metres, Y up, 20 fps), for real windows and for
 every generated row of the evaluation:
 
 - limb speed: mean frame-to-frame step of the wrists and of the ankles relative to the pelvis
@@ -8,6 +8,10 @@ every generated row of the evaluation:
 - alternating steps per second (locomotion): the fore-aft separation of the two ankles along the
   body's heading (the hips' left-right axis crossed with up) changes sign, counted with a dead band
   (a step counts once the separation has passed the band on the other side);
+- wrist swings per second (waves): each wrist relative to the pelvis, less its 9-frame moving
+  average (what is left is the back-and-forth, not a slow sway), projected on its own main axis;
+  reversals past a 2 cm dead band per second, the faster wrist of each sample. Wrist speed alone
+  counts a slow sway of the raised hand as much as a wave: a 0.5 Hz sway of 10 cm is 0 swings/s;
 - foot skating ratio (GMD / OmniControl's definition): the fraction of frame pairs in which a foot
   joint is below 5 cm in both frames and its horizontal speed, and that speed's 5-frame moving
   average, both exceed 0.5 m/s; either foot counts.
@@ -20,7 +24,9 @@ from umcvae.skeleton import SMPL_JOINTS
 
 FPS = 20.0
 LOCOMOTION = ("walk", "walk-turn-left", "walk-turn-right", "run")
+WAVES = ("wave-both-hands", "wave-left-hand", "wave-right-hand")
 STEP_DEAD_BAND_M = 0.05
+SWING_DEAD_BAND_M, SWING_WINDOW = 0.02, 9
 SKATE_HEIGHT_M, SKATE_SPEED_MS, SKATE_WINDOW = 0.05, 0.5, 5
 _J = {name: i for i, name in enumerate(SMPL_JOINTS)}
 LIMBS = {"wrists": ("left_wrist", "right_wrist"), "ankles": ("left_ankle", "right_ankle")}
@@ -56,15 +62,39 @@ def ankle_separation(joints: np.ndarray) -> np.ndarray:
 def alternating_steps(joints: np.ndarray, fps: float = FPS, dead_band: float = STEP_DEAD_BAND_M) -> np.ndarray:
     """[N, T, 24, 3] -> [N]: steps per second (sign changes of the ankle separation past +-dead_band)."""
     sep = ankle_separation(joints)
-    steps = np.zeros(len(sep))
-    for n, row in enumerate(sep):
-        state = 0  # which foot is ahead once past the band: +1 left, -1 right, 0 not yet known
-        for v in row:
-            side = 1 if v > dead_band else -1 if v < -dead_band else 0
-            if side and side != state:
-                steps[n] += state != 0
-                state = side
+    steps = np.array([_reversals(row, dead_band) for row in sep], dtype=np.float64)
     return steps / ((sep.shape[1] - 1) / fps)
+
+
+def _reversals(row: np.ndarray, dead_band: float) -> int:
+    """Sign changes of a signal counted once it has passed the band on the other side."""
+    count, state = 0, 0
+    for v in row:
+        side = 1 if v > dead_band else -1 if v < -dead_band else 0
+        if side and side != state:
+            count += state != 0
+            state = side
+    return count
+
+
+def wrist_swings(joints: np.ndarray, fps: float = FPS, dead_band: float = SWING_DEAD_BAND_M,
+                 window: int = SWING_WINDOW) -> np.ndarray:
+    """[N, T, 24, 3] -> [N]: swings per second of the faster wrist (see the module's docstring)."""
+    joints = _check(joints)
+    rel = joints[:, :, [_J["left_wrist"], _J["right_wrist"]]] - joints[:, :, :1]  # [N, T, 2, 3]
+    kernel = np.ones(window)
+    count = np.convolve(np.ones(rel.shape[1]), kernel, mode="same")  # frames under the kernel at each t
+    smooth = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="same"), 1, rel) / count[None, :, None, None]
+    fast = rel - smooth
+    out = np.zeros(len(rel))
+    for n in range(len(rel)):
+        best = 0
+        for w in range(2):
+            x = fast[n, :, w] - fast[n, :, w].mean(0)
+            axis = np.linalg.svd(x, full_matrices=False)[2][0]
+            best = max(best, _reversals(x @ axis, dead_band))
+        out[n] = best
+    return out / ((rel.shape[1] - 1) / fps)
 
 
 def skating_ratio(joints: np.ndarray, fps: float = FPS, height: float = SKATE_HEIGHT_M,
@@ -81,7 +111,8 @@ def skating_ratio(joints: np.ndarray, fps: float = FPS, height: float = SKATE_HE
 
 
 def dynamics(joints: np.ndarray, labels: np.ndarray, names) -> dict:
-    """Per action: {"wrists", "ankles" (cm/frame), "skating" (ratio), "steps_per_s" (locomotion)}
+    """Per action: {"wrists", "ankles" (cm/frame), "skating" (ratio), "steps_per_s" (locomotion),
+    "swings_per_s" (waves)}
     means over that action's samples, plus "all" for the skating ratio over every sample."""
     joints = _check(joints)
     labels = np.asarray(labels)
@@ -95,6 +126,8 @@ def dynamics(joints: np.ndarray, labels: np.ndarray, names) -> dict:
         row["skating"] = float(skate[m].mean())
         if name in LOCOMOTION:
             row["steps_per_s"] = float(alternating_steps(joints[m]).mean())
+        if name in WAVES:
+            row["swings_per_s"] = float(wrist_swings(joints[m]).mean())
         out[name] = row
     out["all"] = {"skating": float(skate.mean())}
     return out
@@ -108,15 +141,16 @@ def mean_over_reps(per_rep: list[dict]) -> dict:
 
 def ratios_to_real(row: dict, real: dict) -> dict:
     """The shipped targets' view: each action's limb (ankles for locomotion, wrists for the rest)
-    and steps per second as a ratio to the real row, and the skating ratio over all to real's."""
+    and steps or swings per second as a ratio to the real row, and the skating ratio over all to real's."""
     out = {}
     for action, values in row.items():
         if action == "all" or action not in real:
             continue
         limb = "ankles" if action in LOCOMOTION else "wrists"
         r = {limb: values[limb] / max(real[action][limb], 1e-9)}
-        if "steps_per_s" in values:
-            r["steps_per_s"] = values["steps_per_s"] / max(real[action]["steps_per_s"], 1e-9)
+        for rate in ("steps_per_s", "swings_per_s"):
+            if rate in values and rate in real[action]:
+                r[rate] = values[rate] / max(real[action][rate], 1e-9)
         out[action] = r
     out["skating"] = row["all"]["skating"] / max(real["all"]["skating"], 1e-9)
     return out

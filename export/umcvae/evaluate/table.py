@@ -56,7 +56,8 @@ def markdown_table(result: dict) -> str:
 DYNAMICS_GROUPS = (("walks, turns, run: ankles", ("walk", "walk-turn-left", "walk-turn-right", "run"), "ankles"),
                    ("waves: wrists", ("wave-both-hands", "wave-left-hand", "wave-right-hand"), "wrists"),
                    ("raise-ups: wrists", ("raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand"), "wrists"),
-                   ("locomotion: steps/s", ("walk", "walk-turn-left", "walk-turn-right", "run"), "steps_per_s"))
+                   ("locomotion: steps/s", ("walk", "walk-turn-left", "walk-turn-right", "run"), "steps_per_s"),
+                   ("waves: swings/s", ("wave-both-hands", "wave-left-hand", "wave-right-hand"), "swings_per_s"))
 
 
 def dynamics_table(rows: list[dict]) -> list[str]:
@@ -71,7 +72,7 @@ def dynamics_table(rows: list[dict]) -> list[str]:
         return sum(vals) / len(vals) if vals else None
 
     lines = ["", "Dynamics (`umcvae.evaluate.dynamics`; ratio to real data in parentheses): limb speed relative to "
-             "the pelvis in cm per frame, alternating steps per second, foot skating ratio.", "",
+             "the pelvis in cm per frame, alternating steps per second, the waving wrist's swings per second, foot skating ratio.", "",
              "| model | " + " | ".join(g[0] for g in DYNAMICS_GROUPS) + " | foot skating % |",
              "| --- |" + " --- |" * (len(DYNAMICS_GROUPS) + 1)]
     for row in rows:

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from umcvae.evaluate.dynamics import alternating_steps, ankle_separation, dynamics, ratios_to_real, skating_ratio
+from umcvae.evaluate.dynamics import (alternating_steps, ankle_separation, dynamics, ratios_to_real, skating_ratio,
+                                     wrist_swings)
 from umcvae.skeleton import SMPL_JOINTS
 
 J = {n: i for i, n in enumerate(SMPL_JOINTS)}
@@ -42,6 +43,23 @@ def test_alternating_steps_counts_steps_and_ignores_jitter_inside_the_dead_band(
     assert alternating_steps(body(60))[0] == 0.0
 
 
+def waving(hz: float, amplitude: float, frames: int = 64, fps: float = 20.0, wrist: str = "right_wrist"):
+    j = body(frames)
+    j[0, :, J[wrist], 0] += amplitude * np.sin(2 * np.pi * hz * np.arange(frames) / fps)
+    return j
+
+
+def test_wrist_swings_count_a_wave_and_not_a_sway():
+    duration = 63 / 20.0
+    assert wrist_swings(waving(2.0, 0.15))[0] == pytest.approx(2 * 2.0, abs=1.5 / duration)  # two reversals a cycle
+    assert wrist_swings(waving(1.0, 0.15, wrist="left_wrist"))[0] == pytest.approx(2 * 1.0, abs=1.5 / duration)
+    assert wrist_swings(waving(0.5, 0.10))[0] == 0.0  # a slow sway of the raised hand
+    assert wrist_swings(waving(2.0, 0.01))[0] == 0.0  # jitter inside the dead band
+    turned = waving(2.0, 0.15)[..., [2, 1, 0]]  # the same wave along another axis
+    assert wrist_swings(turned)[0] == wrist_swings(waving(2.0, 0.15))[0]
+    assert wrist_swings(body(64))[0] == 0.0
+
+
 def test_skating_ratio_flags_a_foot_that_slides_on_the_floor_only():
     fps, frames = 20.0, 40
     still = body(frames)
@@ -65,11 +83,12 @@ def test_dynamics_per_action_and_ratios_to_real():
     real = dynamics(joints, np.array([0, 1]), names)
     assert set(real) == {"walk", "wave-right-hand", "all"}
     assert "steps_per_s" in real["walk"] and "steps_per_s" not in real["wave-right-hand"]
+    assert "swings_per_s" in real["wave-right-hand"] and "swings_per_s" not in real["walk"]
     glide = np.concatenate([body(61), body(61)])
     fake = dynamics(glide, np.array([0, 1]), names)
     r = ratios_to_real(fake, real)
     assert r["walk"]["ankles"] == pytest.approx(0.0) and r["walk"]["steps_per_s"] == pytest.approx(0.0)
-    assert r["wave-right-hand"]["wrists"] == pytest.approx(0.0)
+    assert r["wave-right-hand"]["wrists"] == pytest.approx(0.0) and r["wave-right-hand"]["swings_per_s"] == 0.0
     assert ratios_to_real(real, real)["walk"] == pytest.approx({"ankles": 1.0, "steps_per_s": 1.0})
     with pytest.raises(ValueError, match="joints"):
         dynamics(np.zeros((2, 5, 23, 3)), np.array([0, 1]), names)
