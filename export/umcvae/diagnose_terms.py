@@ -9,7 +9,6 @@ constant learning rate (CFG's train.lr), and print `diagnose generate`'s ratios 
     adversary    train.lambda_agnostic           the action classifier on mu
     vertex       train.lambda_vertex             vertex L2 through the body's skinning
 
-The terms rise from 0 over CFG's train.full_loss_ramp_steps from the checkpoint's step (0: at once).
 No term: the autoencoder trained on (the control). One JSON line per checkpoint ("before", "after").
 """
 from __future__ import annotations
@@ -46,8 +45,6 @@ def run_terms(checkpoint: str, config: str, terms, steps: int, data: str, body: 
         trainer = Trainer(cfg, run_dir, quiet=True)
         trainer.restore(checkpoint, fresh_adversary=True)  # a plain autoencoder has no classifier on mu
         start = trainer.step
-        # the terms' ramp (train.full_loss_ramp_steps) starts at the checkpoint's step
-        trainer.cfg.train = dataclasses.replace(trainer.cfg.train, autoencoder_steps=start)
         trainer.planned_steps = start + steps
         for _ in range(steps):
             last = trainer.train_step()

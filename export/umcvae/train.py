@@ -32,7 +32,7 @@ from umcvae.train_utils.config import REPO_ROOT, Config, TrainConfig, load_confi
 from umcvae.train_utils.losses import compute_losses, kl_divergence  # noqa: F401
 from umcvae.train_utils.run_state import (release_dict, rng_state, seed_everything, set_rng_state,  # noqa: F401
                                           write_release)
-from umcvae.train_utils.schedule import full_loss_weight, learning_rate, plan_steps  # noqa: F401
+from umcvae.train_utils.schedule import learning_rate, plan_steps  # noqa: F401
 
 # --------------------------------------------------------------------------------------------
 # Training loop
@@ -159,16 +159,14 @@ class Trainer:
                 g["lr"] = lr
         # the first train.autoencoder_steps: a plain autoencoder (pose L2 only), the setting in which
         # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
-        # then the full loss, its extra terms ramped in over train.full_loss_ramp_steps
-        ramp = full_loss_weight(self.step, tc)
-        plain = ramp == 0.0
-        out = self.net(motion, action, ramp * tc.prior_z_rate)
-        losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=ramp * tc.lambda_kl),
+        plain = self.step < tc.autoencoder_steps
+        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
+        losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
                                 None if plain else self.vertex_body)
         backward = losses["total"]
         if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)
-            backward = backward + ramp * tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
+            backward = backward + tc.lambda_agnostic * adv["agnostic"] + adv["adversary"]
             losses.update(adv)
         for o in optimizers:
             o.zero_grad(set_to_none=True)
@@ -180,8 +178,6 @@ class Trainer:
         self.step += 1
         rec = {k: float(v.detach()) for k, v in losses.items()}
         rec["lr"] = lr
-        if tc.full_loss_ramp_steps:
-            rec["full_loss_weight"] = ramp
         return rec
 
     # -- the loop ------------------------------------------------------------------------------

@@ -166,7 +166,7 @@ def test_shipped_configs_parse():
     # ... which they take from it: the shipped train block with the equal budget's step count and the
     # earlier recipe's schedule and KL weight pinned (the rows were trained with it)
     budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "action_repeats", "lr_hold_steps",
-              "full_loss_ramp_steps", "lambda_kl")
+              "lambda_kl")
     same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in budget}  # noqa: E731
     assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)
     assert all(cfgs[n].train.autoencoder_steps < cfgs[n].train.max_steps for n in rows)
@@ -195,14 +195,6 @@ def test_lr_hold_keeps_the_lr_then_decays_over_the_rest():
     assert all(a > b for a, b in zip(lrs[41:], lrs[42:])) and lrs[100] == pytest.approx(tc.lr * tc.min_lr_ratio)
     with pytest.raises(ValueError, match="lr_hold_steps"):
         small_config("x", lr_hold_steps=-1)
-
-
-def test_full_loss_terms_ramp_in_after_the_autoencoder_steps():
-    from umcvae.train_utils.schedule import full_loss_weight
-    tc = small_config("x", autoencoder_steps=10, full_loss_ramp_steps=4).train
-    assert [full_loss_weight(s, tc) for s in range(8, 16)] == [0, 0, 0.25, 0.5, 0.75, 1, 1, 1]
-    at_once = small_config("x", autoencoder_steps=10).train
-    assert [full_loss_weight(s, at_once) for s in (9, 10)] == [0, 1]
 
 
 def test_windows_pad_short_clips_and_start_canonical(dataset):
@@ -307,10 +299,3 @@ def test_the_autoencoder_steps_train_on_pose_l2_alone_then_the_full_loss(dataset
     full = trainer.train_step()  # step 3: prior-z windows, KL, vertex loss and adversary
     assert {"vertex", "agnostic"} <= set(full) and full["total"] > full["pose"] + full["kl"] * 0.99
 
-
-def test_a_ramp_weighs_the_kl_by_its_share_and_logs_it(dataset, tmp_path):
-    cfg = small_config(dataset, autoencoder_steps=1, full_loss_ramp_steps=4, lambda_kl=1.0, prior_z_rate=0.0)
-    trainer = Trainer(cfg, str(tmp_path / "ramp"), quiet=True)
-    assert trainer.train_step()["full_loss_weight"] == 0.0
-    rec = trainer.train_step()  # step 1: a quarter of the KL weight
-    assert rec["full_loss_weight"] == 0.25 and rec["total"] == pytest.approx(rec["pose"] + 0.25 * rec["kl"], rel=1e-5)

@@ -57,10 +57,6 @@ class TrainConfig:
     # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
     # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
     autoencoder_steps: int = 0
-    # After the plain-autoencoder phase, the KL weight, the prior-z rate and the adversary's weight
-    # rise linearly from 0 to their values over N steps: switched on at once, the KL term (then
-    # ~1,600 nats, 8x the pose loss) flattened the motion within 250 steps (docs/experiments.md). 0: at once.
-    full_loss_ramp_steps: int = 0
     # Weight of the encoder's loss against an action classifier on mu (train_utils.adversary):
     # z is pushed to carry no action, so the decoder must take the action from FiLM. 0 = off.
     lambda_agnostic: float = 0.0
@@ -80,7 +76,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "full_loss_ramp_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         if not 0 <= self.prior_z_rate <= 1:

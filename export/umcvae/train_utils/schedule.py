@@ -22,13 +22,3 @@ def plan_steps(tc: TrainConfig, seconds_per_step: float | None, step: int = 0, e
         return tc.max_steps
     more = int(max(0.0, tc.minutes * 60 - elapsed_s) / seconds_per_step)
     return max(step + 1, min(tc.max_steps, step + more))
-
-
-def full_loss_weight(step: int, tc: TrainConfig) -> float:
-    """How much of the full loss's extra terms (KL, prior-z windows, adversary) a step carries:
-    0 in the plain-autoencoder phase, then a linear ramp over full_loss_ramp_steps to 1."""
-    if step < tc.autoencoder_steps:
-        return 0.0
-    if tc.full_loss_ramp_steps == 0:
-        return 1.0
-    return min(1.0, (step - tc.autoencoder_steps + 1) / tc.full_loss_ramp_steps)
