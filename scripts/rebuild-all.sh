@@ -12,7 +12,7 @@ if $py -c "import anny" 2>/dev/null; then                          # the body ne
 else
   echo "anny not installed: keeping the committed public/models/body.glb (pip install -r export/requirements-body.txt to rebuild it)"
 fi
-step $py -m umcvae.train --config export/configs/bandai10.json    # the shipped model, one run from scratch (60 min) -> export/checkpoints/umcvae_bandai10.pt
+step $py -m umcvae.train --config export/configs/bandai10.json    # the shipped model, one run from scratch (95 min) -> export/checkpoints/umcvae_bandai10.pt
 step $py -m umcvae.bank --checkpoint export/checkpoints/umcvae_bandai10.pt --out export/checkpoints/film_bank_bandai10.npz --entry sequence --per-group 0
 step $py -m umcvae.export
 step $py -m umcvae.parity
