@@ -3,7 +3,8 @@
 `python -m umcvae.parity [--checkpoint export/checkpoints/umcvae_bandai10.pt] [--out tests/fixtures/parity]`
 
 Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {40, 60, 120} and
-B in {1, 8}, one case more whose decoder clock restarts halfway (`<name>.clock.f32`, a two-segment
+B in {1, 8} (z ~ N(0, I), gamma and beta from random locomotion entries of the FiLM bank, so that the
+foot lock engages), one case more whose decoder clock restarts halfway (`<name>.clock.f32`, a two-segment
 sequence's clock: umcvae.evaluate.sequence_ops.segment_clock), `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
 umcvae.foot_lock with the manifest's settings), and `index.json` listing them. pytest checks
 onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
@@ -19,6 +20,7 @@ import torch
 from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.evaluate.dynamics import LOCOMOTION
 from umcvae.evaluate.sequence_ops import segment_clock
 from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
@@ -27,17 +29,23 @@ from umcvae.skeleton import TRANSLATION_SLICE
 
 
 def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: str = "public/models/body.glb",
-                          seed: int = 7) -> list:
+                          seed: int = 7, bank: str = "export/checkpoints/film_bank_bandai10.npz") -> list:
     model, _ = model_from_checkpoint(checkpoint)
     dim = model.cfg.latent_dim
     gen = torch.Generator().manual_seed(seed)
+    # FiLM rows of the bank's locomotion entries: motions the page decodes, whose feet the lock holds
+    # (random gamma and beta gave motions whose feet never touched the floor)
+    entries = np.load(bank)
+    names = [str(n) for n in entries["action_names"]]
+    steps = torch.from_numpy(np.flatnonzero(np.isin(entries["action"], [names.index(a) for a in LOCOMOTION])))
+    film = torch.from_numpy(entries["film"].astype(np.float32))
     index = []
     cases = [(f"b{b}_t{t}", b, t, None) for t in PARITY_LENGTHS for b in PARITY_BATCHES]
     cases.append(("b1_t120_clock", 1, 120, torch.from_numpy(segment_clock([60, 60], 12, "smooth"))))
     for name, batch, frames, clock in cases:
         z = torch.randn(batch, dim, generator=gen)
-        gamma = 1 + 0.3 * torch.randn(batch, dim, generator=gen)
-        beta = 0.3 * torch.randn(batch, dim, generator=gen)
+        rows = film[steps[torch.randint(len(steps), (batch,), generator=gen)]]
+        gamma, beta = rows[:, :dim].contiguous(), rows[:, dim:].contiguous()
         with torch.no_grad():
             motion = model.decoder(z, gamma, beta, length_tensor(frames), clock)
         entry = {"name": name, "B": batch, "T": frames}
