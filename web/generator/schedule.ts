@@ -31,8 +31,8 @@ export const DEFAULT_TRANSITION = 12;
 /**
  * How the schedule moves from one segment's row to the next: straight, or smoothstep (3u^2 - 2u^3).
  * Straight by default: on the evaluation's 100 sequences its seams move less on every measure
- * (rotation change 2.87 vs 3.20 x the inside p99, Peak Jerk 1,892 vs 2,251 m/s^3, transition
- * distance 2.32 vs 2.98 cm) at the same per-segment accuracy (docs/sequences.md).
+ * (shipped model: rotation change 3.08 vs 3.42 x the inside p99, Peak Jerk 3,307 vs 3,939 m/s^3,
+ * transition distance 2.35 vs 3.16 cm) at the same per-segment accuracy (docs/sequences.md).
  */
 export const EASINGS = ['smooth', 'linear'] as const;
 export type Easing = (typeof EASINGS)[number];
