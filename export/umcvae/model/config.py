@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
@@ -40,6 +41,12 @@ class ModelConfig:
     # minus its mean over the window, over its std) and averaged over pairs of frames: a path that
     # carries the phase of each step and swing to z from the first step of training.
     aage_window_skip: bool = False
+    # Ours: the AAGE's log-variance is bounded from above, softly, at this value:
+    # logvar_max - softplus(logvar_max - logvar) (None: the paper, no bound). 0 keeps every posterior
+    # dimension no wider than the prior. Without it, at a KL weight of 1e-6 single dimensions rose to
+    # logvar +10 after the autoencoder steps and one noisy z blew the pose loss up to 5.6 (recovered
+    # within 10 steps; docs/experiments.md, "Bringing the full loss in").
+    logvar_max: float | None = None
 
     # Modulation: "film" (the paper) or "bias" (ablation "w/o FiLM": ACTOR's action bias,
     # no AAWE, the label is given to the AAGE, no instance norm)
@@ -106,6 +113,10 @@ class ModelConfig:
         for name in ("gagcn_gating_dropout", "film_gamma_dropout"):
             if not 0.0 <= getattr(self, name) < 1.0:
                 raise ValueError(f"model.{name} must be in [0, 1), got {getattr(self, name)}")
+        if self.logvar_max is not None and not (isinstance(self.logvar_max, (int, float))
+                                                and not isinstance(self.logvar_max, bool)
+                                                and math.isfinite(self.logvar_max)):
+            raise ValueError(f"model.logvar_max must be a finite number or null, got {self.logvar_max!r}")
         if self.pose_channels != self.num_joints * 6 + 3:
             raise ValueError("pose_channels must be num_joints * 6 + 3")
 

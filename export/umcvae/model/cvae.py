@@ -31,7 +31,10 @@ class UMCVAE(nn.Module):
         if not self.cfg.uses_aawe:
             onehot = F.one_hot(action, self.cfg.num_actions).to(motion.dtype)
             x = torch.cat((motion, onehot[:, None, :].expand(-1, motion.shape[1], -1)), dim=2)
-        return self.action_agnostic_encoder(x)
+        mu, logvar = self.action_agnostic_encoder(x)
+        if self.cfg.logvar_max is not None:  # soft: the gradient never vanishes above the bound
+            logvar = self.cfg.logvar_max - F.softplus(self.cfg.logvar_max - logvar)
+        return mu, logvar
 
     def modulation(self, motion: torch.Tensor | None, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """FiLM parameters gamma, beta [B, D] (motion is unused in the bias ablation)."""

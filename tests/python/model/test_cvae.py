@@ -121,3 +121,21 @@ def test_initial_state_and_residual_decoder_export_to_onnx(tmp_path):
     out = sess.run(None, {"z": z.numpy(), "gamma": gamma.numpy(), "beta": beta.numpy(),
                           "length": length_tensor(90).numpy()})[0]
     assert abs(out - ref).max() < 1e-4
+
+
+def test_logvar_max_bounds_the_posterior_softly_and_none_is_the_papers_encoder():
+    torch.manual_seed(0)
+    free = UMCVAE(ModelConfig(num_actions=3))
+    bounded = UMCVAE(ModelConfig(num_actions=3, logvar_max=0.0))
+    bounded.load_state_dict(free.state_dict())  # the bound has no weights of its own
+    with torch.no_grad():
+        free.action_agnostic_encoder.to_logvar.bias.fill_(8.0)  # posteriors far wider than the prior
+        bounded.action_agnostic_encoder.to_logvar.bias.fill_(8.0)
+    x, a = torch.randn(2, 64, 147), torch.tensor([0, 2])
+    _, wide = free.encode(x, a)
+    mu, lv = bounded.encode(x, a)
+    assert wide.min() > 4.0 and lv.max() < 0.0  # held under the bound
+    lv.sum().backward()
+    assert bounded.action_agnostic_encoder.to_logvar.bias.grad.abs().min() > 0  # soft: gradient survives
+    with pytest.raises(ValueError, match="logvar_max"):
+        ModelConfig(logvar_max=float("inf"))
