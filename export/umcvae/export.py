@@ -21,6 +21,7 @@ import torch
 from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
+from umcvae.decoder_clock import clock_settings
 from umcvae.foot_lock import FOOT_LOCK
 from umcvae.evaluate.sequence_ops import segment_clock
 from umcvae.model import clip_clock, length_tensor, model_from_checkpoint
@@ -175,6 +176,10 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                       "slower than max_speed_ms, null: any speed), the root's step is the one that keeps the slower "
                       "such foot in place, that correction averaged over smooth_frames frames (umcvae.foot_lock, "
                       "web/body/footLock.ts)"},
+        "clock": {**clock_settings(action_names), "detail": "a clip of a cyclic action decodes with a clock whose "
+                  "t restarts every restart_every frames, blended from t to the restarted t over crossfade frames, "
+                  "as between a sequence's segments (inside a sequence: only in a cyclic action's segment, outside its "
+                  "transitions); the other actions keep t = 0..T-1 (umcvae.decoder_clock, web/generator/clock.ts)"},
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),

@@ -6,9 +6,13 @@
                                                                    (one pass with a FiLM schedule)
 
 Each row is one sample; the columns are evenly spaced frames, skeletons from the body's forward
-kinematics in a three-quarter view, each panel centred on the pelvis (the row's title gives the
-distance the root travelled). Left limbs blue, right limbs red. The motions go through the page's
-foot lock (umcvae.foot_lock) unless --no-foot-lock is given.
+kinematics in a three-quarter view, each panel centred on the pelvis (the row's label gives the
+distance the root travelled, for the hand actions the swings per second). Left limbs blue, right
+limbs red. The hand actions (waves, raise-ups)
+get a last panel per row with both wrists over every frame (swings per second:
+umcvae.evaluate.dynamics.wrist_swings): a filmstrip's spaced frames alias a 2 Hz wave. The motions
+are decoded on the page's clock (umcvae.decoder_clock: a cyclic action's restarts) and go through
+its foot lock (umcvae.foot_lock) unless --no-foot-lock is given.
 """
 from __future__ import annotations
 
@@ -21,6 +25,8 @@ import torch
 
 from umcvae.bank import load_bank
 from umcvae.cli import command
+from umcvae.decoder_clock import CLOCK, clip_clock_for, clock_settings, cyclic_ids, restart_clock
+from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 from umcvae.train import repo_path
@@ -36,8 +42,9 @@ def joint_positions(poses: np.ndarray, body_path: str) -> np.ndarray:
     return joints.numpy().reshape(poses.shape[:-1] + (24, 3))
 
 
-def generate(model, bank: dict, action: int, n: int, frames: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """-> (motions [n, frames, 147], bank rows used [n])."""
+def generate(model, bank: dict, action: int, n: int, frames: int, seed: int,
+             clock: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """-> (motions [n, frames, 147], bank rows used [n]); clock [frames, 3] (default t = 0..T-1)."""
     rows = np.flatnonzero(bank["action"] == action)
     if len(rows) == 0:
         raise ValueError(f"the FiLM bank has no entry of action {action}")
@@ -47,7 +54,8 @@ def generate(model, bank: dict, action: int, n: int, frames: int, seed: int) -> 
     d = model.cfg.latent_dim
     z = torch.randn(n, d, generator=torch.Generator().manual_seed(seed))
     with torch.no_grad():
-        motion = model.decoder(z, film[:, :d], film[:, d:], length_tensor(frames))
+        motion = model.decoder(z, film[:, :d], film[:, d:], length_tensor(frames),
+                               None if clock is None else torch.from_numpy(clock))
     return motion.numpy(), pick
 
 
@@ -55,10 +63,26 @@ def _side(name: str) -> str:
     return "#1f5fbf" if name.startswith("left") else "#c8322d" if name.startswith("right") else "#222222"
 
 
+def wrist_traces(joints: np.ndarray) -> np.ndarray:
+    """joints [n, T, 24, 3] -> [n, 2, T]: each wrist's position relative to the pelvis along the
+    axis it moves most on (its first principal axis), centred, in cm; left wrist first. A wave is a
+    sine here, a held hand a flat line: evenly spaced frames cannot show a 2 Hz swing."""
+    rel = joints[:, :, [SMPL_JOINTS.index("left_wrist"), SMPL_JOINTS.index("right_wrist")]] - joints[:, :, :1]
+    out = np.zeros((rel.shape[0], 2, rel.shape[1]))
+    for i in range(rel.shape[0]):
+        for w in range(2):
+            x = rel[i, :, w] - rel[i, :, w].mean(0)
+            axis = np.linalg.svd(x, full_matrices=False)[2][0]
+            axis = axis * np.sign(axis[np.argmax(np.abs(axis))])  # a stable sign for the plot
+            out[i, w] = 100.0 * (x @ axis)
+    return out
+
+
 def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, columns: int = 8,
-                   column_labels=None) -> None:
+                   column_labels=None, traces: np.ndarray | None = None) -> None:
     """joints [n, T, 24, 3] -> PNG with n rows x `columns` panels; column_labels(frame) -> the
-    caption above a column (default "frame N")."""
+    caption above a column (default "frame N"); traces [n, 2, T] (wrist_traces) add a panel per
+    row with the wrists over every frame."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -66,7 +90,24 @@ def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, c
     n, t = joints.shape[:2]
     cols = np.linspace(0, t - 1, columns).round().astype(int)
     az = np.deg2rad(35.0)  # three-quarter view: the camera sits front-left of the body
-    fig, axes = plt.subplots(n, columns, figsize=(1.45 * columns, 2.3 * n), squeeze=False)
+    extra = 0 if traces is None else 1
+    fig, axes = plt.subplots(n, columns + extra, figsize=(1.45 * columns + 3.2 * extra, 2.3 * n), squeeze=False,
+                             gridspec_kw={"width_ratios": [1.0] * columns + [2.6] * extra})
+    if traces is not None:
+        span = max(5.0, float(np.abs(traces).max()) * 1.1)
+        for r in range(n):
+            ax = axes[r, columns]
+            for w, (name, color) in enumerate((("left wrist", "#1f5fbf"), ("right wrist", "#c8322d"))):
+                ax.plot(np.arange(t), traces[r, w], color=color, lw=1.4, label=name)
+            ax.set_ylim(-span, span)
+            ax.set_xlim(0, t - 1)
+            ax.tick_params(labelsize=6)
+            ax.set_ylabel("cm", fontsize=6)
+            if r == 0:
+                ax.set_title("wrists, every frame (along\neach one's main axis)", fontsize=8)
+                ax.legend(fontsize=6, loc="upper right")
+            if r == n - 1:
+                ax.set_xlabel("frame", fontsize=7)
     for r in range(n):
         for c, f in enumerate(cols):
             ax = axes[r, c]
@@ -112,15 +153,20 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     if action_name not in names:
         raise ValueError(f"unknown action {action_name!r}; actions: {names}")
     a = names.index(action_name)
-    motion, rows = generate(model, bank, a, n, frames, seed)
+    clock = clip_clock_for(frames, a in cyclic_ids(clock_settings(names), names))  # as the page
+    motion, rows = generate(model, bank, a, n, frames, seed, clock)
     _, joints = locked(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
+    hands = "wave" in action_name or "raise" in action_name  # the actions scored by their wrists
+    swings = wrist_swings(joints) if hands else None
     labels = []
     for i, row in enumerate(rows):
         travel = np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]])
         style = styles[bank["style"][row]] if bank["style"][row] >= 0 else "-"
-        labels.append(f"bank #{row} ({style})\nroot moved {travel:.2f} m")
-    draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels)
+        measure = f"{swings[i]:.1f} swings/s" if hands else f"root moved {travel:.2f} m"
+        labels.append(f"bank #{row} ({style})\n{measure}")
+    draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels,
+                   traces=wrist_traces(joints) if hands else None)
 
 
 def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
@@ -140,9 +186,9 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
     (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
-    default) and the segments' clock (sequence_ops.segment_clock), one random
+    default) and the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments), one random
     bank entry per segment and one z per sample."""
-    from umcvae.evaluate.sequence_ops import schedule, segment_clock
+    from umcvae.evaluate.sequence_ops import frame_weights, schedule, segment_clock
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
@@ -154,9 +200,13 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
         rows = [rng.choice(np.flatnonzero(bank["action"] == names.index(a))) for a, _ in segments]
         films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "linear"))
     film = torch.from_numpy(np.stack(films))
+    src, _ = frame_weights(frames, transition, "linear")
+    cyclic = cyclic_ids(clock_settings(names), names)
+    clock = restart_clock(segment_clock(frames, transition, "linear"), CLOCK["restart_every"], CLOCK["crossfade"],
+                          np.array([names.index(a) in cyclic for a, _ in segments])[src])  # as the page
     with torch.no_grad():
         motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
-                               torch.from_numpy(segment_clock(frames, transition, "linear"))).numpy()
+                               torch.from_numpy(clock)).numpy()
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731

@@ -9,6 +9,7 @@
  * and in Node tests.
  */
 import type * as OrtModule from 'onnxruntime-web';
+import { clipClock } from './clock';
 import { GenerationError } from './errors';
 import { DECODER_INPUTS, type Manifest } from './manifest';
 import type { DecoderBatch } from './request';
@@ -34,16 +35,6 @@ function openFailure(err: unknown, modelFile: string): GenerationError {
     return new GenerationError('wasm-unsupported', `onnxruntime's WebAssembly runtime (${RUNTIME_WASM}) could not start in this browser: ${detail}`);
   }
   return new GenerationError('file-unreadable', `${modelFile} could not be opened by onnxruntime: ${detail}`);
-}
-
-/** One clip's clock [T, 3]: (t, t, 0) for t = 0..T-1. */
-export function clipClock(frames: number): Float32Array {
-  const out = new Float32Array(frames * 3);
-  for (let t = 0; t < frames; t++) {
-    out[3 * t] = t;
-    out[3 * t + 1] = t;
-  }
-  return out;
 }
 
 /** [B, D] rows -> [B, T, D]: each sample's row on every frame. */

@@ -61,10 +61,21 @@ export interface Manifest {
   readonly body: { readonly file: string; readonly license?: string; readonly credit?: string };
   /** the step after decoding that keeps a planted foot in place (web/body/footLock); absent: none */
   readonly foot_lock?: FootLockSettings;
+  /** the cyclic actions' restarting clock (web/generator/clock); absent: t = 0..T-1 for every clip */
+  readonly clock?: ClockSettings;
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
   readonly files: Readonly<Record<string, FileInfo>>;
+}
+
+export interface ClockSettings {
+  /** a cyclic action's clip restarts its time every this many frames ... */
+  readonly restart_every: number;
+  /** ... blending the time encoding to the restarted time over this many frames */
+  readonly crossfade: number;
+  /** the actions (by name) whose clips restart their clock */
+  readonly cyclic_actions: readonly string[];
 }
 
 export interface FootLockSettings {
@@ -207,6 +218,16 @@ export function validateManifest(json: unknown): Manifest {
       fail('foot_lock.max_speed_ms', 'must be a positive number or null');
     }
     if (int(lock.smooth_frames, 'foot_lock.smooth_frames', 1) % 2 !== 1) fail('foot_lock.smooth_frames', 'must be odd');
+  }
+
+  if (m.clock !== undefined) {
+    const c = obj(m.clock, 'clock');
+    int(c.restart_every, 'clock.restart_every', 1);
+    int(c.crossfade, 'clock.crossfade', 1);
+    const names = actions.map((x) => x.name);
+    arr(c.cyclic_actions, 'clock.cyclic_actions').forEach((a, i) => {
+      if (!names.includes(str(a, `clock.cyclic_actions[${i}]`))) fail(`clock.cyclic_actions[${i}]`, `"${String(a)}" is not an action of this model`);
+    });
   }
 
   const files = obj(m.files, 'files');

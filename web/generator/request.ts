@@ -10,6 +10,7 @@
  *                                bank row or "a random entry of action X" drawn from filmStream(s, i)
  */
 import { FilmBank, type WeightedEntry } from './bank';
+import { clipClockFor } from './clock';
 import { GenerationError } from './errors';
 import { displayName, type Manifest } from './manifest';
 import { filmStream, latentFromSeed } from './prng';
@@ -70,7 +71,7 @@ export interface DecoderBatch {
   readonly z: Float32Array;
   readonly gamma: Float32Array;
   readonly beta: Float32Array;
-  /** each frame's time encoding [T, 3] as (t, t_next, w) (schedule.ts's segmentClock); (t, t, 0) for one clip when absent */
+  /** each frame's time encoding [T, 3] as (t, t_next, w) (clock.ts; schedule.ts's segmentClock); (t, t, 0) for one clip when absent */
   readonly clock?: Float32Array;
   readonly samples: readonly SampleInfo[];
 }
@@ -218,5 +219,7 @@ export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateReque
     beta.set(f.beta, i * d);
     samples.push({ action, style, seed: req.seed, sampleIndex: i, film: weighted });
   }
-  return { batch: B, length: req.length, z, gamma, beta, samples };
+  // the clock: restarted for a clip of cyclic actions (web/generator/clock); a batch of mixed ones keeps t = 0..T-1
+  const clock = clipClockFor(manifest, req.length, samples.map((s) => s.action));
+  return { batch: B, length: req.length, z, gamma, beta, clock, samples };
 }

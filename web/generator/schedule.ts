@@ -17,6 +17,7 @@
  * and later segments lose their action (docs/sequences.md).
  */
 import type { FilmBank } from './bank';
+import { isCyclic, restartClock } from './clock';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import { filmStream, latentFromSeed } from './prng';
@@ -242,6 +243,10 @@ export function planSequence(manifest: Manifest, bank: FilmBank, req: GenerateRe
     const first = record.segments[0] as PlannedSegment;
     samples.push({ action: first.action, style: first.style, seed: req.seed, sampleIndex: i, film: [{ index: first.entries[i] as number, weight: 1 }], sequence: record });
   }
-  const clock = segmentClock(seq.segments.map((s) => s.frames), seq.transition, record.easing);
+  let clock = segmentClock(seq.segments.map((s) => s.frames), seq.transition, record.easing);
+  if (manifest.clock) { // restarted inside the segments of cyclic actions (web/generator/clock)
+    const cyclic = Array.from(from, (k) => isCyclic(manifest, (record.segments[k] as PlannedSegment).action));
+    clock = restartClock(clock, manifest.clock.restart_every, manifest.clock.crossfade, cyclic);
+  }
   return { batch: B, length: T, z, gamma, beta, clock, samples, sequence: record };
 }

@@ -12,6 +12,7 @@
  */
 import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
 import type { Manifest } from '../generator/manifest';
+import { isCyclic } from '../generator/clock';
 import { MAX_COUNT } from '../generator/request';
 import type { FilmSource, StudioState } from './urlState';
 
@@ -49,13 +50,16 @@ export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): G
   if (state.view === 'review_actions') {
     // Every action once, sampled as in the paper (a random bank entry of that action): this
     // view judges label compliance, so the FiLM blend and the style filter do not apply.
-    const names = manifest.actions.map((a) => a.name);
-    const out: GenerateRequest[] = [];
-    for (let i = 0; i < names.length; i += MAX_COUNT) {
-      const chunk = names.slice(i, i + MAX_COUNT);
-      out.push({ ...common, action: chunk[0] as string, actions: chunk, style: null, count: chunk.length, film: { kind: 'random' } });
-    }
-    return out;
+    // One batch shares one clock (web/generator/clock): consecutive actions go together while they
+    // are all cyclic or all not, so the grid keeps the manifest's order.
+    const runs: string[][] = [];
+    manifest.actions.forEach((a, i) => {
+      const last = runs[runs.length - 1];
+      const prev = manifest.actions[i - 1];
+      if (last && prev && isCyclic(manifest, prev.id) === isCyclic(manifest, a.id) && last.length < MAX_COUNT) last.push(a.name);
+      else runs.push([a.name]);
+    });
+    return runs.map((chunk) => ({ ...common, action: chunk[0] as string, actions: chunk, style: null, count: chunk.length, film: { kind: 'random' } }));
   }
   return [
     {

@@ -5,8 +5,8 @@ import os
 
 import numpy as np
 
+from umcvae.decoder_clock import clip_clock_for, cyclic_ids
 from umcvae.onnx_feeds import decoder_feeds
-
 from umcvae.skeleton import POSE_CHANNELS
 
 
@@ -57,13 +57,28 @@ class OnnxGenerator(BankGenerator):
         self.session = ort.InferenceSession(os.path.join(models_dir, self.manifest["decoder"]["file"]), opts,
                                             providers=["CPUExecutionProvider"])
         self.batch = batch
+        # the page's clock: the cyclic actions' clips restart it (umcvae.decoder_clock)
+        self.clock = self.manifest.get("clock")
+        self.cyclic = cyclic_ids(self.clock, [a["name"] for a in self.manifest["actions"]])
 
-    def decode(self, z: np.ndarray, film: np.ndarray, length: int) -> np.ndarray:
+    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
+        """As BankGenerator.generate (the same draws), each group of actions on its clock."""
+        rows = bank_rows_for(actions, self.bank_action, rng)
+        z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
+        cyclic = np.isin(actions, sorted(self.cyclic))
+        out = np.empty((len(actions), length, POSE_CHANNELS), dtype=np.float32)
+        for group, restarts in ((cyclic, True), (~cyclic, False)):
+            if group.any():
+                out[group] = self.decode(z[group], self.film[rows[group]], length,
+                                         clip_clock_for(length, restarts, self.clock))
+        return out
+
+    def decode(self, z: np.ndarray, film: np.ndarray, length: int, clock: np.ndarray | None = None) -> np.ndarray:
         out = []
         for i in range(0, len(z), self.batch):
             zz, ff = z[i:i + self.batch], film[i:i + self.batch]
             out.append(self.session.run(["motion"], decoder_feeds(
-                self.session, zz, ff[:, :self.latent_dim], ff[:, self.latent_dim:], length))[0])
+                self.session, zz, ff[:, :self.latent_dim], ff[:, self.latent_dim:], length, clock))[0])
         return np.concatenate(out)
 
 

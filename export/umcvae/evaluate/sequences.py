@@ -9,8 +9,9 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with linear
 (the page's default) and with eased (smoothstep) transitions, each segment's time encoding counted from its own first
-frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock: what
-the page does); the linear schedule
+frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock),
+restarted inside a cyclic action's segment (umcvae.decoder_clock; segments decoded alone: their
+clip clock): what the page does; the linear schedule
 with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows after the
 first segment); and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the
@@ -33,7 +34,9 @@ import numpy as np
 
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans
+from umcvae.decoder_clock import clip_clock_for, restart_clock
+from umcvae.evaluate.sequence_ops import (crossfade, frame_weights, layout, pose_rotations, schedule, segment_clock,
+                                          segment_spans)
 from umcvae.skeleton import TRANSLATION_SLICE
 
 CLOCKS = ("segments", "one")
@@ -57,16 +60,25 @@ class SequenceDecoder:
         self.gen = OnnxGenerator(models, threads=threads) if models else TorchGenerator(checkpoint, bank)
         self.d = self.gen.latent_dim
 
+    def restarts(self, action) -> bool:
+        """Whether the page restarts the clock inside a segment of this action (umcvae.decoder_clock)."""
+        return action is not None and int(action) in getattr(self.gen, "cyclic", ())
+
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
-                 clock: str = "segments") -> np.ndarray:
-        """clock "segments": each segment's time encoding from its own first frame (what the page
-        does); "one": one clock over the whole sequence (t = 0..T-1)."""
+                 clock: str = "segments", actions=None) -> np.ndarray:
+        """clock "segments": each segment's time encoding from its own first frame, restarted inside
+        the segments of cyclic `actions` (what the page does); "one": one clock over the whole
+        sequence (t = 0..T-1)."""
         from umcvae.model import length_tensor
         from umcvae.onnx_feeds import decoder_feeds, takes_schedules
         if clock not in CLOCKS:
             raise ValueError(f"clock must be one of {CLOCKS}, got {clock!r}")
         film = schedule(rows, frames, transition, easing)[None]
         times = segment_clock(frames, transition, easing) if clock == "segments" else segment_clock([film.shape[1]], 0, easing)
+        if clock == "segments" and actions is not None and getattr(self.gen, "clock", None):
+            src, _ = frame_weights(frames, transition, easing)
+            cyclic = np.array([self.restarts(a) for a in actions])[src]
+            times = restart_clock(times, self.gen.clock["restart_every"], self.gen.clock["crossfade"], cyclic)
         if hasattr(self.gen, "session"):
             if not takes_schedules(self.gen.session):
                 raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
@@ -78,11 +90,16 @@ class SequenceDecoder:
                                          length_tensor(film.shape[1]), self.torch.from_numpy(times))
         return out[0].numpy()
 
-    def alone(self, z: np.ndarray, row: np.ndarray, length: int) -> np.ndarray:
-        return self.gen.decode(z[None], row[None], int(length))[0]
+    def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
+        """One segment as a clip of its own, on the page's clip clock for its action."""
+        if not hasattr(self.gen, "session"):
+            return self.gen.decode(z[None], row[None], int(length))[0]
+        clock = clip_clock_for(int(length), self.restarts(action), self.gen.clock)
+        return self.gen.decode(z[None], row[None], int(length), clock)[0]
 
-    def crossfaded(self, z, rows, frames, transition: int, easing: str) -> np.ndarray:
-        parts = [self.alone(z, r, b - a) for r, (a, b) in zip(rows, segment_spans(frames, transition))]
+    def crossfaded(self, z, rows, frames, transition: int, easing: str, actions=None) -> np.ndarray:
+        acts = [None] * len(rows) if actions is None else actions
+        parts = [self.alone(z, r, b - a, act) for r, act, (a, b) in zip(rows, acts, segment_spans(frames, transition))]
         return crossfade(parts, frames, transition, easing)
 
 
@@ -154,8 +171,8 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock) if kind == "schedule"
-                else dec.crossfaded(s["z"], rows, s["frames"], transition, easing))
+        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"]) if kind == "schedule"
+                else dec.crossfaded(s["z"], rows, s["frames"], transition, easing, s["actions"]))
         joints = joints_fn(pose)
         ratios.append(sm.rotation_ratio(pose_rotations(pose), s["frames"], transition))
         for peak, area in sm.seam_jerk(joints, s["frames"], reference):
@@ -181,11 +198,11 @@ def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recogniz
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
         for key, clock in (("one_pass", "segments"), ("one_clock", "one")):
-            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock)
+            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"])
             for k, w in enumerate(middle_windows(joints_fn(pose), pose, s["frames"], win)):
                 per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
-            alone = dec.alone(s["z"], row, f)
+            alone = dec.alone(s["z"], row, f, s["actions"][k])
             w = middle_windows(joints_fn(alone), alone, [f], win)[0]
             per["alone"].setdefault(k, []).append((w, s["actions"][k]))
     out = []

@@ -8,7 +8,8 @@ import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
-import { clipClock, repeatOverFrames } from '../../../web/generator/decoder';
+import { clipClock } from '../../../web/generator/clock';
+import { repeatOverFrames } from '../../../web/generator/decoder';
 import { decodeFloat32LE } from '../../../web/generator/float16';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
