@@ -6,7 +6,8 @@ Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {
 B in {1, 8} (z ~ N(0, I), gamma and beta from random locomotion entries of the FiLM bank, so that the
 foot lock engages), one case more whose decoder clock restarts halfway (`<name>.clock.f32`, a two-segment
 sequence's clock: umcvae.evaluate.sequence_ops.segment_clock), `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
-umcvae.foot_lock with the manifest's settings), and `index.json` listing them. pytest checks
+umcvae.foot_lock with the manifest's settings), for the case with a clock `<name>.root_continued.f32` (the root's
+6D rotation and translation [B, T, 9] after umcvae.root_continuation), and `index.json` listing them. pytest checks
 onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
 web/body/footLock.ts against the same files; rerun after every re-export.
 """
@@ -25,6 +26,7 @@ from umcvae.evaluate.sequence_ops import segment_clock
 from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.motion_joints import JointsFromPoses
+from umcvae.root_continuation import continue_root
 from umcvae.skeleton import TRANSLATION_SLICE
 
 
@@ -63,6 +65,12 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
         locked, _ = lock_feet(motion, joints_fn(motion))
         entry["foot_lock_root"] = file = f"{entry['name']}.foot_lock_root.f32"
         atomic_write_bytes(os.path.join(out, file), locked[..., TRANSLATION_SLICE].astype("<f4").tobytes())
+        if "clock" in entry:  # the root continuation's golden (web/generator/rootContinuation.ts): root 6D, translation
+            clock = np.fromfile(os.path.join(out, entry["clock"]), dtype="<f4").reshape(entry["T"], 3)
+            carried = continue_root(motion, clock)
+            entry["root_continued"] = file = f"{entry['name']}.root_continued.f32"
+            root = np.concatenate((carried[..., 0:6], carried[..., TRANSLATION_SLICE]), axis=-1)
+            atomic_write_bytes(os.path.join(out, file), root.astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "index.json"), index)
     return index
 

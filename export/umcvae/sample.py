@@ -11,7 +11,8 @@ distance the root travelled, for the hand actions the swings per second). Left l
 limbs red. The hand actions (waves, raise-ups)
 get a last panel per row with both wrists over every frame (swings per second:
 umcvae.evaluate.dynamics.wrist_swings): a filmstrip's spaced frames alias a 2 Hz wave. The motions
-are decoded on the page's clock (umcvae.decoder_clock: a cyclic action's restarts) and go through
+are decoded on the page's clock (umcvae.decoder_clock: a cyclic action's restarts), the root
+carried across its blends (umcvae.root_continuation), and go through
 its foot lock (umcvae.foot_lock) unless --no-foot-lock is given.
 """
 from __future__ import annotations
@@ -28,6 +29,7 @@ from umcvae.cli import command
 from umcvae.decoder_clock import CLOCK, clip_clock_for, clock_settings, cyclic_ids, restart_clock
 from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.root_continuation import continue_root
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 from umcvae.train import repo_path
 
@@ -155,6 +157,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     a = names.index(action_name)
     clock = clip_clock_for(frames, a in cyclic_ids(clock_settings(names), names))  # as the page
     motion, rows = generate(model, bank, a, n, frames, seed, clock)
+    motion = continue_root(motion, clock)
     _, joints = locked(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
     hands = "wave" in action_name or "raise" in action_name  # the actions scored by their wrists
@@ -205,8 +208,8 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     clock = restart_clock(segment_clock(frames, transition, "linear"), CLOCK["restart_every"], CLOCK["crossfade"],
                           np.array([names.index(a) in cyclic for a, _ in segments])[src])  # as the page
     with torch.no_grad():
-        motion = model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
-                               torch.from_numpy(clock)).numpy()
+        motion = continue_root(model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
+                                             torch.from_numpy(clock)).numpy(), clock)
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731

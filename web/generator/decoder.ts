@@ -13,6 +13,7 @@ import { clipClock } from './clock';
 import { GenerationError } from './errors';
 import { DECODER_INPUTS, type Manifest } from './manifest';
 import type { DecoderBatch } from './request';
+import { continueRoot } from './rootContinuation';
 
 const RUNTIME_WASM = 'ort-wasm-simd-threaded.wasm';
 
@@ -122,7 +123,10 @@ export class Decoder {
     // The page gets the buffer by transfer: a view into the runtime's memory is copied out first,
     // an output that owns its whole buffer (onnxruntime-web's usual) goes as it is.
     const owned = data.byteOffset === 0 && data.byteLength === data.buffer.byteLength && data.buffer instanceof ArrayBuffer;
-    return { dims: [batch.batch, batch.length, channels], data: owned ? data : new Float32Array(data) };
+    const motion: MotionTensor = { dims: [batch.batch, batch.length, channels], data: owned ? data : new Float32Array(data) };
+    // the root carried across the clock's blends (a sequence's transitions, a cyclic clip's restarts)
+    if (this.manifest.pose.rot6d === 'columns') continueRoot(motion.data, motion.dims, clock, this.manifest.skeleton.joints.length);
+    return motion;
   }
 
   async release(): Promise<void> {

@@ -7,6 +7,7 @@ import numpy as np
 
 from umcvae.decoder_clock import clip_clock_for, cyclic_ids
 from umcvae.onnx_feeds import decoder_feeds
+from umcvae.root_continuation import continue_root
 from umcvae.skeleton import POSE_CHANNELS
 
 
@@ -62,15 +63,16 @@ class OnnxGenerator(BankGenerator):
         self.cyclic = cyclic_ids(self.clock, [a["name"] for a in self.manifest["actions"]])
 
     def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
-        """As BankGenerator.generate (the same draws), each group of actions on its clock."""
+        """As BankGenerator.generate (the same draws), each group of actions on its clock, the root
+        carried across the clock's restarts (umcvae.root_continuation), as the page does."""
         rows = bank_rows_for(actions, self.bank_action, rng)
         z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
         cyclic = np.isin(actions, sorted(self.cyclic))
         out = np.empty((len(actions), length, POSE_CHANNELS), dtype=np.float32)
         for group, restarts in ((cyclic, True), (~cyclic, False)):
             if group.any():
-                out[group] = self.decode(z[group], self.film[rows[group]], length,
-                                         clip_clock_for(length, restarts, self.clock))
+                clock = clip_clock_for(length, restarts, self.clock)
+                out[group] = continue_root(self.decode(z[group], self.film[rows[group]], length, clock), clock)
         return out
 
     def decode(self, z: np.ndarray, film: np.ndarray, length: int, clock: np.ndarray | None = None) -> np.ndarray:

@@ -11,7 +11,8 @@ entry per segment (of its action) and one z, shared by all methods. Rows: the sc
 (the page's default) and with eased (smoothstep) transitions, each segment's time encoding counted from its own first
 frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock),
 restarted inside a cyclic action's segment (umcvae.decoder_clock; segments decoded alone: their
-clip clock): what the page does; the linear schedule
+clip clock), the root carried across every blend of the clock (umcvae.root_continuation): what
+the page does; the linear schedule
 with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows after the
 first segment); and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the
@@ -35,6 +36,7 @@ import numpy as np
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
 from umcvae.decoder_clock import clip_clock_for, restart_clock
+from umcvae.root_continuation import continue_root
 from umcvae.evaluate.sequence_ops import (crossfade, frame_weights, layout, pose_rotations, schedule, segment_clock,
                                           segment_spans)
 from umcvae.skeleton import TRANSLATION_SLICE
@@ -83,19 +85,19 @@ class SequenceDecoder:
             if not takes_schedules(self.gen.session):
                 raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
             feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1], times)
-            return self.gen.session.run(["motion"], feeds)[0][0]
+            return continue_root(self.gen.session.run(["motion"], feeds)[0], times)[0]
         film = self.torch.from_numpy(film)
         with self.torch.no_grad():
             out = self.gen.model.decoder(self.torch.from_numpy(z[None]), film[..., :self.d], film[..., self.d:],
                                          length_tensor(film.shape[1]), self.torch.from_numpy(times))
-        return out[0].numpy()
+        return continue_root(out.numpy(), times)[0]
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
         """One segment as a clip of its own, on the page's clip clock for its action."""
         if not hasattr(self.gen, "session"):
             return self.gen.decode(z[None], row[None], int(length))[0]
         clock = clip_clock_for(int(length), self.restarts(action), self.gen.clock)
-        return self.gen.decode(z[None], row[None], int(length), clock)[0]
+        return continue_root(self.gen.decode(z[None], row[None], int(length), clock), clock)[0]
 
     def crossfaded(self, z, rows, frames, transition: int, easing: str, actions=None) -> np.ndarray:
         acts = [None] * len(rows) if actions is None else actions
