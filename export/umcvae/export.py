@@ -21,10 +21,9 @@ import torch
 from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
-from umcvae.decoder_clock import clock_settings
+from umcvae.decoder_clock import clock_settings, plain_clock, restart_clock
 from umcvae.foot_lock import FOOT_LOCK
-from umcvae.evaluate.sequence_ops import segment_clock
-from umcvae.model import clip_clock, length_tensor, model_from_checkpoint
+from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
 
 DECODER_FILE = "decoder.onnx"
@@ -57,7 +56,7 @@ def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     decoder.eval()
     frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D], the clock as [T, 3]
     args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
-            clip_clock(frames))
+            torch.from_numpy(plain_clock(frames)))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, DECODER_FILE)
         torch.onnx.export(
@@ -91,7 +90,7 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
             ramp = torch.linspace(0, 1, frames)[None, :, None]
             g2 = gamma[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
             b2 = beta[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
-            restart = torch.from_numpy(segment_clock([frames // 2, frames - frames // 2], 8, "smooth"))
+            restart = torch.from_numpy(restart_clock(plain_clock(frames), frames // 2 - 4, 8))
             for g, b, clock in ((gamma, beta, None), (g2, b2, restart)):
                 with torch.no_grad():
                     ref = decoder(z, g, b, length_tensor(frames), clock).numpy()
@@ -160,7 +159,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                                  "detail": "per-frame schedule: one row per output frame (a clip repeats one row)"},
                        "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]},
                        "clock": {"dtype": "float32", "shape": ["T", 3],
-                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions"}},
+                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions; a cyclic action restarts it (see clock)"}},
             "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
         },

@@ -17,9 +17,9 @@ from umcvae.model.agnostic_encoder import ActionAgnosticEncoder
 from umcvae.model.aware_encoder import ActionAwareEncoder, ActionBias, FiLMGenerator, GAGCNLayer
 from umcvae.model.config import AAGE_READOUTS, DECODER_INPUTS, MODULATIONS, ModelConfig
 from umcvae.model.cvae import UMCVAE, count_parameters, model_config_of, model_from_checkpoint
-from umcvae.model.temporal_decoder import TemporalDecoder, clip_clock, constant_schedule, film, length_tensor
+from umcvae.model.temporal_decoder import TemporalDecoder, constant_schedule, film, length_tensor
 
 __all__ = ["AAGE_READOUTS", "DECODER_INPUTS", "MODULATIONS", "ActionAgnosticEncoder", "ActionAwareEncoder",
            "ActionBias", "FiLMGenerator", "GAGCNLayer", "ModelConfig", "TemporalDecoder", "UMCVAE",
-           "clip_clock", "constant_schedule", "count_parameters", "film", "length_tensor", "model_config_of",
+           "constant_schedule", "count_parameters", "film", "length_tensor", "model_config_of",
            "model_from_checkpoint"]

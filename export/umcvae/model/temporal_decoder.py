@@ -101,12 +101,6 @@ def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
     return film_rows[:, None, :].expand(-1, int(frames), -1).contiguous()
 
 
-def clip_clock(frames: int) -> torch.Tensor:
-    """The clock of one clip, float32 [T, 3]: (t, t, 0) for t = 0..T-1 (what the exported decoder takes)."""
-    t = torch.arange(int(frames), dtype=torch.float32)
-    return torch.stack((t, t, torch.zeros_like(t)), dim=1)
-
-
 def length_tensor(frames: int) -> torch.Tensor:
     """The decoder's length input: int64 tensor of shape [1]."""
     return torch.tensor([int(frames)], dtype=torch.int64)

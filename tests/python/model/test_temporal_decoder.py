@@ -107,7 +107,8 @@ def test_the_default_clock_is_the_length_path_and_a_restarted_clock_changes_only
     torch.manual_seed(0)
     dec = TemporalDecoder(ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True)).eval()
     z, gamma, beta = torch.randn(2, D), 1 + 0.2 * torch.randn(2, D), 0.2 * torch.randn(2, D)
-    from umcvae.model import clip_clock
+    from umcvae.decoder_clock import plain_clock
+    clip_clock = lambda n: torch.from_numpy(plain_clock(n))  # noqa: E731
     with torch.no_grad():
         plain = dec(z, gamma, beta, length_tensor(50))
         clocked = dec(z, gamma, beta, None, clip_clock(50))
