@@ -111,15 +111,16 @@ class TorchGenerator(BankGenerator):
             self.film = torch.cat((gamma, beta), 1).numpy()
             self.bank_action = acts.numpy()
 
-    def decode(self, z: np.ndarray, film: np.ndarray, length: int) -> np.ndarray:
+    def decode(self, z: np.ndarray, film: np.ndarray, length: int, clock: np.ndarray | None = None) -> np.ndarray:
         from umcvae.model import length_tensor
         out = np.empty((len(z), length, POSE_CHANNELS), dtype=np.float32)
+        times = None if clock is None else self.torch.from_numpy(np.asarray(clock, np.float32))
         with self.torch.no_grad():
             for i in range(0, len(z), self.batch):
                 f = self.torch.from_numpy(film[i:i + self.batch])
                 out[i:i + self.batch] = self.model.decoder(
                     self.torch.from_numpy(z[i:i + self.batch]), f[:, :self.latent_dim], f[:, self.latent_dim:],
-                    length_tensor(length)).numpy()
+                    length_tensor(length), times).numpy()
         return out
 
 

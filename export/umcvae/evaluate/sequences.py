@@ -61,6 +61,12 @@ class SequenceDecoder:
         self.torch = torch
         self.gen = OnnxGenerator(models, threads=threads) if models else TorchGenerator(checkpoint, bank)
         self.d = self.gen.latent_dim
+        if not models:  # a checkpoint: the page's clock settings (an export carries them in its manifest)
+            from umcvae.bank import load_bank
+            from umcvae.decoder_clock import clock_settings, cyclic_ids
+            names = [str(a) for a in load_bank(bank)["action_names"]]
+            self.gen.clock = clock_settings(names)
+            self.gen.cyclic = cyclic_ids(self.gen.clock, names)
 
     def restarts(self, action) -> bool:
         """Whether the page restarts the clock inside a segment of this action (umcvae.decoder_clock)."""
@@ -94,8 +100,6 @@ class SequenceDecoder:
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
         """One segment as a clip of its own, on the page's clip clock for its action."""
-        if not hasattr(self.gen, "session"):
-            return self.gen.decode(z[None], row[None], int(length))[0]
         clock = clip_clock_for(int(length), self.restarts(action), self.gen.clock)
         return continue_root(self.gen.decode(z[None], row[None], int(length), clock), clock)[0]
 

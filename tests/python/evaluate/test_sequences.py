@@ -148,3 +148,20 @@ def test_render_names_a_file_that_is_not_a_result(tmp_path):
     bad.write_text('{"methods": []}')
     with pytest.raises(InputError, match=r"bad.json: lacks \['protocol'\]"):
         load_result(str(bad))
+
+
+def test_a_checkpoint_decodes_sequences_on_the_pages_clock():
+    """A torch checkpoint restarts a cyclic segment's clock as the page and the export do."""
+    from umcvae.evaluate.sequences import SequenceDecoder
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+    dec = SequenceDecoder(os.path.join(repo, "export/checkpoints/umcvae_bandai10.pt"),
+                          os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))
+    names = [str(a) for a in np.load(os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))["action_names"]]
+    walk = names.index("walk")
+    assert walk in dec.gen.cyclic and dec.gen.clock["restart_every"] == 40
+    rows = dec.gen.film[[int(np.flatnonzero(dec.gen.bank_action == walk)[0])] * 2]
+    z = np.random.default_rng(0).standard_normal(dec.d).astype(np.float32)
+    page = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments", [walk, walk])
+    plain = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments")
+    np.testing.assert_allclose(page[:40], plain[:40], atol=1e-5)  # up to the first restart
+    assert np.abs(page[40:84] - plain[40:84]).max() > 1e-3
