@@ -17,10 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 
-# Restart every 40 frames over 12 (the time encoding stays below t = 52): on 24 generations per
-# action of the shipped model, 200 frames long, the locomotion's steps per second in frames 68-132
-# went from 0.14 (plain clock) to 2.13 (real: about 2), the waves' wrists stopped dropping at the
-# window's end; restarted every 32 frames the steps fell to 1.7, every 48 the drop came back.
+# Restart every 40 frames over 12 (the time encoding stays below t = 52): in frames 68-132 of
+# 200-frame clips the walks' and runs' steps per second go from 0.10x real (plain clock) to 1.03x
+# and the waves' wrist speed from 0.30x to 0.73x (python -m umcvae.evaluate.long_clips), and the
+# waving hand no longer drops at frame 56; restarted every 32 frames the steps fell to 1.6-1.7 per
+# second, every 48 the drop came back (docs/experiments.md, "The clock past the training window").
 CLOCK = {"restart_every": 40, "crossfade": 12,
          "cyclic_actions": ["walk", "run", "wave-both-hands", "wave-left-hand", "wave-right-hand"]}
 
