@@ -26,6 +26,9 @@ CLOCK = {"restart_every": 40, "crossfade": 12,
          "cyclic_actions": ["walk", "run", "wave-both-hands", "wave-left-hand", "wave-right-hand"]}
 
 
+AFTER = 4  # frames after a restart's crossfade that must be inside the clip and free of transitions
+
+
 def plain_clock(frames: int) -> np.ndarray:
     """One clip's clock, float32 [T, 3]: (t, t, 0) for t = 0..T-1."""
     t = np.arange(int(frames), dtype=np.float32)
@@ -36,8 +39,10 @@ def restart_clock(clock: np.ndarray, restart_every: int, crossfade: int, cyclic:
     """clock [T, 3] (t, t_next, w) -> the same clock with the time of each stretch outside the
     transitions (w = 0) restarted whenever it reaches `restart_every`: over the next `crossfade`
     frames (t, t - s, (k + 0.5) / crossfade) with s the restart's frame, then t - s. A restart begins
-    only where `cyclic` [T] (bool, default all) is true and the next `crossfade` frames are free
-    of transitions; a transition takes over as it is (its next segment's time counts from its own
+    only where `cyclic` [T] (bool, default all) is true and the next `crossfade` + AFTER frames are
+    inside the clip and free of transitions (the root continuation fits the path on the frames
+    after a blend: a restart cut off by the clip's end or a transition slid the root back
+    unmended); a transition takes over as it is (its next segment's time counts from its own
     start). Mirrors web/generator/clock.ts restartClock."""
     clock = np.asarray(clock, dtype=np.float64)
     if clock.ndim != 2 or clock.shape[1] != 3:
@@ -61,7 +66,8 @@ def restart_clock(clock: np.ndarray, restart_every: int, crossfade: int, cyclic:
             continue
         if after_transition:  # the next segment's own time, from its transition's start
             shift, after_transition = 0.0, False
-        if left == 0 and t - shift >= restart_every and cyclic[i] and free[i:i + crossfade].all():
+        if left == 0 and t - shift >= restart_every and cyclic[i] and i + crossfade + AFTER <= frames \
+                and free[i:i + crossfade + AFTER].all():
             start, left = t, int(crossfade)
         if left:
             out[i] = (t - shift, t - start, (crossfade - left + 0.5) / crossfade)

@@ -42,3 +42,12 @@ def test_bad_clocks_are_refused():
         restart_clock(plain_clock(4), 0, 2)
     with pytest.raises(ValueError, match="cyclic"):
         restart_clock(plain_clock(4), 6, 2, np.ones(3, bool))
+
+
+def test_no_restart_is_cut_off_by_the_clips_end_or_a_transition():
+    # restart_every 6, crossfade 2: a restart needs 2 + 4 frames inside the clip and free
+    assert np.array_equal(restart_clock(plain_clock(11), 6, 2), plain_clock(11))  # 6 + 2 + 4 > 11
+    assert restart_clock(plain_clock(12), 6, 2)[6].tolist() == [6, 0, 0.25]
+    base = segment_clock([10, 20], 4, "linear")  # the transition at frames 8-11
+    c = restart_clock(base, 6, 2)
+    assert np.array_equal(c[:12], base[:12])  # frames 6-11 are not all free: no restart before the transition

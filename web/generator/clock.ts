@@ -7,6 +7,9 @@
  */
 import type { ClockSettings, Manifest } from './manifest';
 
+/** Frames after a restart's crossfade that must be inside the clip and free of transitions: the root continuation fits the path on them. */
+export const AFTER = 4;
+
 /** One clip's clock [T, 3]: (t, t, 0) for t = 0..T-1. */
 export function clipClock(frames: number): Float32Array {
   const out = new Float32Array(frames * 3);
@@ -21,7 +24,8 @@ export function clipClock(frames: number): Float32Array {
  * The clock with the time of each stretch outside the transitions (w = 0) restarted whenever it
  * reaches `restartEvery`: over the next `crossfade` frames (t, t - s, (k + 0.5) / crossfade), s the
  * restart's frame, then t - s. A restart begins only where cyclic[t] (default: every frame) and the
- * next `crossfade` frames are free of transitions; a transition stays as it is.
+ * next `crossfade` + AFTER frames are inside the clip and free of transitions (a restart cut off
+ * by the end or a transition left the root sliding back); a transition stays as it is.
  */
 export function restartClock(clock: Float32Array, restartEvery: number, crossfade: number, cyclic?: ArrayLike<boolean>): Float32Array {
   const frames = clock.length / 3;
@@ -46,9 +50,9 @@ export function restartClock(clock: Float32Array, restartEvery: number, crossfad
       shift = 0;
       afterTransition = false;
     }
-    if (left === 0 && t - shift >= restartEvery && (cyclic ? cyclic[i] : true)) {
+    if (left === 0 && t - shift >= restartEvery && (cyclic ? cyclic[i] : true) && i + crossfade + AFTER <= frames) {
       let clear = true;
-      for (let k = i; k < Math.min(i + crossfade, frames); k++) clear &&= free(k);
+      for (let k = i; k < i + crossfade + AFTER; k++) clear &&= free(k);
       if (clear) {
         start = t;
         left = crossfade;

@@ -78,3 +78,12 @@ describe('the clock of a request', () => {
     expect(() => validateManifest(zero)).toThrow(/clock.restart_every/);
   });
 });
+
+describe('restartClock near the end and before a transition', () => {
+  it('does not begin a restart that the clip or a transition would cut off', () => {
+    expect(restartClock(clipClock(11), 6, 2)).toEqual(clipClock(11));
+    expect(Array.from(restartClock(clipClock(12), 6, 2).subarray(18, 21))).toEqual([6, 0, 0.25]);
+    const base = segmentClock([10, 20], 4, 'linear');
+    expect(restartClock(base, 6, 2).subarray(0, 36)).toEqual(base.subarray(0, 36));
+  });
+});
