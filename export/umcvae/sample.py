@@ -26,7 +26,7 @@ import torch
 
 from umcvae.bank import load_bank
 from umcvae.cli import command
-from umcvae.decoder_clock import CLOCK, clip_clock_for, clock_settings, cyclic_ids, restart_clock
+from umcvae.decoder_clock import clip_clock_for, clock_settings, cyclic_ids
 from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.root_continuation import continue_root
@@ -191,7 +191,7 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
     default) and the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments), one random
     bank entry per segment and one z per sample."""
-    from umcvae.evaluate.sequence_ops import frame_weights, schedule, segment_clock
+    from umcvae.evaluate.sequence_ops import schedule, sequence_clock
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
@@ -203,10 +203,9 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
         rows = [rng.choice(np.flatnonzero(bank["action"] == names.index(a))) for a, _ in segments]
         films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "linear"))
     film = torch.from_numpy(np.stack(films))
-    src, _ = frame_weights(frames, transition, "linear")
-    cyclic = cyclic_ids(clock_settings(names), names)
-    clock = restart_clock(segment_clock(frames, transition, "linear"), CLOCK["restart_every"], CLOCK["crossfade"],
-                          np.array([names.index(a) in cyclic for a, _ in segments])[src])  # as the page
+    settings = clock_settings(names)
+    cyclic = cyclic_ids(settings, names)
+    clock = sequence_clock(frames, transition, "linear", [names.index(a) in cyclic for a, _ in segments], settings)
     with torch.no_grad():
         motion = continue_root(model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
                                              torch.from_numpy(clock)).numpy(), clock)

@@ -80,6 +80,18 @@ def segment_clock(frames, transition: int, easing: str) -> np.ndarray:
     return np.stack((t - origin[src], t_next, w), axis=1).astype(np.float32)
 
 
+def sequence_clock(frames, transition: int, easing: str, cyclic_segments=None, settings: dict | None = None) -> np.ndarray:
+    """The page's clock of a sequence: segment_clock, restarted inside the segments whose entry of
+    cyclic_segments [S] is true (umcvae.decoder_clock, with settings' restart_every and crossfade);
+    no restarts without both. Mirrors web/generator/schedule.ts planSequence."""
+    from umcvae.decoder_clock import restart_clock
+    clock = segment_clock(frames, transition, easing)
+    if cyclic_segments is None or settings is None:
+        return clock
+    src, _ = frame_weights(frames, transition, easing)
+    return restart_clock(clock, settings["restart_every"], settings["crossfade"], np.asarray(cyclic_segments, bool)[src])
+
+
 def segment_spans(frames, transition: int) -> list[tuple[int, int]]:
     """The frames [a, b) each segment is decoded for in the baseline: its own frames plus the part
     of each neighbouring transition window on the other side of the seam (at least one frame past

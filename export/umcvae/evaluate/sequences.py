@@ -35,10 +35,10 @@ import numpy as np
 
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.decoder_clock import clip_clock_for, restart_clock
+from umcvae.decoder_clock import clip_clock_for
 from umcvae.root_continuation import continue_root
-from umcvae.evaluate.sequence_ops import (crossfade, frame_weights, layout, pose_rotations, schedule, segment_clock,
-                                          segment_spans)
+from umcvae.evaluate.sequence_ops import (crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans,
+                                          sequence_clock)
 from umcvae.skeleton import TRANSLATION_SLICE
 
 CLOCKS = ("segments", "one")
@@ -82,11 +82,9 @@ class SequenceDecoder:
         if clock not in CLOCKS:
             raise ValueError(f"clock must be one of {CLOCKS}, got {clock!r}")
         film = schedule(rows, frames, transition, easing)[None]
-        times = segment_clock(frames, transition, easing) if clock == "segments" else segment_clock([film.shape[1]], 0, easing)
-        if clock == "segments" and actions is not None and getattr(self.gen, "clock", None):
-            src, _ = frame_weights(frames, transition, easing)
-            cyclic = np.array([self.restarts(a) for a in actions])[src]
-            times = restart_clock(times, self.gen.clock["restart_every"], self.gen.clock["crossfade"], cyclic)
+        times = (sequence_clock(frames, transition, easing, None if actions is None else [self.restarts(a) for a in actions],
+                                getattr(self.gen, "clock", None))
+                 if clock == "segments" else segment_clock([film.shape[1]], 0, easing))
         if hasattr(self.gen, "session"):
             if not takes_schedules(self.gen.session):
                 raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
