@@ -25,5 +25,5 @@ for action in $($py -c "import json; print(' '.join(a['name'] for a in json.load
 done
 step $py -m umcvae.sample --sequence walk:60,wave-right-hand:60,run:40 --n 2 --out docs/samples/sequence.png
 step $py -m umcvae.evaluate.sequences --readme README.md           # docs/sequences.md and the README's sequence table
-step $py -m umcvae.evaluate.long_clips --json docs/long_clips.json  # clips past the training windows, both clocks
+step $py -m umcvae.evaluate.long_clips --json docs/long_clips.json --readme README.md  # clips past the training windows, both clocks
 step $py -m umcvae.bench

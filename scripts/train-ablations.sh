@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
-# The equal-budget rows of the metrics table: UM-CVAE and its three ablations, each trained with the
-# same budget and one recipe (train.max_steps of each config: 1,500 steps of batch 32 on one thread,
-# the first 900 a plain autoencoder; the shipped model's train block with the earlier schedule and KL
-# weight pinned in bandai10_equal_budget.json; MINUTES=N adds a wall-clock cap), then released
-# (float16 weights only) to export/checkpoints/ablations/ with a FiLM bank of one entry per training
-# sequence (as the shipped one).
-#   bash scripts/train-ablations.sh                 all four rows, one after the other
-#   bash scripts/train-ablations.sh wo_in wo_lr     only these rows (run two lanes side by side)
+# The equal-budget rows of the metrics table: UM-CVAE as in the paper, UM-CVAE with the shipped
+# model's switches, and the three ablations of the latter, each trained with the same budget and one
+# recipe (bandai10_equal_budget.json: the shipped train block scaled to 1,500 steps of batch 32 on one
+# thread, the first 670 a plain autoencoder; MINUTES=N adds a wall-clock cap), then released (float16
+# weights only) to export/checkpoints/ablations/ (OUT=folder to release elsewhere) with a FiLM bank of
+# one entry per training sequence (as the shipped one).
+#   bash scripts/train-ablations.sh                      all five rows, one after the other
+#   bash scripts/train-ablations.sh wo_in wo_lr          only these rows (run two lanes side by side)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 budget=(); [[ -n "${MINUTES:-}" ]] && budget=(--minutes "$MINUTES")
 py=.venv/bin/python
-out=export/checkpoints/ablations
+out=${OUT:-export/checkpoints/ablations}
 mkdir -p "$out"
-all=(umcvae_equal_budget:bandai10_equal_budget wo_in:wo_in wo_film:wo_film wo_lr:wo_lr)
+all=(umcvae_equal_budget:bandai10_equal_budget shipped_equal_budget:shipped_equal_budget wo_in:wo_in wo_film:wo_film wo_lr:wo_lr)
 for pair in "${all[@]}"; do
   name=${pair%%:*}; config=${pair##*:}
   if [[ $# -gt 0 && " $* " != *" $name "* ]]; then continue; fi

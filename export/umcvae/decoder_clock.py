@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import numpy as np
 
-# Restart every 40 frames over 12 (the time encoding stays below t = 52): in frames 68-132 of
-# 200-frame clips the walks' and runs' steps per second go from 0.10x real (plain clock) to 1.03x
-# and the waves' wrist speed from 0.30x to 0.73x (python -m umcvae.evaluate.long_clips), and the
-# waving hand no longer drops at frame 56; restarted every 32 frames the steps fell to 1.6-1.7 per
-# second, every 48 the drop came back (docs/experiments.md, "The clock past the training window").
-CLOCK = {"restart_every": 40, "crossfade": 12,
+# Restart every 48 frames over 8 (the time encoding stays below t = 56, where the plain clock's
+# waving hand drops): in frames 68-132 of 200-frame clips the walks' and runs' steps per second go
+# from 0.10x real (plain clock) to 1.00x and the waves' wrist speed from 0.30x to 0.80x
+# (python -m umcvae.evaluate.long_clips). Every 40 over 12 did as well past frame 64 but cost the
+# 64-frame evaluation more (one repetition, decoder alone: FID_tr 0.216 against 0.065); every 32
+# the steps fell to 1.6-1.7 per second, every 48 over 12 (t up to 60) the drop came back
+# (docs/experiments.md, "The clock past the training window").
+CLOCK = {"restart_every": 48, "crossfade": 8,
          "cyclic_actions": ["walk", "run", "wave-both-hands", "wave-left-hand", "wave-right-hand"]}
 
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import torch
 
+from umcvae.model.config import ModelConfig
 from umcvae.train import Config, Trainer, learning_rate, load_config, main
 from umcvae.train_utils.data import VertexLossBody, identity_pose, load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
@@ -153,20 +154,29 @@ def test_a_config_takes_the_recipe_of_its_base(tmp_path):
 
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json"}
+    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
+             "wo_film.json", "wo_lr.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
-    # one equal budget and one recipe for the four equal-budget rows, the shipped model's recipe
+    # the ablations are of the shipped model's switches: its model block with one part taken away
+    shipped_model = dataclasses.asdict(cfgs["bandai10.json"].model)
+    assert dataclasses.asdict(cfgs["shipped_equal_budget.json"].model) == shipped_model
+    for name, key in (("wo_in.json", "instance_norm"), ("wo_film.json", "modulation"), ("wo_lr.json", "latent_reinforcement")):
+        diff = {k for k, v in dataclasses.asdict(cfgs[name].model).items() if v != shipped_model[k]}
+        assert diff == {key}, (name, diff)
+    assert cfgs["bandai10_equal_budget.json"].model == ModelConfig()  # the paper's UM-CVAE
+    # one equal budget and one recipe for the five equal-budget rows, the shipped model's recipe
     recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.autoencoder_steps, t.num_threads)  # noqa: E731
-    rows = ("bandai10_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
+    rows = ("bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
     assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    # ... which they take from it: the shipped train block with the equal budget's step count and the
-    # earlier recipe's schedule and KL weight pinned (the rows were trained with it)
-    budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "action_repeats", "lr_hold_steps",
-              "lambda_kl")
+    # ... which they take from it: the shipped train block with the equal budget's step count, its
+    # plain-autoencoder phase and constant-LR hold scaled to it (the change term pinned: the rows were
+    # trained without it)
+    budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "lr_hold_steps", "lambda_velocity")
+    assert all(cfgs[n].train.lambda_velocity == 0 for n in rows)
     same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in budget}  # noqa: E731
     assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)
     assert all(cfgs[n].train.autoencoder_steps < cfgs[n].train.max_steps for n in rows)

@@ -70,10 +70,11 @@ const ROW_LABELS: Readonly<Record<string, string>> = {
   real: 'Real data (test vs train)',
   umcvae: 'UM-CVAE (this model)',
   umcvae_no_lock: 'the same decoder, no foot lock',
-  umcvae_equal_budget: 'UM-CVAE (equal budget)',
-  wo_in: 'w/o instance norm',
-  wo_film: 'w/o FiLM (action bias)',
-  wo_lr: 'w/o latent reinforcement',
+  umcvae_equal_budget: 'UM-CVAE as in the paper (equal budget)',
+  shipped_equal_budget: 'UM-CVAE with the shipped switches (equal budget)',
+  wo_in: 'shipped switches w/o instance norm (equal budget)',
+  wo_film: 'shipped switches w/o FiLM (action bias, equal budget)',
+  wo_lr: 'shipped switches w/o latent reinforcement (equal budget)',
 };
 const ROW_ORDER = Object.keys(ROW_LABELS);
 /** A row's readable name; a row evaluated through the foot lock says so. */

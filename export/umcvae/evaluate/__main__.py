@@ -20,7 +20,7 @@ from umcvae.evaluate.tasks import Settings, ablation_files, run_tasks
 from umcvae.evaluate.table import markdown_table, replace_between_markers
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json
 
-ABLATIONS = ("umcvae_equal_budget", "wo_in", "wo_film", "wo_lr")
+ABLATIONS = ("umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr")
 
 
 def train_record(name: str, manifest: dict, ablations: str) -> tuple:

@@ -1,7 +1,11 @@
 """Clips longer than the training windows: how each action fares past frame 64, on the page's clock
 (umcvae.decoder_clock: a cyclic action's clock restarts) and on a plain one (t = 0..T-1).
 
-    python -m umcvae.evaluate.long_clips [--frames 200] [--n 24] [--json docs/long_clips.json]
+    python -m umcvae.evaluate.long_clips [--frames 200] [--n 24] [--json docs/long_clips.json] [--readme README.md]
+    python -m umcvae.evaluate.long_clips --render docs/long_clips.json --readme README.md
+
+--readme fills the README's table between <!-- long-clips:start --> and <!-- long-clips:end -->;
+--render writes it from a saved result without decoding.
 
 The exported decoder and bank (public/models, what the page runs, without the foot lock) decode
 `n` clips of `frames` frames per action, z ~ N(0, I) and a random bank entry; the same z and
@@ -23,6 +27,7 @@ import numpy as np
 from umcvae.cli import command
 
 WINDOW, GAP = 64, 4
+README_MARKERS = ("<!-- long-clips:start -->", "<!-- long-clips:end -->")
 
 
 def windows_of(frames: int) -> list[tuple[int, int]]:
@@ -89,7 +94,19 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--json", default=None, help="write the result here")
+    p.add_argument("--readme", default=None, help="a README with <!-- long-clips:start/end --> markers to fill")
+    p.add_argument("--render", default=None, help="a saved result (--json) to write the table from, no decoding")
     a = p.parse_args(argv)
+    if a.render:
+        try:
+            with open(a.render) as f:
+                result = json.load(f)
+            table = main_table(result)
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            print(f"error: {a.render}: not a long-clips result ({type(e).__name__}: {e})", file=sys.stderr)
+            return 2
+        print(table)
+        return fill_readme(a.readme, table) if a.readme else 0
     if a.frames < WINDOW or a.n < 1:
         p.error(f"--frames must be >= {WINDOW} and --n >= 1")
     for path in (a.recognizer, a.data, os.path.join(a.models, "manifest.json")):
@@ -118,12 +135,28 @@ def main(argv=None) -> int:
     for clock in ("page", "plain"):
         poses = decode(gen, actions, a.frames, clock == "page", np.random.default_rng(a.seed))
         result[clock] = score(poses, actions, names, joints_fn, recognizer, real_dyn)
-    print(main_table(result))
+    table = main_table(result)
+    print(table)
     if a.json:
         tmp = a.json + ".tmp"
         with open(tmp, "w") as f:
             json.dump(result, f, indent=1)
         os.replace(tmp, a.json)
+    return fill_readme(a.readme, table) if a.readme else 0
+
+
+def fill_readme(path: str, table: str) -> int:
+    """Write `table` between the README's long-clips markers (atomically); 2 with a message if it
+    has none."""
+    from umcvae.evaluate.table import replace_between_markers
+    from umcvae.io_utils import atomic_write_bytes
+    with open(path) as f:
+        text = f.read()
+    try:
+        atomic_write_bytes(path, replace_between_markers(text, table, *README_MARKERS).encode())
+    except ValueError as e:
+        print(f"error: {path}: {e}", file=sys.stderr)
+        return 2
     return 0
 
 

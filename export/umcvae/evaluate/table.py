@@ -6,10 +6,11 @@ ROW_TITLES = {
     "real": "Real data (test vs train)",
     "umcvae": "UM-CVAE (shipped model: ONNX decoder + FiLM bank)",
     "umcvae_no_lock": "the shipped decoder without the foot lock",
-    "umcvae_equal_budget": "UM-CVAE, equal budget",
-    "wo_in": "w/o IN, equal budget",
-    "wo_film": "w/o FiLM (ACTOR's action bias), equal budget",
-    "wo_lr": "w/o LR, equal budget",
+    "umcvae_equal_budget": "UM-CVAE as in the paper, equal budget",
+    "shipped_equal_budget": "UM-CVAE with the shipped switches, equal budget",
+    "wo_in": "shipped switches w/o IN, equal budget",
+    "wo_film": "shipped switches w/o FiLM (ACTOR's action bias), equal budget",
+    "wo_lr": "shipped switches w/o LR, equal budget",
 }
 
 

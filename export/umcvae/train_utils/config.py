@@ -42,6 +42,10 @@ class TrainConfig:
     grad_clip: float = 1.0
     lambda_pose: float = 1.0
     lambda_vertex: float = 1.0
+    # Weight of an L2 on the frame-to-frame change of the 147 channels (the windows under the pose
+    # loss): the pose L2 weighs each temporal frequency by its power, so a wave's small fast swing
+    # counts little next to the held pose; the change weighs it by about its frequency squared.
+    lambda_velocity: float = 0.0
     # KL summed over latent dims, mean over the batch, weighed as in ACTOR (method-notes).
     # 2e-4 was tried first: the posterior collapsed (KL ~19 nats) and the pose loss plateaued.
     lambda_kl: float = 1e-5
@@ -75,7 +79,7 @@ class TrainConfig:
         for name in ("lr", "checkpoint_minutes"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("lambda_pose", "lambda_vertex", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
+        for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
                      "warmup_steps", "lr_hold_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")

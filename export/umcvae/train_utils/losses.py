@@ -13,7 +13,8 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
 
 
 def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None) -> dict:
-    """Pose L2 on the 147 channels, vertex L2 through the body's skinning, KL; mean squared errors
+    """Pose L2 on the 147 channels (and, with tc.lambda_velocity, on their frame-to-frame change),
+    vertex L2 through the body's skinning, KL; mean squared errors
     as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
@@ -32,6 +33,10 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
         recon, motion = recon[keep], motion[keep]
     losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
     total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
+    if tc.lambda_velocity > 0 and len(motion) and motion.shape[1] > 1:
+        change = lambda x: x[:, 1:] - x[:, :-1]  # noqa: E731
+        losses["velocity"] = ((change(recon) - change(motion)) ** 2).mean((1, 2)).sum() / len(row_pose)
+        total = total + tc.lambda_velocity * losses["velocity"]
     if keep is not None:
         losses["prior_spectrum"] = spectrum
         total = total + tc.lambda_pose * spectrum

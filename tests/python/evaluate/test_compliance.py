@@ -48,5 +48,5 @@ def test_the_table_shows_steps_and_the_compliance_decomposition():
                               "acc_zero": 0.5972, "acc_swap": 0.5804, "acc_swap_vs_z_source": 0.0698}]}
     text = markdown_table(result)
     assert "| UM-CVAE (shipped model: ONNX decoder + FiLM bank) | 124 | 10,441 | 0.500 ± 0.010 |" in text
-    assert "| w/o LR, equal budget | not trained yet | | | | | | |" in text
+    assert "| shipped switches w/o LR, equal budget | not trained yet | | | | | | |" in text
     assert "| a.pt | 6,553 | 67.7 | 58.4 | 59.7 | 58.0 | 7.0 |" in text

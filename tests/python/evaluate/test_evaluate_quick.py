@@ -44,7 +44,7 @@ def test_quick_evaluation_runs_end_to_end(two_workers):
     names = [r["name"] for r in result["rows"]]
     # the committed manifest has a foot lock: the shipped row has it, and the decoder alone its own row
     assert names == ["real", "umcvae", "umcvae_no_lock"]
-    assert set(result["missing_rows"]) == {"umcvae_equal_budget", "wo_in", "wo_film", "wo_lr"}
+    assert set(result["missing_rows"]) == {"umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr"}
     real, model, unlocked = result["rows"]
     assert model["foot_lock"] is True and "foot_lock" not in unlocked
     # the lock moves the root only: the limbs relative to the pelvis are the same, the skating less

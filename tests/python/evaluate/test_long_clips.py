@@ -41,3 +41,26 @@ def test_the_table_has_a_row_per_window_and_clock():
     assert len(table) == 2 + 4
     assert table[2] == "| 0-64 | page | 50% | 1.00 | 1.10 | - | 0.50 | 0.80 | 1.00 |"
     assert table[5].startswith("| 68-132 | plain | 25% |")
+
+
+def test_render_fills_the_readme_between_its_markers_and_names_a_bad_file(tmp_path, capsys):
+    import json
+
+    from umcvae.evaluate.long_clips import main
+    names = ["walk"]
+    r = {"walk": {"ankles": 0.9, "steps_per_s": 1.0}}
+    result = {"frames": 64, "names": names, "page": [{"accuracy": 1.0, "ratios": r}], "plain": [{"accuracy": 0.5, "ratios": r}]}
+    saved = tmp_path / "long.json"
+    saved.write_text(json.dumps(result))
+    readme = tmp_path / "README.md"
+    readme.write_text("before\n<!-- long-clips:start -->\nold\n<!-- long-clips:end -->\nafter\n")
+    assert main(["--render", str(saved), "--readme", str(readme)]) == 0
+    text = readme.read_text()
+    assert "old" not in text and "| 0-64 | page | 100% | 0.90 | 1.00 |" in text and text.endswith("after\n")
+    plain = tmp_path / "plain.md"
+    plain.write_text("no markers\n")
+    assert main(["--render", str(saved), "--readme", str(plain)]) == 2
+    assert "long-clips:start" in capsys.readouterr().err and plain.read_text() == "no markers\n"
+    saved.write_text("{}")
+    assert main(["--render", str(saved)]) == 2
+    assert "not a long-clips result" in capsys.readouterr().err

@@ -158,10 +158,12 @@ def test_a_checkpoint_decodes_sequences_on_the_pages_clock():
                           os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))
     names = [str(a) for a in np.load(os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))["action_names"]]
     walk = names.index("walk")
-    assert walk in dec.gen.cyclic and dec.gen.clock["restart_every"] == 40
+    from umcvae.decoder_clock import CLOCK
+    assert walk in dec.gen.cyclic and dec.gen.clock == CLOCK
+    every = CLOCK["restart_every"]
     rows = dec.gen.film[[int(np.flatnonzero(dec.gen.bank_action == walk)[0])] * 2]
     z = np.random.default_rng(0).standard_normal(dec.d).astype(np.float32)
     page = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments", [walk, walk])
     plain = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments")
-    np.testing.assert_allclose(page[:40], plain[:40], atol=1e-5)  # up to the first restart
-    assert np.abs(page[40:84] - plain[40:84]).max() > 1e-3
+    np.testing.assert_allclose(page[:every], plain[:every], atol=1e-5)  # up to the first restart
+    assert np.abs(page[every:84] - plain[every:84]).max() > 1e-3

@@ -32,7 +32,7 @@ describe('about: metrics table (pure)', () => {
     const t = metricsTable(metrics);
     expect(t.status).toBe('ok');
     expect(t.headers).toEqual(METRIC_HEADERS);
-    expect(t.rows.map((r) => r[0])).toEqual(['Real data (test vs train)', 'UM-CVAE (this model)', 'w/o latent reinforcement', '<img src=x onerror=alert(1)>']);
+    expect(t.rows.map((r) => r[0])).toEqual(['Real data (test vs train)', 'UM-CVAE (this model)', 'shipped switches w/o latent reinforcement (equal budget)', '<img src=x onerror=alert(1)>']);
     expect(t.rows[1]).toEqual(['UM-CVAE (this model)', '62', '0.900 ± 0.050', '1.200 ± 0.060', '90.1 ± 0.5 %', '6.40 ± 0.06', '2.70 ± 0.05']);
     expect(t.rows[3]!.slice(1)).toEqual(['—', '—', '—', '—', '—', '—']);
     expect(t.caption).toMatch(/bandai10/);

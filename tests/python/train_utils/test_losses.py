@@ -1,0 +1,46 @@
+"""train_utils.losses: the frame-to-frame change term (train.lambda_velocity)."""
+import math
+
+import pytest
+import torch
+
+from umcvae.train import TrainConfig, compute_losses
+
+
+def swing(amplitude: float, frames: int = 64, cycles: float = 8.0) -> torch.Tensor:
+    t = torch.arange(frames, dtype=torch.float32)[None, :, None]
+    return amplitude * torch.sin(2 * math.pi * cycles * t / frames).expand(1, frames, 3)
+
+
+def losses(recon, motion, **train):
+    out = {"recon": recon, "mu": torch.zeros(len(recon), 4), "logvar": torch.zeros(len(recon), 4)}
+    return compute_losses(out, motion, TrainConfig(body=None, **train))
+
+
+def test_off_by_default_and_weighted_into_the_total():
+    target, still = swing(0.1), torch.zeros(1, 64, 3)
+    assert "velocity" not in losses(still, target)
+    on = losses(still, target, lambda_velocity=2.0)
+    assert on["total"].item() == pytest.approx(on["pose"].item() + 2.0 * on["velocity"].item(), rel=1e-6)
+
+
+def test_it_weighs_a_fast_swing_more_than_pose_l2_does():
+    """A held pose in place of a small fast swing costs pose L2 its power only; the change term
+    adds about (2 sin(pi f / fs))^2 times that, more for a faster swing."""
+    still = torch.zeros(1, 64, 3)
+    slow, fast = losses(still, swing(0.1, cycles=2), lambda_velocity=1.0), losses(still, swing(0.1, cycles=16), lambda_velocity=1.0)
+    assert slow["pose"].item() == pytest.approx(fast["pose"].item(), rel=1e-3)
+    assert fast["velocity"].item() > 20 * slow["velocity"].item()
+    exact = losses(swing(0.1, cycles=16), swing(0.1, cycles=16), lambda_velocity=1.0)
+    assert exact["velocity"].item() < 1e-12
+
+
+def test_only_the_rows_under_the_pose_loss_count():
+    motion = torch.cat([swing(0.1), swing(0.1)])
+    recon = torch.cat([swing(0.1), torch.zeros(1, 64, 3)])
+    kw = {"lambda_velocity": 1.0, "prior_loss": "spectrum"}
+    out = {"recon": recon, "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4)}
+    prior_row = compute_losses({**out, "from_prior": torch.tensor([False, True])}, motion, TrainConfig(body=None, **kw))
+    assert prior_row["velocity"].item() < 1e-12  # the still row is a prior-z row: scored phase-blind instead
+    with pytest.raises(ValueError, match="lambda_velocity"):
+        TrainConfig(lambda_velocity=-1.0)
