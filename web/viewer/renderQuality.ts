@@ -1,11 +1,12 @@
 /**
  * Adaptive render quality: the drawing buffer's scale, then the scene's detail, follow the frame
  * time, so a slow renderer (software WebGL, a weak GPU) keeps its frame rate and a fast one keeps
- * full quality. One step down when the median frame of a window is over the budget; when frames are
- * far over it (FAR_OVER times), a decision after a few frames and a jump to the first level predicted
- * to fit, so a renderer at 3 frames per second reaches its level in seconds, not one level per
- * window; one step up when the upper level's predicted frame stays well within the budget. Pure: fed
- * frame intervals in ms, returns the level.
+ * full quality. One step down when a window of frames is over the budget (its upper quartile: two
+ * frames in eight that miss the display's 30-frames-per-second slot are enough, one hiccup is not);
+ * when frames are far over it (FAR_OVER times), a decision after a few frames and a jump to the
+ * first level predicted to fit, so a renderer at 3 frames per second reaches its level in seconds,
+ * not one level per window; one step up when the upper level's predicted frame stays well within
+ * the budget. Pure: fed frame intervals in ms, returns the level.
  *
  * The levels' order and costs come from measurements on SwiftShader (docs/page-bench.md): pixels
  * go first (a weak GPU is fill-bound), but a software renderer pays mostly per triangle, so the
@@ -27,7 +28,9 @@ const level = (scale: number, lowDetail: boolean, cheapLighting: boolean, cost: 
 
 /**
  * Costs: pixel count for the scale steps; the detail steps from SwiftShader frames at 0.35
- * (full body 611 ms, simplified body 1/8 of the triangles 3x less, then cheap lighting half again).
+ * (full body 611 ms, simplified body 1/8 of the triangles 3x less, then cheap lighting half again);
+ * the last level, a smaller buffer again, is what keeps slider drags at 30 frames per second on
+ * SwiftShader (docs/page-bench.md).
  */
 export const QUALITY_LEVELS: readonly QualityLevel[] = [
   level(1, false, false, 1),
@@ -36,6 +39,7 @@ export const QUALITY_LEVELS: readonly QualityLevel[] = [
   level(0.35, false, false, 0.35 ** 2),
   level(0.35, true, false, 0.35 ** 2 / 3),
   level(0.35, true, true, 0.35 ** 2 / 6),
+  level(0.25, true, true, 0.25 ** 2 / 6),
 ];
 
 export interface RenderQualityOptions {
@@ -86,10 +90,13 @@ export class RenderQuality {
     if (this.recent.length < this.window && !far) return null;
     const sorted = [...this.recent].sort((a, b) => a - b);
     const median = sorted[sorted.length >> 1] as number;
+    // intervals come in whole display frames (16.7, 33.3, 50 ms): a median at 33.3 ms hid up to 3 of
+    // 8 frames at 50 ms (25 frames per second)
+    const slow = sorted[Math.floor(sorted.length * 0.75)] as number;
     this.recent.length = 0;
     this.waited += 1;
     const up = QUALITY_LEVELS[this.index - 1];
-    if (median > this.budgetMs * 1.1 && this.index < this.floor) {
+    if (slow > this.budgetMs * 1.1 && this.index < this.floor) {
       this.index = far ? this.firstFitting(median) : this.index + 1;
       this.cooldown = Math.min(32, this.cooldown * 2);
     } else if (up !== undefined && this.waited >= this.cooldown && (median < VSYNC_MS || (median * up.cost) / this.level.cost < this.budgetMs * 0.75)) {

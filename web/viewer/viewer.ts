@@ -10,7 +10,7 @@ import { PlaybackClock } from './clock';
 import { extentOfPath, layoutGrid, layoutRow, type Extent } from './layout';
 import type { MotionClip } from './motionClip';
 import { Performer, type PerformerLabel } from './performer';
-import { RenderQuality, type QualityLevel } from './renderQuality';
+import { QUALITY_LEVELS, RenderQuality, type QualityLevel } from './renderQuality';
 import { Stage, type StageOptions } from './stage';
 
 /** Sample colours (muted, tell-apart on the dark floor); the labels use the same swatches. */
@@ -141,8 +141,9 @@ export class Viewer {
     this.camera.update(this.performers.length > 0 ? this.followPoint : null);
   }
 
-  /** For the browser tests: the camera, the followed point and each body's lowest surface point per frame. */
-  probe(groundFrames = 0, stride = 4): { camera: number[]; target: number[]; follow: number[]; mode: CameraMode; lowest: number[][] } {
+  /** For the browser tests and the page bench: the camera, the followed point, each body's lowest
+   * surface point per frame, and the adaptive render quality's level (QUALITY_LEVELS index; -1: off). */
+  probe(groundFrames = 0, stride = 4): { camera: number[]; target: number[]; follow: number[]; mode: CameraMode; lowest: number[][]; quality: number } {
     const cam = this.stage.camera.position;
     const target = this.camera.controls.target;
     const frame = this.clock.frame;
@@ -152,6 +153,7 @@ export class Viewer {
       follow: [this.followPoint.x, this.followPoint.y, this.followPoint.z],
       mode: this.camera.mode,
       lowest: groundFrames > 0 ? this.performers.map((p) => p.lowestSurface(groundFrames, stride, frame)) : [],
+      quality: this.quality ? QUALITY_LEVELS.indexOf(this.quality.level) : -1,
     };
   }
 

@@ -21,7 +21,7 @@ describe('RenderQuality', () => {
     const r = new RenderQuality({ window: 4 });
     expect(feed(r, 80, 4 * 10)).toEqual(QUALITY_LEVELS.slice(1));
     expect(r.level).toBe(QUALITY_LEVELS[QUALITY_LEVELS.length - 1]);
-    expect(r.level).toMatchObject({ scale: 0.35, lowDetail: true, cheapLighting: true });
+    expect(r.level).toMatchObject({ scale: 0.25, lowDetail: true, cheapLighting: true });
   });
 
   it('drops pixels before detail: the full body and lighting stay while resolution can go', () => {
@@ -40,9 +40,19 @@ describe('RenderQuality', () => {
     expect(feed(r, 300, 2)).toEqual([]);
     expect(feed(r, 300, 1)).toEqual([QUALITY_LEVELS[4]]);
     // a renderer whose cost is not in pixels stays far over: three frames later the floor
-    expect(feed(r, 300, 3)).toEqual([QUALITY_LEVELS[5]]);
+    expect(feed(r, 300, 3)).toEqual([QUALITY_LEVELS[QUALITY_LEVELS.length - 1]]);
     expect(300 > budget * FAR_OVER).toBe(true);
     // 3 frames per second reach the floor in two seconds, not 5 windows of 8 frames (13 s)
+  });
+
+  it('two frames in eight that miss the 30-frames-per-second slot step down; one does not', () => {
+    const slot = 1000 / 30;
+    const one = new RenderQuality({ window: 8 });
+    expect(feed(one, slot, 7)).toEqual([]);
+    expect(feed(one, 1.5 * slot, 1)).toEqual([]); // 29 frames per second over the window: stays
+    const two = new RenderQuality({ window: 8 });
+    feed(two, slot, 6);
+    expect(feed(two, 1.5 * slot, 2)).toEqual([QUALITY_LEVELS[1]]); // 27 frames per second: down (the median was 33 ms)
   });
 
   it('one slow frame among fast ones is not far over budget', () => {
