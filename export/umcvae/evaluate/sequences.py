@@ -39,7 +39,6 @@ from umcvae.decoder_clock import clip_clock_for
 from umcvae.root_continuation import continue_root
 from umcvae.evaluate.sequence_ops import (crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans,
                                           sequence_clock)
-from umcvae.skeleton import TRANSLATION_SLICE
 
 CLOCKS = ("segments", "one")
 METHODS = (("schedule", "linear", "segments"), ("schedule", "smooth", "segments"), ("schedule", "linear", "one"),
@@ -121,16 +120,17 @@ def random_sequences(rng: np.random.Generator, n: int, segments: int, lengths, b
     return out
 
 
-def middle_windows(joints: np.ndarray, pose: np.ndarray, frames, win: int) -> list[np.ndarray]:
-    """Each segment's middle `win` frames of joints, X/Z re-based to the window's first frame."""
+def middle_windows(joints_fn, pose: np.ndarray, frames, win: int) -> list[np.ndarray]:
+    """Each segment's middle `win` frames as joints, the pose window re-based to start at the origin
+    facing +Z (train_utils.windows.canonicalize), as the recognizer's training windows and the
+    evaluation's clips start: a later segment of a sequence faces wherever the path has turned it."""
+    import torch
+
+    from umcvae.train_utils.windows import canonicalize
     starts, _ = layout(frames, 0)
-    out = []
-    for s, f in zip(starts, frames):
-        a = int(s + (f - win) // 2)
-        w = joints[a:a + win].copy()
-        w[..., [0, 2]] -= pose[a, TRANSLATION_SLICE][[0, 2]]
-        out.append(w)
-    return out
+    cut = [int(s + (f - win) // 2) for s, f in zip(starts, frames)]
+    windows = np.stack([pose[a:a + win] for a in cut]).astype(np.float32)
+    return list(joints_fn(canonicalize(torch.from_numpy(windows)).numpy()))
 
 
 def segment_quality(windows: np.ndarray, labels: np.ndarray, recognizer, names, real_dyn) -> dict:
@@ -185,7 +185,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
         d, rest = sm.transition_distance(joints, s["frames"])
         dists += d
         inside.append(rest)
-        windows += middle_windows(joints, pose, s["frames"], win)
+        windows += middle_windows(joints_fn, pose, s["frames"], win)
         labels += s["actions"]
     out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
@@ -203,11 +203,11 @@ def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recogniz
         rows = dec.gen.film[s["rows"]]
         for key, clock in (("one_pass", "segments"), ("one_clock", "one")):
             pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"])
-            for k, w in enumerate(middle_windows(joints_fn(pose), pose, s["frames"], win)):
+            for k, w in enumerate(middle_windows(joints_fn, pose, s["frames"], win)):
                 per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
             alone = dec.alone(s["z"], row, f, s["actions"][k])
-            w = middle_windows(joints_fn(alone), alone, [f], win)[0]
+            w = middle_windows(joints_fn, alone, [f], win)[0]
             per["alone"].setdefault(k, []).append((w, s["actions"][k]))
     out = []
     starts, _ = layout(seqs[0]["frames"], 0)

@@ -167,3 +167,35 @@ def test_a_checkpoint_decodes_sequences_on_the_pages_clock():
     plain = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments")
     np.testing.assert_allclose(page[:every], plain[:every], atol=1e-5)  # up to the first restart
     assert np.abs(page[every:84] - plain[every:84]).max() > 1e-3
+
+
+def test_middle_windows_face_plus_z_wherever_the_path_has_turned():
+    """A segment's window is scored as the recognizer's windows start: at the origin facing +Z."""
+    from umcvae.body.rotation import matrix_to_rot6d
+    from umcvae.evaluate.sequences import middle_windows
+    from umcvae.motion_joints import JointsFromPoses
+    joints_fn = JointsFromPoses(os.path.join(ROOT, "public", "models", "body.glb"))
+    frames, t = [40, 40], 80
+    rng = np.random.default_rng(0)
+    base = np.zeros((t, 147), dtype=np.float32)
+    small = torch.from_numpy(rng.normal(0, 0.2, (t, 24, 3)).astype(np.float32))
+    base[:, :144] = matrix_to_rot6d(torch.linalg.matrix_exp(_skew(small))).reshape(t, -1).numpy()
+    base[:, 144:] = np.cumsum(rng.normal(0, 0.02, (t, 3)), axis=0)
+    turned = base.copy()
+    yaw = np.pi / 2  # the whole path turned a quarter to the left, moved 3 m away
+    r = torch.tensor([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]], dtype=torch.float32)
+    from umcvae.body.rotation import rot6d_to_matrix
+    root = rot6d_to_matrix(torch.from_numpy(base[:, :6]))
+    turned[:, :6] = matrix_to_rot6d(r @ root).numpy()
+    turned[:, 144:] = (base[:, 144:] @ r.numpy().T) + np.array([3.0, 0.0, -1.0], dtype=np.float32)
+    a, b = middle_windows(joints_fn, base, frames, 16), middle_windows(joints_fn, turned, frames, 16)
+    assert len(a) == 2 and a[0].shape == (16, 24, 3)
+    for x, y in zip(a, b):
+        np.testing.assert_allclose(x, y, atol=1e-4)
+        np.testing.assert_allclose(x[0, 0, [0, 2]], 0.0, atol=1e-5)  # starts at the origin
+
+
+def _skew(v: torch.Tensor) -> torch.Tensor:
+    z = torch.zeros_like(v[..., 0])
+    return torch.stack([torch.stack([z, -v[..., 2], v[..., 1]], -1), torch.stack([v[..., 2], z, -v[..., 0]], -1),
+                        torch.stack([-v[..., 1], v[..., 0], z], -1)], -2)
