@@ -78,6 +78,11 @@ export class RenderQuality {
     return QUALITY_LEVELS[this.index] as QualityLevel;
   }
 
+  /** The level's index in QUALITY_LEVELS (0: full quality). */
+  get levelIndex(): number {
+    return this.index;
+  }
+
   get scale(): number {
     return this.level.scale;
   }

@@ -10,7 +10,7 @@ import { PlaybackClock } from './clock';
 import { extentOfPath, layoutGrid, layoutRow, type Extent } from './layout';
 import type { MotionClip } from './motionClip';
 import { Performer, type PerformerLabel } from './performer';
-import { QUALITY_LEVELS, RenderQuality, type QualityLevel } from './renderQuality';
+import { RenderQuality, type QualityLevel } from './renderQuality';
 import { Stage, type StageOptions } from './stage';
 
 /** Sample colours (muted, tell-apart on the dark floor); the labels use the same swatches. */
@@ -153,7 +153,7 @@ export class Viewer {
       follow: [this.followPoint.x, this.followPoint.y, this.followPoint.z],
       mode: this.camera.mode,
       lowest: groundFrames > 0 ? this.performers.map((p) => p.lowestSurface(groundFrames, stride, frame)) : [],
-      quality: this.quality ? QUALITY_LEVELS.indexOf(this.quality.level) : -1,
+      quality: this.quality?.levelIndex ?? -1,
     };
   }
 

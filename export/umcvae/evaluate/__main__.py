@@ -17,8 +17,8 @@ from umcvae.evaluate.figures import VARIABLE_LENGTHS
 from umcvae.evaluate.protocol import METRICS, summarise
 from umcvae.evaluate.recognizer import load_recognizer
 from umcvae.evaluate.tasks import Settings, ablation_files, run_tasks
-from umcvae.evaluate.table import markdown_table, replace_between_markers
-from umcvae.io_utils import atomic_write_bytes, atomic_write_json
+from umcvae.evaluate.table import fill_between_markers, markdown_table
+from umcvae.io_utils import atomic_write_json
 
 ABLATIONS = ("umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr")
 
@@ -135,8 +135,7 @@ def main(argv=None) -> int:
                        else os.path.join(args.models, "metrics.json"))
     atomic_write_json(out, result)
     if not args.quick and os.path.exists(args.readme):
-        text = open(args.readme).read()
-        atomic_write_bytes(args.readme, replace_between_markers(text, markdown_table(result)).encode())
+        fill_between_markers(args.readme, markdown_table(result))
     print(markdown_table(result))
     print(json.dumps({"metrics": out, "seconds": result["seconds"]}))
     return 0

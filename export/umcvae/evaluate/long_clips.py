@@ -146,14 +146,10 @@ def main(argv=None) -> int:
 
 
 def fill_readme(path: str, table: str) -> int:
-    """Write `table` between the README's long-clips markers (atomically); 2 with a message if it
-    has none."""
-    from umcvae.evaluate.table import replace_between_markers
-    from umcvae.io_utils import atomic_write_bytes
-    with open(path) as f:
-        text = f.read()
+    """Write `table` between the README's long-clips markers; 2 with a message if it has none."""
+    from umcvae.evaluate.table import fill_between_markers
     try:
-        atomic_write_bytes(path, replace_between_markers(text, table, *README_MARKERS).encode())
+        fill_between_markers(path, table, *README_MARKERS)
     except ValueError as e:
         print(f"error: {path}: {e}", file=sys.stderr)
         return 2

@@ -287,7 +287,7 @@ def readme_table(result: dict) -> str:
 
 def write_documents(result: dict, md: str | None, json_path: str | None, readme: str | None) -> str:
     """docs/sequences.md, docs/sequences.json and the README block from one result (atomic writes)."""
-    from umcvae.evaluate.table import replace_between_markers
+    from umcvae.evaluate.table import fill_between_markers
     from umcvae.io_utils import atomic_write_bytes
     text = markdown(result)
     docs = ((json_path, json.dumps(result, indent=1) + "\n"), (md, "# Action sequences: one pass vs cross-fade\n\n"
@@ -297,9 +297,7 @@ def write_documents(result: dict, md: str | None, json_path: str | None, readme:
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
             atomic_write_bytes(path, body.encode())
     if readme:
-        with open(readme) as f:
-            current = f.read()
-        atomic_write_bytes(readme, replace_between_markers(current, readme_table(result), *README_MARKERS).encode())
+        fill_between_markers(readme, readme_table(result), *README_MARKERS)
     return text
 
 

@@ -96,3 +96,13 @@ def replace_between_markers(text: str, body: str, start: str = START, end: str =
     if not pattern.search(text):
         raise ValueError(f"README has no {start} ... {end} block to fill")
     return pattern.sub(lambda _: f"{start}\n{body}\n{end}", text)
+
+
+def fill_between_markers(path: str, body: str, start: str = START, end: str = END) -> None:
+    """Rewrite the file at `path` (atomically) with the block between its two marker lines replaced
+    by body (ValueError without them, the file left as it was)."""
+    from umcvae.io_utils import atomic_write_bytes
+    with open(path) as f:
+        text = f.read()
+    atomic_write_bytes(path, replace_between_markers(text, body, start, end).encode())
+
