@@ -25,6 +25,7 @@ from umcvae.decoder_clock import clock_settings, plain_clock, restart_clock
 from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
+from umcvae.state_refresh import STATE_REFRESH, StatefulDecoder, onnx_step, refreshed_pass, torch_step
 
 DECODER_FILE = "decoder.onnx"
 BANK_FILE = "film_bank.bin"
@@ -32,6 +33,7 @@ MANIFEST_FILE = "manifest.json"
 PARITY_LENGTHS = (40, 60, 120)
 PARITY_BATCHES = (1, 8)
 PARITY_TOLERANCE = 1e-4
+GRAPH_INPUTS = ("z", "gamma", "beta", "clock", "state", "state_z", "pull")
 FLOAT16_TOLERANCE_M = 1e-3  # joint positions may move at most 1 mm when the bank is float16
 
 DATA_CREDIT = ("Bandai Namco Research Inc., Bandai-Namco-Research-Motiondataset, CC BY-NC 4.0 "
@@ -40,30 +42,27 @@ BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny pa
                "code Apache-2.0), re-rigged to SMPL's 24 joints by umcvae.body.build")
 
 
-class ClockedDecoder(torch.nn.Module):
-    """The graph's signature: (z, gamma, beta, clock [T, 3]) -> motion; T is the clock's length."""
-
-    def __init__(self, decoder: torch.nn.Module):
-        super().__init__()
-        self.decoder = decoder
-
-    def forward(self, z, gamma, beta, clock):
-        return self.decoder(z, gamma, beta, None, clock)
+def state_shape_of(decoder: torch.nn.Module) -> tuple[int, int]:
+    """The GRU state's (layers, hidden) of a TemporalDecoder: the graph's state input is [layers, B, hidden]."""
+    return len(decoder.grus), decoder.grus[0].hidden_size
 
 
 def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
     decoder.eval()
     frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D], the clock as [T, 3]
+    layers, hidden = state_shape_of(decoder)
     args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
-            torch.from_numpy(plain_clock(frames)))
+            torch.from_numpy(plain_clock(frames)), torch.zeros(layers, 1, hidden), torch.zeros(1, latent_dim),
+            torch.ones(1))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, DECODER_FILE)
         torch.onnx.export(
-            ClockedDecoder(decoder), args, path, dynamo=False, opset_version=17,
-            input_names=["z", "gamma", "beta", "clock"], output_names=["motion"],
+            StatefulDecoder(decoder), args, path, dynamo=False, opset_version=17,
+            input_names=list(GRAPH_INPUTS), output_names=["motion", "state_out"],
             dynamic_axes={"z": {0: "B"}, "gamma": {0: "B", 1: "T"}, "beta": {0: "B", 1: "T"},
-                          "clock": {0: "T"}, "motion": {0: "B", 1: "T"}},
+                          "clock": {0: "T"}, "state": {1: "B"}, "state_z": {0: "B"},
+                          "motion": {0: "B", 1: "T"}, "state_out": {1: "B"}},
         )
         model = onnx.load(path)
     # Drop what varies between runs or machines, so a re-export gives the same bytes.
@@ -76,7 +75,8 @@ def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
 def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, seed: int = 0) -> float:
     """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES, for one (gamma, beta)
     row per sample and for a schedule that changes every frame with a clock that restarts halfway
-    (a two-segment sequence); raises above tolerance."""
+    (a two-segment sequence), and for a three-segment sequence decoded piece by piece with the state
+    refresh; raises above tolerance."""
     import onnxruntime as ort
     session = ort.InferenceSession(onnx_bytes, providers=["CPUExecutionProvider"])
     gen = torch.Generator().manual_seed(seed)
@@ -100,6 +100,18 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
                 if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
                     raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
                 worst = max(worst, float(np.abs(out - ref).max()))
+    # a three-segment sequence decoded piece by piece with the state refresh (umcvae.state_refresh)
+    from umcvae.evaluate.sequence_ops import schedule, segment_clock
+    frames, transition = [30, 30, 20], 8
+    z = torch.randn(2, latent_dim, generator=gen).numpy()
+    rows = np.concatenate((1 + 0.3 * torch.randn(2, 3, latent_dim, generator=gen).numpy(),
+                           0.3 * torch.randn(2, 3, latent_dim, generator=gen).numpy()), axis=2).astype(np.float32)
+    film = np.stack([schedule(r, frames, transition, "linear") for r in rows])
+    clock = segment_clock(frames, transition, "linear")
+    layers = state_shape_of(decoder)
+    ref = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition, layers)
+    out = refreshed_pass(onnx_step(session), z, rows, film, clock, frames, transition, layers)
+    worst = max(worst, float(np.abs(out - ref).max()))
     if worst > PARITY_TOLERANCE:
         raise RuntimeError(f"ONNX decoder differs from torch by {worst:.2e} > {PARITY_TOLERANCE}")
     return worst
@@ -159,8 +171,15 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                                  "detail": "per-frame schedule: one row per output frame (a clip repeats one row)"},
                        "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]},
                        "clock": {"dtype": "float32", "shape": ["T", 3],
-                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions; a cyclic action restarts it (see clock)"}},
+                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions; a cyclic action restarts it (see clock)"},
+                       "state": {"dtype": "float32", "shape": [cfg.decoder_gru_layers, "B", cfg.decoder_hidden],
+                                 "detail": "the GRUs' state to start from, mixed as (1 - pull) state + pull start_state(state_z); a clip: zeros"},
+                       "state_z": {"dtype": "float32", "shape": ["B", cfg.latent_dim],
+                                   "detail": "the modulated latent z' = gamma * z + beta whose start state the GRUs are pulled toward; a clip: its first frame's"},
+                       "pull": {"dtype": "float32", "shape": [1], "detail": "a clip: 1; see state_refresh"}},
             "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
+            "state_output": {"name": "state_out", "dtype": "float32", "shape": [cfg.decoder_gru_layers, "B", cfg.decoder_hidden],
+                             "detail": "each GRU's state after the last frame: the next piece's state"},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
         },
         "film_bank": {
@@ -179,6 +198,10 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                   "t restarts every restart_every frames, blended from t to the restarted t over crossfade frames, "
                   "as between a sequence's segments (inside a sequence: only in a cyclic action's segment, outside its "
                   "transitions); the other actions keep t = 0..T-1 (umcvae.decoder_clock, web/generator/clock.ts)"},
+        "state_refresh": {**STATE_REFRESH, "detail": "a sequence decodes each transition's frames one at a time, "
+                          "each from the state the frame before left pulled toward the next segment's start state by "
+                          "f = 1 - (1 - fraction)^(1/n) for an n-frame transition, the frames between in one piece "
+                          "(umcvae.state_refresh, web/generator/stateRefresh.ts)"},
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),

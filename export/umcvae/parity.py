@@ -7,7 +7,9 @@ B in {1, 8} (z ~ N(0, I), gamma and beta from random locomotion entries of the F
 foot lock engages), one case more whose decoder clock restarts halfway (`<name>.clock.f32`, a two-segment
 sequence's clock: umcvae.evaluate.sequence_ops.segment_clock), `<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after
 umcvae.foot_lock with the manifest's settings), for the case with a clock `<name>.root_continued.f32` (the root's
-6D rotation and translation [B, T, 9] after umcvae.root_continuation), and `index.json` listing them. pytest checks
+6D rotation and translation [B, T, 9] after umcvae.root_continuation), and `index.json` listing them;
+`sequence.json` describes one more golden, a three-segment sequence (B = 2) decoded piece by piece with
+the state refresh and its root continued (umcvae.state_refresh): `sequence.{z,rows,clock,motion}.f32`. pytest checks
 onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
 web/body/footLock.ts against the same files; rerun after every re-export.
 """
@@ -22,12 +24,13 @@ from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.evaluate.dynamics import LOCOMOTION
-from umcvae.evaluate.sequence_ops import segment_clock
+from umcvae.evaluate.sequence_ops import schedule, segment_clock
 from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.motion_joints import JointsFromPoses
 from umcvae.root_continuation import continue_root
 from umcvae.skeleton import TRANSLATION_SLICE
+from umcvae.state_refresh import STATE_REFRESH, refreshed_pass, torch_step
 
 
 def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: str = "public/models/body.glb",
@@ -72,7 +75,33 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
             root = np.concatenate((carried[..., 0:6], carried[..., TRANSLATION_SLICE]), axis=-1)
             atomic_write_bytes(os.path.join(out, file), root.astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "index.json"), index)
+    write_sequence_fixture(model.decoder, film[steps].numpy(), out, decoder_onnx, gen)
     return index
+
+
+SEQUENCE = {"frames": [30, 30, 20], "transition": 8, "easing": "linear"}
+
+
+def write_sequence_fixture(decoder, rows_pool: np.ndarray, out: str, decoder_onnx: str, gen: torch.Generator) -> dict:
+    """The state refresh's golden: z [2, D], each segment's FiLM row [2, 3, 2D] (bank rows), the
+    segments' clock [T, 3] and the motion [2, T, 147] of umcvae.state_refresh with the shipped
+    fraction, its root continued (as the page's decodeRefreshed returns it)."""
+    frames, transition, easing = SEQUENCE["frames"], SEQUENCE["transition"], SEQUENCE["easing"]
+    dim = rows_pool.shape[1] // 2
+    z = torch.randn(2, dim, generator=gen).numpy()
+    rows = rows_pool[torch.randint(len(rows_pool), (2, len(frames)), generator=gen).numpy()].astype(np.float32)
+    film = np.stack([schedule(r, frames, transition, easing) for r in rows])
+    clock = segment_clock(frames, transition, easing)
+    raw = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition,
+                         (len(decoder.grus), decoder.grus[0].hidden_size), STATE_REFRESH["fraction"])
+    motion = continue_root(raw, clock)
+    entry = {**SEQUENCE, "B": 2, "T": int(sum(frames)), "fraction": STATE_REFRESH["fraction"],
+             "decoder_sha256": sha256_file(decoder_onnx)}
+    for key, tensor in (("z", z), ("rows", rows), ("clock", clock), ("motion", motion)):
+        entry[key] = file = f"sequence.{key}.f32"
+        atomic_write_bytes(os.path.join(out, file), np.ascontiguousarray(tensor).astype("<f4").tobytes())
+    atomic_write_json(os.path.join(out, "sequence.json"), entry)
+    return entry
 
 
 @command

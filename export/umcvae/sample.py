@@ -189,32 +189,35 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
     (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
-    default) and the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments), one random
-    bank entry per segment and one z per sample."""
+    default), the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments) and the
+    state refresh over the transitions (umcvae.state_refresh), one random bank entry per segment and
+    one z per sample: what the page decodes."""
     from umcvae.evaluate.sequence_ops import schedule, sequence_clock
+    from umcvae.state_refresh import STATE_REFRESH, refreshed_pass, torch_step
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
     rng = np.random.default_rng(seed)
     d = model.cfg.latent_dim
     z = torch.randn(n, d, generator=torch.Generator().manual_seed(seed))
-    films = []
+    rows = []
     for _ in range(n):
-        rows = [rng.choice(np.flatnonzero(bank["action"] == names.index(a))) for a, _ in segments]
-        films.append(schedule(np.asarray(bank["film"][rows], dtype=np.float32), frames, transition, "linear"))
-    film = torch.from_numpy(np.stack(films))
+        rows.append(np.asarray(bank["film"][[rng.choice(np.flatnonzero(bank["action"] == names.index(a)))
+                                             for a, _ in segments]], dtype=np.float32))
+    rows = np.stack(rows)
+    film = np.stack([schedule(r, frames, transition, "linear") for r in rows])
     settings = clock_settings(names)
     cyclic = cyclic_ids(settings, names)
     clock = sequence_clock(frames, transition, "linear", [names.index(a) in cyclic for a, _ in segments], settings)
-    with torch.no_grad():
-        motion = continue_root(model.decoder(z, film[..., :d], film[..., d:], length_tensor(sum(frames)),
-                                             torch.from_numpy(clock)).numpy(), clock)
+    shape = (len(model.decoder.grus), model.decoder.grus[0].hidden_size)
+    motion = continue_root(refreshed_pass(torch_step(model.decoder), z.numpy(), rows, film, clock, frames, transition,
+                                          shape, STATE_REFRESH["fraction"]), clock)
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
     labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
               for i in range(n)]
-    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} in one pass ({transition}-frame transitions, seed {seed})",
+    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} ({transition}-frame transitions, state refreshed, seed {seed})",
                    labels, columns=12, column_labels=lambda f: f"{f}: {segment_of(f)}")
 
 

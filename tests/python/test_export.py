@@ -72,6 +72,33 @@ def test_onnxruntime_matches_torch_goldens():
         assert np.abs(out - load(c["motion"], (b, t, 147))).max() <= 1e-4, c["name"]
 
 
+def test_state_refresh_golden_matches_onnxruntime_and_torch():
+    """sequence.json: a three-segment sequence decoded in pieces with the state refresh (umcvae.state_refresh),
+    through decoder.onnx and through the checkpoint's decoder, against the committed golden."""
+    import onnxruntime as ort
+
+    from umcvae.model import model_from_checkpoint
+    from umcvae.evaluate.sequence_ops import schedule
+    from umcvae.root_continuation import continue_root
+    from umcvae.state_refresh import onnx_step, refreshed_pass, torch_step
+    with open(os.path.join(PARITY, "sequence.json")) as f:
+        c = json.load(f)
+    decoder = os.path.join(MODELS, "decoder.onnx")
+    assert c["decoder_sha256"] == sha256_file(decoder), "parity fixtures are stale: run `python -m umcvae.parity`"
+    manifest = json.load(open(os.path.join(MODELS, "manifest.json")))
+    assert c["fraction"] == manifest["state_refresh"]["fraction"]
+    load = lambda name, shape: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape)
+    b, t, s = c["B"], c["T"], len(c["frames"])
+    z, rows, clock, want = load(c["z"], (b, 256)), load(c["rows"], (b, s, 512)), load(c["clock"], (t, 3)), load(c["motion"], (b, t, 147))
+    film = np.stack([schedule(r, c["frames"], c["transition"], c["easing"]) for r in rows])
+    session = ort.InferenceSession(decoder, providers=["CPUExecutionProvider"])
+    model, _ = model_from_checkpoint(os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt"))
+    shape = tuple(manifest["decoder"]["inputs"]["state"]["shape"][i] for i in (0, 2))
+    for step in (onnx_step(session), torch_step(model.decoder)):
+        got = continue_root(refreshed_pass(step, z, rows, film, clock, c["frames"], c["transition"], shape, c["fraction"]), clock)
+        assert np.abs(got - want).max() <= 1e-4
+
+
 def test_torch_checkpoint_reproduces_goldens():
     import torch
 

@@ -3,8 +3,10 @@
  * as per-frame schedules [B, T, latent_dim] (a decoder exported before schedules existed takes
  * [B, latent_dim]; the manifest says which) float32, and clock [T, 3] float32 (each frame's time
  * encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), a sequence's
- * comes from schedule.ts's segmentClock); output [B, T, channels] float32 (names from the manifest). A batch with one (gamma, beta) row per sample is repeated over
- * its frames when the decoder takes schedules.
+ * comes from schedule.ts's segmentClock), and where the GRUs start: state [L, B, H], state_z [B, latent_dim],
+ * pull [1] ((1 - pull) state + pull start_state(state_z); a clip: zeros, its first frame's z', 1);
+ * outputs [B, T, channels] and the GRUs' last state [L, B, H] float32 (names from the manifest). A
+ * batch with one (gamma, beta) row per sample is repeated over its frames when the decoder takes schedules.
  * The runtime module is passed in, so the same code runs in the worker (onnxruntime-web, wasm)
  * and in Node tests.
  */
@@ -48,6 +50,25 @@ export function repeatOverFrames(rows: Float32Array, batch: number, frames: numb
   return out;
 }
 
+/** Where a piece's GRUs start: (1 - pull) state + pull start_state(stateZ). */
+export interface PieceStart {
+  /** [layers, B, hidden] */
+  readonly state: Float32Array;
+  /** the modulated latent z' [B, latent_dim] whose start state the GRUs are pulled toward */
+  readonly stateZ: Float32Array;
+  readonly pull: number;
+}
+
+/** A clip's start: zeros, pulled all the way to the start state of its first frame's z'. */
+function clipStart(batch: DecoderBatch, d: number, perFrame: boolean, layers: number, hidden: number): PieceStart {
+  const stateZ = new Float32Array(batch.batch * d);
+  for (let b = 0; b < batch.batch; b++) {
+    const o = perFrame ? b * batch.length * d : b * d;
+    for (let j = 0; j < d; j++) stateZ[b * d + j] = (batch.gamma[o + j] as number) * (batch.z[b * d + j] as number) + (batch.beta[o + j] as number);
+  }
+  return { state: new Float32Array(layers * batch.batch * hidden), stateZ, pull: 1 };
+}
+
 export class Decoder {
   private constructor(
     private readonly ort: Ort,
@@ -81,8 +102,26 @@ export class Decoder {
     return this.manifest.decoder.inputs.gamma?.shape.length === 3;
   }
 
-  /** Decodes one batch in a single session run. */
+  /** The GRU state's [layers, hidden] (the state input is [layers, B, hidden]). */
+  get stateShape(): readonly [number, number] {
+    const shape = this.manifest.decoder.inputs.state?.shape ?? [];
+    return [shape[0] as number, shape[2] as number];
+  }
+
+  /** Decodes one batch in a single session run, the root carried across the clock's blends. */
   async run(batch: DecoderBatch): Promise<MotionTensor> {
+    const { motion } = await this.runPiece(batch);
+    // the root carried across the clock's blends (a sequence's transitions, a cyclic clip's restarts)
+    if (this.manifest.pose.rot6d === 'columns') continueRoot(motion.data, motion.dims, batch.clock ?? clipClock(batch.length), this.manifest.skeleton.joints.length);
+    return motion;
+  }
+
+  /**
+   * One session run, the motion as decoded (no root continuation) and the GRUs' state after its
+   * last frame. The GRUs start from (1 - pull) state + pull start_state(stateZ); without `start`,
+   * a clip's start: zeros, the first frame's z' = gamma * z + beta, pull 1.
+   */
+  async runPiece(batch: DecoderBatch, start?: PieceStart): Promise<{ motion: MotionTensor; state: Float32Array }> {
     const d = this.manifest.decoder.latent_dim;
     const { Tensor } = this.ort;
     const perFrame = batch.gamma.length === batch.batch * batch.length * d;
@@ -95,11 +134,19 @@ export class Decoder {
         : new Tensor('float32', rows, [batch.batch, d]);
     const clock = batch.clock ?? clipClock(batch.length);
     if (clock.length !== batch.length * 3) throw new GenerationError('bad-request', `the clock has ${clock.length / 3} frames, the batch ${batch.length}`);
+    const [layers, hidden] = this.stateShape;
+    const from = start ?? clipStart(batch, d, perFrame, layers, hidden);
+    if (from.state.length !== layers * batch.batch * hidden || from.stateZ.length !== batch.batch * d) {
+      throw new GenerationError('bad-request', `the GRU state must be [${layers}, ${batch.batch}, ${hidden}] and state_z [${batch.batch}, ${d}]`);
+    }
     const feeds = {
       z: new Tensor('float32', batch.z, [batch.batch, d]),
       gamma: film(batch.gamma),
       beta: film(batch.beta),
       clock: new Tensor('float32', clock, [batch.length, 3]),
+      state: new Tensor('float32', from.state, [layers, batch.batch, hidden]),
+      state_z: new Tensor('float32', from.stateZ, [batch.batch, d]),
+      pull: new Tensor('float32', new Float32Array([from.pull]), [1]),
     };
     let out: OrtModule.InferenceSession.OnnxValueMapType;
     try {
@@ -116,6 +163,10 @@ export class Decoder {
         `the decoder returned ${tensor?.type ?? 'nothing'} [${dims.join(', ')}], expected float32 [${batch.batch}, ${batch.length}, ${channels}]`,
       );
     }
+    const stateOut = out[this.manifest.decoder.state_output.name];
+    if (!stateOut || stateOut.type !== 'float32' || (stateOut.data as Float32Array).length !== layers * batch.batch * hidden) {
+      throw new GenerationError('inference-failed', `the decoder returned no GRU state ${this.manifest.decoder.state_output.name} [${layers}, ${batch.batch}, ${hidden}]`);
+    }
     const data = tensor.data as Float32Array;
     for (let i = 0; i < data.length; i++) {
       if (!Number.isFinite(data[i] as number)) throw new GenerationError('inference-failed', 'the decoder produced a non-finite value');
@@ -124,9 +175,7 @@ export class Decoder {
     // an output that owns its whole buffer (onnxruntime-web's usual) goes as it is.
     const owned = data.byteOffset === 0 && data.byteLength === data.buffer.byteLength && data.buffer instanceof ArrayBuffer;
     const motion: MotionTensor = { dims: [batch.batch, batch.length, channels], data: owned ? data : new Float32Array(data) };
-    // the root carried across the clock's blends (a sequence's transitions, a cyclic clip's restarts)
-    if (this.manifest.pose.rot6d === 'columns') continueRoot(motion.data, motion.dims, clock, this.manifest.skeleton.joints.length);
-    return motion;
+    return { motion, state: new Float32Array(stateOut.data as Float32Array) };
   }
 
   async release(): Promise<void> {

@@ -46,6 +46,8 @@ export interface Manifest {
     readonly opset?: number;
     readonly inputs: Readonly<Record<string, { readonly dtype: string; readonly shape: readonly (string | number)[] }>>;
     readonly output: { readonly name: string; readonly dtype: string; readonly shape: readonly (string | number)[] };
+    /** each GRU's state after the last frame [L, B, H] (the next piece's `state` input) */
+    readonly state_output: { readonly name: string; readonly dtype: string; readonly shape: readonly (string | number)[] };
     readonly latent_dim: number;
     readonly length_range: readonly [number, number];
     readonly train_length?: number;
@@ -63,6 +65,8 @@ export interface Manifest {
   readonly foot_lock?: FootLockSettings;
   /** the cyclic actions' restarting clock (web/generator/clock); absent: t = 0..T-1 for every clip */
   readonly clock?: ClockSettings;
+  /** a sequence's transitions stepped frame by frame, the GRU state pulled toward the next segment (web/generator/stateRefresh); absent: the state carried as it is */
+  readonly state_refresh?: { readonly fraction: number };
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
@@ -90,7 +94,7 @@ export interface FootLockSettings {
 }
 
 /** Input names the decoder graph must take (docs/architecture.md). */
-export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'clock'] as const;
+export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'clock', 'state', 'state_z', 'pull'] as const;
 
 function fail(field: string, why: string): never {
   throw new GenerationError('manifest-invalid', `manifest.json: ${field} ${why}`);
@@ -179,6 +183,11 @@ export function validateManifest(json: unknown): Manifest {
   for (const name of DECODER_INPUTS) obj(inputs[name], `decoder.inputs.${name}`);
   const output = obj(dec.output, 'decoder.output');
   str(output.name, 'decoder.output.name');
+  str(obj(dec.state_output, 'decoder.state_output').name, 'decoder.state_output.name');
+  const stateShape = arr(obj(inputs.state, 'decoder.inputs.state').shape, 'decoder.inputs.state.shape');
+  if (stateShape.length !== 3) fail('decoder.inputs.state.shape', 'must be [layers, "B", hidden]');
+  int(stateShape[0], 'decoder.inputs.state.shape[0]', 1);
+  int(stateShape[2], 'decoder.inputs.state.shape[2]', 1);
   const latentDim = int(dec.latent_dim, 'decoder.latent_dim', 1);
   const range = arr(dec.length_range, 'decoder.length_range');
   if (range.length !== 2) fail('decoder.length_range', 'must be [min, max]');
@@ -228,6 +237,11 @@ export function validateManifest(json: unknown): Manifest {
     arr(c.cyclic_actions, 'clock.cyclic_actions').forEach((a, i) => {
       if (!names.includes(str(a, `clock.cyclic_actions[${i}]`))) fail(`clock.cyclic_actions[${i}]`, `"${String(a)}" is not an action of this model`);
     });
+  }
+
+  if (m.state_refresh !== undefined) {
+    const f = obj(m.state_refresh, 'state_refresh').fraction;
+    if (typeof f !== 'number' || !(f >= 0 && f <= 1)) fail('state_refresh.fraction', 'must be a number in [0, 1]');
   }
 
   const files = obj(m.files, 'files');

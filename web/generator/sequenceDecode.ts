@@ -1,7 +1,8 @@
 /**
- * Decoding a sequence request: one decoder run with per-frame schedules when the decoder takes
- * them (schedule.ts), else each segment decoded alone and the parts joined (stitch.ts), so a
- * decoder.onnx exported before schedules existed still plays a sequence.
+ * Decoding a sequence request: the per-frame schedules (schedule.ts) decoded in pieces with the
+ * state refresh over the transitions when the manifest asks for it (stateRefresh.ts), else in one
+ * decoder run; a decoder that takes no schedules decodes each segment alone and the parts are
+ * joined (stitch.ts).
  */
 import type { FilmBank } from './bank';
 import type { MotionTensor } from './decoder';
@@ -9,9 +10,10 @@ import type { Manifest } from './manifest';
 import { latentFromSeed } from './prng';
 import type { DecoderBatch, GenerateRequest, SampleInfo } from './request';
 import { planSequence, segmentEntries, sequenceRecord, validateSequenceRequest } from './schedule';
+import { decodeRefreshed, type PieceDecoder } from './stateRefresh';
 import { stitchSegments } from './stitch';
 
-export interface SequenceDecoder {
+export interface SequenceDecoder extends Partial<PieceDecoder> {
   readonly takesSchedules: boolean;
   run(batch: DecoderBatch): Promise<MotionTensor>;
 }
@@ -30,7 +32,11 @@ export async function decodeSequence(decoder: SequenceDecoder, manifest: Manifes
   if (decoder.takesSchedules) {
     const batch = planSequence(manifest, bank, req);
     const planMs = performance.now() - t0;
-    return { motion: await decoder.run(batch), samples: batch.samples, planMs, mode: 'schedule' };
+    const fraction = manifest.state_refresh?.fraction ?? 0;
+    const motion = fraction > 0 && decoder.runPiece && decoder.stateShape
+      ? await decodeRefreshed(decoder as PieceDecoder, manifest, bank, batch, fraction)
+      : await decoder.run(batch);
+    return { motion, samples: batch.samples, planMs, mode: 'schedule' };
   }
   const seq = validateSequenceRequest(manifest, req);
   const entries = segmentEntries(manifest, req, seq);

@@ -8,13 +8,14 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with linear
-(the page's default) and with eased (smoothstep) transitions, each segment's time encoding counted from its own first
+(the page's default) transitions, each segment's time encoding counted from its own first
 frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock),
 restarted inside a cyclic action's segment (umcvae.decoder_clock; segments decoded alone: their
-clip clock), the root carried across every blend of the clock (umcvae.root_continuation): what
-the page does; the linear schedule
-with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows after the
-first segment); and the baseline: segments decoded alone over their
+clip clock), the root carried across every blend of the clock (umcvae.root_continuation) and the
+GRU state refreshed over each transition (umcvae.state_refresh): what the page does; the same with
+the state carried as it is (one pass); eased (smoothstep) transitions with the refresh; the linear
+schedule with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows
+after the first segment), state carried; and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the
 root re-based to continue where the motion so far is, heading included (sequence_ops.crossfade).
 
@@ -37,16 +38,21 @@ from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
 from umcvae.decoder_clock import clip_clock_for
 from umcvae.root_continuation import continue_root
+from umcvae.state_refresh import STATE_REFRESH, onnx_step, refreshed_pass, torch_step
 from umcvae.evaluate.sequence_ops import (crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans,
                                           sequence_clock)
 
 CLOCKS = ("segments", "one")
-METHODS = (("schedule", "linear", "segments"), ("schedule", "smooth", "segments"), ("schedule", "linear", "one"),
-           ("crossfade", "smooth", "segments"))
-LABELS = {("schedule", "linear", "segments"): "one pass, schedule (linear: the page's)",
-          ("schedule", "smooth", "segments"): "one pass, schedule (eased)",
-          ("schedule", "linear", "one"): "one pass (linear), one clock",
-          ("crossfade", "smooth", "segments"): "alone + cross-fade (baseline)"}
+REFRESH = STATE_REFRESH["fraction"]
+# (kind, easing, clock, state refresh fraction)
+METHODS = (("schedule", "linear", "segments", REFRESH), ("schedule", "linear", "segments", 0.0),
+           ("schedule", "smooth", "segments", REFRESH), ("schedule", "linear", "one", 0.0),
+           ("crossfade", "smooth", "segments", 0.0))
+LABELS = {METHODS[0]: "one pass, linear, state refresh (the page's)",
+          METHODS[1]: "one pass, linear, state carried",
+          METHODS[2]: "one pass, eased, state refresh",
+          METHODS[3]: "one pass, linear, one clock, state carried",
+          METHODS[4]: "alone + cross-fade (baseline)"}
 
 
 class SequenceDecoder:
@@ -72,28 +78,38 @@ class SequenceDecoder:
         return action is not None and int(action) in getattr(self.gen, "cyclic", ())
 
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
-                 clock: str = "segments", actions=None) -> np.ndarray:
+                 clock: str = "segments", actions=None, refresh: float = REFRESH) -> np.ndarray:
         """clock "segments": each segment's time encoding from its own first frame, restarted inside
         the segments of cyclic `actions` (what the page does); "one": one clock over the whole
-        sequence (t = 0..T-1)."""
+        sequence (t = 0..T-1). refresh: the share of the GRU state pulled toward the next segment's
+        start state over each transition (umcvae.state_refresh; 0: the state carried as it is)."""
         from umcvae.model import length_tensor
-        from umcvae.onnx_feeds import decoder_feeds, takes_schedules
+        from umcvae.onnx_feeds import decoder_feeds, state_input_shape, takes_schedules
         if clock not in CLOCKS:
             raise ValueError(f"clock must be one of {CLOCKS}, got {clock!r}")
         film = schedule(rows, frames, transition, easing)[None]
         times = (sequence_clock(frames, transition, easing, None if actions is None else [self.restarts(a) for a in actions],
                                 getattr(self.gen, "clock", None))
                  if clock == "segments" else segment_clock([film.shape[1]], 0, easing))
-        if hasattr(self.gen, "session"):
-            if not takes_schedules(self.gen.session):
-                raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
+        onnx = hasattr(self.gen, "session")
+        if onnx and not takes_schedules(self.gen.session):
+            raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
+        if refresh > 0:
+            decoder = None if onnx else self.gen.model.decoder
+            step = onnx_step(self.gen.session) if onnx else torch_step(decoder)
+            shape = state_input_shape(self.gen.session) if onnx else (len(decoder.grus), decoder.grus[0].hidden_size)
+            if shape is None:
+                raise ValueError("this decoder.onnx takes no GRU state: re-export it with python -m umcvae.export")
+            out = refreshed_pass(step, z[None], rows[None], film, times, frames, transition, shape, refresh)
+        elif onnx:
             feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1], times)
-            return continue_root(self.gen.session.run(["motion"], feeds)[0], times)[0]
-        film = self.torch.from_numpy(film)
-        with self.torch.no_grad():
-            out = self.gen.model.decoder(self.torch.from_numpy(z[None]), film[..., :self.d], film[..., self.d:],
-                                         length_tensor(film.shape[1]), self.torch.from_numpy(times))
-        return continue_root(out.numpy(), times)[0]
+            out = self.gen.session.run(["motion"], feeds)[0]
+        else:
+            f = self.torch.from_numpy(film)
+            with self.torch.no_grad():
+                out = self.gen.model.decoder(self.torch.from_numpy(z[None]), f[..., :self.d], f[..., self.d:],
+                                             length_tensor(film.shape[1]), self.torch.from_numpy(times)).numpy()
+        return continue_root(out, times)[0]
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
         """One segment as a clip of its own, on the page's clip clock for its action."""
@@ -170,12 +186,12 @@ def real_reference(data: str, joints_fn, win: int, rng: np.random.Generator, rec
 
 
 def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, win, recognizer, names, real) -> dict:
-    kind, easing, clock = method
+    kind, easing, clock, refresh = method
     ratios, peaks, areas, dists, inside, windows, labels = [], [], [], [], [], [], []
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"]) if kind == "schedule"
+        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"], refresh) if kind == "schedule"
                 else dec.crossfaded(s["z"], rows, s["frames"], transition, easing, s["actions"]))
         joints = joints_fn(pose)
         ratios.append(sm.rotation_ratio(pose_rotations(pose), s["frames"], transition))
@@ -187,7 +203,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
         inside.append(rest)
         windows += middle_windows(joints_fn, pose, s["frames"], win)
         labels += s["actions"]
-    out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock,
+    out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock, "refresh": refresh,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
            "peak_jerk": float(np.mean(peaks)), "auj": float(np.mean(areas)),
            "transition_distance_cm": float(np.mean(dists)), "inside_step_cm": float(np.mean(inside))}
@@ -196,13 +212,13 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
 
 
 def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recognizer, names, real) -> list[dict]:
-    """Per position in the long sequences: one pass (segment clocks, and one clock) vs the same
-    segments alone."""
-    per = {"one_pass": {}, "one_clock": {}, "alone": {}}
+    """Per position in the long sequences: one pass (segment clocks with the state refresh, the state
+    carried, and one clock) vs the same segments alone."""
+    per = {"one_pass": {}, "carried": {}, "one_clock": {}, "alone": {}}
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        for key, clock in (("one_pass", "segments"), ("one_clock", "one")):
-            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"])
+        for key, clock, refresh in (("one_pass", "segments", REFRESH), ("carried", "segments", 0.0), ("one_clock", "one", 0.0)):
+            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"], refresh)
             for k, w in enumerate(middle_windows(joints_fn, pose, s["frames"], win)):
                 per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
@@ -244,11 +260,12 @@ def markdown(result: dict) -> str:
     line("foot skating / real", lambda r: fmt(r.get("skating_over_real")), "1")
     pos = result.get("positions") or []
     if pos:
-        keys = [k for k in ("one_pass", "one_clock", "alone") if k in pos[0]]
-        names = {"one_pass": "one pass", "one_clock": "one pass, one clock", "alone": "alone"}
+        keys = [k for k in ("one_pass", "carried", "one_clock", "alone") if k in pos[0]]
+        names = {"one_pass": "one pass", "carried": "state carried", "one_clock": "one clock", "alone": "alone"}
         lines += ["", f"Quality by a segment's position in {p['long_sequences']} sequences of {p['long_segments']} x "
-                  f"{p['long_frames']} frames, one pass (each segment's clock from its first frame; and one clock over "
-                  "the sequence), next to the same segments decoded alone:", "",
+                  f"{p['long_frames']} frames, one pass (each segment's clock from its first frame, the state refreshed "
+                  "over the transitions; the state carried as it is; one clock over the sequence, state carried), next "
+                  "to the same segments decoded alone:", "",
                   "| position (first frame) | " + " | ".join(f"accuracy, {names[k]}" for k in keys) + " | "
                   + " | ".join(f"limb speed / real, {names[k]}" for k in keys) + " |", "|---" * (1 + 2 * len(keys)) + "|"]
         for r in pos:

@@ -77,24 +77,37 @@ class TemporalDecoder(nn.Module):
                          clock: torch.Tensor | None = None) -> torch.Tensor:
         """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
         latent reinforcement)."""
+        first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
+        return self.decode_from_state(z_mod, z, length, clock, self.start_state(first))[0]
+
+    def start_state(self, z_mod: torch.Tensor) -> torch.Tensor | None:
+        """z' [B, D] -> the GRUs' state a clip starts from, [layers, B, H] (None without
+        decoder_initial_state: zeros)."""
+        if self.initial_state is None:
+            return None
+        return torch.tanh(self.initial_state(z_mod)).reshape(z_mod.shape[0], len(self.grus), -1).transpose(0, 1)
+
+    def decode_from_state(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
+                          clock: torch.Tensor | None, state: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
+        """As decode_modulated, the GRUs starting from `state` [layers, B, H] (None: zeros) ->
+        (motion [B, T, 147], each GRU's state after the last frame [layers, B, H]): decoding a
+        motion in consecutive pieces, each from the state the previous one left, gives the motion of
+        one pass (a sequence's state refresh steps its transitions this way, umcvae.state_refresh)."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
         te = self.time_encoding(length, clock)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
         if self.input_mlp is not None:
             h = self.input_mlp(h)
-        h0 = None
-        if self.initial_state is not None:  # [layers, B, H], from the first frame's z'
-            first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
-            h0 = torch.tanh(self.initial_state(first)).reshape(z.shape[0], len(self.grus), -1).transpose(0, 1)
+        last = []
         for i, gru in enumerate(self.grus):
             x = self.norms[i](h) if self.residual else h
             if i > 0 and self.latent_reinforcement:
                 x = x + z[:, None, :]
-            y, _ = gru(x, None if h0 is None else h0[i:i + 1].contiguous())
+            y, h_n = gru(x, None if state is None else state[i:i + 1].contiguous())
+            last.append(h_n)
             h = h + y if self.residual else y
-        return self.to_pose(h)
-
+        return self.to_pose(h), torch.cat(last, 0)
 
 def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
     """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""

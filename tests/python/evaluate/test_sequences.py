@@ -116,17 +116,19 @@ def test_command_on_a_tiny_case(tiny, capsys):
             "--md", str(d / "sequences.md"), "--json", str(d / "sequences.json")]
     assert main(argv) == 0
     result = json.loads((d / "sequences.json").read_text())
-    assert [m["method"] for m in result["methods"]] == ["one pass, schedule (linear: the page's)", "one pass, schedule (eased)",
-                                                         "one pass (linear), one clock", "alone + cross-fade (baseline)"]
-    assert [m["clock"] for m in result["methods"]] == ["segments", "segments", "one", "segments"]
+    assert [m["method"] for m in result["methods"]] == [
+        "one pass, linear, state refresh (the page's)", "one pass, linear, state carried", "one pass, eased, state refresh",
+        "one pass, linear, one clock, state carried", "alone + cross-fade (baseline)"]
+    assert [m["clock"] for m in result["methods"]] == ["segments", "segments", "segments", "one", "segments"]
+    assert [m["refresh"] for m in result["methods"]] == [0.5, 0.0, 0.5, 0.0, 0.0]
     for m in result["methods"]:
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
         assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
     assert result["real"]["jerk_reference"] > 0
     assert [p["position"] for p in result["positions"]] == [1, 2, 3]
-    assert all({"one_pass", "one_clock", "alone"} <= set(p) for p in result["positions"])
-    first = result["positions"][0]  # the first segment's clock is the same either way
-    assert first["one_pass"]["accuracy"] == first["one_clock"]["accuracy"]
+    assert all({"one_pass", "carried", "one_clock", "alone"} <= set(p) for p in result["positions"])
+    first = result["positions"][0]  # the first segment's clock and state are the same every way
+    assert first["one_pass"]["accuracy"] == first["one_clock"]["accuracy"] == first["carried"]["accuracy"]
     md = (d / "sequences.md").read_text()
     assert "Peak Jerk" in md and "alone + cross-fade (baseline)" in md and "| 3 (80) |" in md
     assert "Peak Jerk" in capsys.readouterr().out
