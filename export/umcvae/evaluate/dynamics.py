@@ -14,7 +14,11 @@ every generated row of the evaluation:
   counts a slow sway of the raised hand as much as a wave: a 0.5 Hz sway of 10 cm is 0 swings/s;
 - foot skating ratio (GMD / OmniControl's definition): the fraction of frame pairs in which a foot
   joint is below 5 cm in both frames and its horizontal speed, and that speed's 5-frame moving
-  average, both exceed 0.5 m/s; either foot counts.
+  average, both exceed 0.5 m/s; either foot counts. Heights are taken above each clip's lowest joint,
+  where HumanML3D (the data GMD's measure was written for) puts the floor: a clip whose feet sink
+  1-3 cm into the floor (the decoder's do; the page grounds every clip, web/viewer/motionClip.ts)
+  would otherwise count a swing foot as on the ground (docs/experiments.md, "What the skating
+  measure counts after the foot lock").
 """
 from __future__ import annotations
 
@@ -100,11 +104,13 @@ def wrist_swings(joints: np.ndarray, fps: float = FPS, dead_band: float = SWING_
 def skating_ratio(joints: np.ndarray, fps: float = FPS, height: float = SKATE_HEIGHT_M,
                   speed: float = SKATE_SPEED_MS, window: int = SKATE_WINDOW) -> np.ndarray:
     """[N, T, 24, 3] -> [N]: fraction of the T - 1 frame pairs in which a foot skates."""
-    feet = _check(joints)[:, :, [_J["left_foot"], _J["right_foot"]]]  # [N, T, 2, 3]
+    joints = _check(joints)
+    floor = joints[..., 1].min(axis=(1, 2))  # [N]: each clip's lowest joint
+    feet = joints[:, :, [_J["left_foot"], _J["right_foot"]]]  # [N, T, 2, 3]
     horizontal = np.linalg.norm(np.diff(feet[..., [0, 2]], axis=1), axis=-1) * fps  # [N, T-1, 2]
     kernel = np.ones(window) / window
     average = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="same"), 1, horizontal)
-    low = feet[..., 1] < height
+    low = feet[..., 1] - floor[:, None, None] < height
     contact = low[:, :-1] & low[:, 1:]
     skating = contact & (horizontal > speed) & (average > speed)
     return skating.any(axis=2).mean(axis=1)

@@ -73,7 +73,8 @@ def dynamics_table(rows: list[dict]) -> list[str]:
         return sum(vals) / len(vals) if vals else None
 
     lines = ["", "Dynamics (`umcvae.evaluate.dynamics`; ratio to real data in parentheses): limb speed relative to "
-             "the pelvis in cm per frame, alternating steps per second, the waving wrist's swings per second, foot skating ratio.", "",
+             "the pelvis in cm per frame, alternating steps per second, the waving wrist's swings per second, foot skating ratio "
+             "(foot heights above each clip's lowest joint, HumanML3D's floor).", "",
              "| model | " + " | ".join(g[0] for g in DYNAMICS_GROUPS) + " | foot skating % |",
              "| --- |" + " --- |" * (len(DYNAMICS_GROUPS) + 1)]
     for row in rows:

@@ -73,6 +73,16 @@ def test_skating_ratio_flags_a_foot_that_slides_on_the_floor_only():
     slow = body(frames)
     slow[0, :, J["left_foot"], 2] += np.arange(frames) * 0.3 / fps  # 0.3 m/s: under the threshold
     assert skating_ratio(slow)[0] == 0.0
+    # heights above the clip's lowest joint (HumanML3D's floor): sunk or floating, the same slide
+    for dy in (-0.03, 0.04):
+        moved = slide.copy()
+        moved[..., 1] += dy
+        assert skating_ratio(moved)[0] == skating_ratio(slide)[0]
+    # a foot 4 cm above the other (planted) one skates; 6 cm above it swings
+    for dy, skates in ((0.04, True), (0.06, False)):
+        raised = slide.copy()
+        raised[0, :, J["left_foot"], 1] = raised[0, :, J["right_foot"], 1] + dy
+        assert bool(skating_ratio(raised)[0] > 0.8) == skates
 
 
 def test_dynamics_per_action_and_ratios_to_real():
