@@ -14,9 +14,10 @@ every generated row of the evaluation:
   counts a slow sway of the raised hand as much as a wave: a 0.5 Hz sway of 10 cm is 0 swings/s;
 - foot skating ratio (GMD / OmniControl's definition): the fraction of frame pairs in which a foot
   joint is below 5 cm in both frames and its horizontal speed, and that speed's 5-frame moving
-  average, both exceed 0.5 m/s; either foot counts. Heights are taken above each clip's lowest joint,
-  where HumanML3D (the data GMD's measure was written for) puts the floor: a clip whose feet sink
-  1-3 cm into the floor (the decoder's do; the page grounds every clip, web/viewer/motionClip.ts)
+  average, both exceed 0.5 m/s; either foot counts. Heights are taken above each clip's lowest joint
+  (GMD's function takes them as given; HumanML3D's data, which it was written for, has each
+  sequence's floor at its lowest joint): the page grounds every clip that way
+  (web/viewer/motionClip.ts), and a clip whose feet sink 1-3 cm into the floor, as the decoder's do,
   would otherwise count a swing foot as on the ground (docs/experiments.md, "What the skating
   measure counts after the foot lock").
 """

@@ -74,7 +74,7 @@ def dynamics_table(rows: list[dict]) -> list[str]:
 
     lines = ["", "Dynamics (`umcvae.evaluate.dynamics`; ratio to real data in parentheses): limb speed relative to "
              "the pelvis in cm per frame, alternating steps per second, the waving wrist's swings per second, foot skating ratio "
-             "(foot heights above each clip's lowest joint, HumanML3D's floor).", "",
+             "(foot heights above each clip's lowest joint, as the page grounds each clip).", "",
              "| model | " + " | ".join(g[0] for g in DYNAMICS_GROUPS) + " | foot skating % |",
              "| --- |" + " --- |" * (len(DYNAMICS_GROUPS) + 1)]
     for row in rows:
