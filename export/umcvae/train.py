@@ -86,6 +86,7 @@ class Trainer:
         self.step, self.epoch, self.batch_index = 0, 0, 0
         self.elapsed_s, self.planned_steps, self.seconds_per_step = 0.0, None, None
         self.last_losses = None
+        self.carried = None  # the previous batch's final GRU states (train.carried_state_rate)
         if resume:
             self.restore(os.path.join(run_dir, "checkpoint.pt"))
         elif self.rank == 0:
@@ -103,6 +104,7 @@ class Trainer:
                 "rng": rng_state(), "last_losses": self.last_losses, "fps": 20,
                 "dataset_sha256": self.dataset_sha256, "train_clips": len(self.clips),
                 "action_names": self.clips.action_names, "style_names": self.clips.style_names,
+                **({"carried": self.carried} if self.carried is not None else {}),
                 **({"adversary": self.adversary.state_dict(), "adversary_optimizer": self.adversary_optimizer.state_dict()}
                    if self.adversary is not None else {})}
 
@@ -118,6 +120,7 @@ class Trainer:
         self.step, self.epoch, self.batch_index = s["step"], s["epoch"], s["batch_index"]
         self.elapsed_s, self.planned_steps = s["elapsed_s"], s["planned_steps"]
         self.seconds_per_step, self.last_losses = s["seconds_per_step"], s["last_losses"]
+        self.carried = s.get("carried")
         if self.adversary is not None and "adversary" in s:
             self.adversary.load_state_dict(s["adversary"])
             self.adversary_optimizer.load_state_dict(s["adversary_optimizer"])
@@ -148,6 +151,18 @@ class Trainer:
         self.batch_index += 1
         return motion, action
 
+    def carried_batch(self, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """(state, weight) for train.carried_state_rate: the previous batch's final GRU states,
+        each window given another's (rolled by one), weight w ~ U(0, 1) for the chosen windows and
+        0 for the rest (and for all of them while there is no previous batch of this size)."""
+        dec = self.model.decoder
+        weight = torch.rand(batch) * (torch.rand(batch) < self.cfg.train.carried_state_rate)
+        last = self.carried
+        if last is None or last.shape[1] != batch:
+            last = torch.zeros(len(dec.grus), batch, dec.grus[0].hidden_size)
+            weight = torch.zeros(batch)
+        return last.roll(1, dims=1), weight
+
     def train_step(self) -> dict:
         tc = self.cfg.train
         self.net.train()
@@ -160,7 +175,10 @@ class Trainer:
         # the first train.autoencoder_steps: a plain autoencoder (pose L2 only), the setting in which
         # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
         plain = self.step < tc.autoencoder_steps
-        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate)
+        carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
+        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried)
+        if carried is not None:
+            self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
                                 None if plain else self.vertex_body)
         backward = losses["total"]

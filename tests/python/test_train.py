@@ -309,3 +309,42 @@ def test_the_autoencoder_steps_train_on_pose_l2_alone_then_the_full_loss(dataset
     full = trainer.train_step()  # step 3: prior-z windows, KL, vertex loss and adversary
     assert {"vertex", "agnostic"} <= set(full) and full["total"] > full["pose"] + full["kl"] * 0.99
 
+
+
+def test_carried_state_windows_start_from_the_previous_batch_and_resume_exactly(dataset, tmp_path):
+    """train.carried_state_rate: after the autoencoder steps, windows start from a mix with another
+    window's final state of the previous batch; that state is in the run checkpoint, so --resume
+    continues the same run."""
+    cfg = small_config(dataset, max_steps=6, autoencoder_steps=2, carried_state_rate=1.0)
+    probe = Trainer(cfg, str(tmp_path / "probe"), quiet=True)
+    probe.train_step()
+    probe.train_step()
+    assert probe.carried is None  # the plain-autoencoder steps carry nothing
+    probe.train_step()
+    layers, hidden = len(probe.model.decoder.grus), probe.model.decoder.grus[0].hidden_size
+    assert probe.carried.shape == (layers, 4, hidden) and not probe.carried.requires_grad
+    state, weight = probe.carried_batch(4)
+    assert torch.equal(state, probe.carried.roll(1, dims=1)) and ((weight >= 0) & (weight < 1)).all()
+    full = Trainer(cfg, str(tmp_path / "full"), quiet=True)
+    full.fit()
+    part = Trainer(cfg, str(tmp_path / "part"), quiet=True)
+    part.fit(stop_at_step=4)
+    resumed = Trainer(cfg, str(tmp_path / "part"), resume=True, quiet=True)
+    assert torch.equal(resumed.carried, part.carried)
+    resumed.fit()
+    for name, p in full.model.state_dict().items():
+        assert torch.allclose(p, resumed.model.state_dict()[name], atol=1e-5), name
+
+
+def test_a_carried_state_of_weight_zero_is_the_decoder_itself():
+    from umcvae.model import UMCVAE
+    model = UMCVAE(ModelConfig(num_actions=3, aawe_node_channels=(6, 8, 6), gagcn_gating_hidden=16,
+                               aawe_temporal_channels=32, decoder_initial_state=True, decoder_gru_layers=2)).eval()
+    z, gamma, beta = torch.randn(3, 256), 1 + 0.2 * torch.randn(3, 256), 0.2 * torch.randn(3, 256)
+    from umcvae.model import length_tensor
+    with torch.no_grad():
+        plain = model.decoder(z, gamma, beta, length_tensor(20))
+        same, state = model.decoder.decode_carried(z, gamma, beta, length_tensor(20), torch.randn(2, 3, 256), torch.zeros(3))
+        moved, _ = model.decoder.decode_carried(z, gamma, beta, length_tensor(20), torch.randn(2, 3, 256), torch.ones(3))
+    assert torch.allclose(plain, same, atol=1e-6) and state.shape == (2, 3, 256)
+    assert (plain - moved).abs().max() > 1e-3

@@ -42,12 +42,16 @@ class UMCVAE(nn.Module):
             return self.film_generator(self.action_aware_encoder(motion, action))
         return self.action_bias(action)
 
-    def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0) -> dict:
+    def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
         draw from the prior N(0, I), so the decoder is trained on the inference path itself
         (prior z + the window's FiLM parameters) and must read the action from FiLM.
+        carried (training only): (state [layers, B, H], weight [B]): the GRUs start from
+        weight * state + (1 - weight) * their start state (train.carried_state_rate); the dict then
+        has "state", the GRUs' final state.
         """
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
@@ -56,9 +60,13 @@ class UMCVAE(nn.Module):
             from_prior = torch.rand(z.shape[0]) < prior_z_rate
             z = torch.where(from_prior[:, None], torch.randn_like(z), z)
         gamma, beta = self.modulation(motion, action)
-        recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
+        state = None
+        if carried is None:
+            recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
+        else:
+            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(motion.shape[1]), *carried)
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
-                "from_prior": from_prior}
+                "from_prior": from_prior, "state": state}
 
     @torch.no_grad()
     def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,

@@ -80,6 +80,17 @@ class TemporalDecoder(nn.Module):
         first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
         return self.decode_from_state(z_mod, z, length, clock, self.start_state(first))[0]
 
+    def decode_carried(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor, length: torch.Tensor,
+                       carried: torch.Tensor, weight: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Training (train.carried_state_rate): z, gamma, beta [B, D], the GRUs starting from
+        weight * carried + (1 - weight) * start_state(z') (carried [layers, B, H], weight [B]) ->
+        (motion [B, T, 147], the GRUs' final state [layers, B, H])."""
+        z_mod = film(z, gamma, beta)
+        start = self.start_state(z_mod)
+        start = torch.zeros_like(carried) if start is None else start
+        w = weight[None, :, None]
+        return self.decode_from_state(z_mod, z, length, None, w * carried + (1 - w) * start)
+
     def start_state(self, z_mod: torch.Tensor) -> torch.Tensor | None:
         """z' [B, D] -> the GRUs' state a clip starts from, [layers, B, H] (None without
         decoder_initial_state: zeros)."""

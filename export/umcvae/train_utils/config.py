@@ -57,6 +57,13 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
+    # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
+    # start their GRUs from w * (the final state of another window of the previous batch, detached)
+    # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
+    # decoder that recovers from a carried state holds a sequence's later segments (probe, fine-tune
+    # of the shipped model: 67.7% -> 88.0% per segment in one pass, seam jerk +30%;
+    # docs/experiments.md, "Why do a sequence's later segments lose their action?"). 0: off.
+    carried_state_rate: float = 0.0
     # The first N steps train a plain autoencoder: pose L2 only (no KL, vertex loss, prior-z windows
     # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
     # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
@@ -83,8 +90,9 @@ class TrainConfig:
                      "warmup_steps", "lr_hold_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
-        if not 0 <= self.prior_z_rate <= 1:
-            raise ValueError(f"train.prior_z_rate must be in [0, 1], got {self.prior_z_rate}")
+        for name in ("prior_z_rate", "carried_state_rate"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"train.{name} must be in [0, 1], got {getattr(self, name)}")
         if self.prior_loss not in ("l2", "spectrum"):
             raise ValueError(f"train.prior_loss must be \"l2\" or \"spectrum\", got {self.prior_loss!r}")
         if not 0 <= self.min_lr_ratio <= 1:
