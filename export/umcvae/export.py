@@ -25,6 +25,7 @@ from umcvae.decoder_clock import clock_settings, plain_clock, restart_clock
 from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
+from umcvae.seam_smoothing import SEAM_SMOOTHING
 from umcvae.state_refresh import STATE_REFRESH, StatefulDecoder, onnx_step, refreshed_pass, torch_step
 
 DECODER_FILE = "decoder.onnx"
@@ -42,16 +43,11 @@ BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny pa
                "code Apache-2.0), re-rigged to SMPL's 24 joints by umcvae.body.build")
 
 
-def state_shape_of(decoder: torch.nn.Module) -> tuple[int, int]:
-    """The GRU state's (layers, hidden) of a TemporalDecoder: the graph's state input is [layers, B, hidden]."""
-    return len(decoder.grus), decoder.grus[0].hidden_size
-
-
 def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
     decoder.eval()
     frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D], the clock as [T, 3]
-    layers, hidden = state_shape_of(decoder)
+    layers, hidden = decoder.state_shape
     args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
             torch.from_numpy(plain_clock(frames)), torch.zeros(layers, 1, hidden), torch.zeros(1, latent_dim),
             torch.ones(1))
@@ -108,9 +104,8 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
                            0.3 * torch.randn(2, 3, latent_dim, generator=gen).numpy()), axis=2).astype(np.float32)
     film = np.stack([schedule(r, frames, transition, "linear") for r in rows])
     clock = segment_clock(frames, transition, "linear")
-    layers = state_shape_of(decoder)
-    ref = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition, layers)
-    out = refreshed_pass(onnx_step(session), z, rows, film, clock, frames, transition, layers)
+    ref = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition, decoder.state_shape)
+    out = refreshed_pass(onnx_step(session), z, rows, film, clock, frames, transition, decoder.state_shape)
     worst = max(worst, float(np.abs(out - ref).max()))
     if worst > PARITY_TOLERANCE:
         raise RuntimeError(f"ONNX decoder differs from torch by {worst:.2e} > {PARITY_TOLERANCE}")
@@ -202,6 +197,9 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                           "each from the state the frame before left pulled toward the next segment's start state by "
                           "f = 1 - (1 - fraction)^(1/n) for an n-frame transition, the frames between in one piece "
                           "(umcvae.state_refresh, web/generator/stateRefresh.ts)"},
+        "seam_smoothing": {**SEAM_SMOOTHING, "detail": "a sequence's motion, within half frames of each seam, blended "
+                           "with its Gaussian low-pass of sigma frames by a raised cosine, 1 at the seam frame "
+                           "(umcvae.seam_smoothing, web/generator/seamSmoothing.ts)"},
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),

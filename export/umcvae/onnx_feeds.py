@@ -17,6 +17,11 @@ def takes_clock(session) -> bool:
     return any(i.name == "clock" for i in session.get_inputs())
 
 
+def modulate(z: np.ndarray, gamma: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """z' = gamma * z + beta (FiLM), float32."""
+    return (np.asarray(gamma) * np.asarray(z) + np.asarray(beta)).astype(np.float32)
+
+
 def state_input_shape(session) -> tuple[int, int] | None:
     """(layers, hidden) of the session's state input [L, B, H], or None if it takes no state."""
     spec = next((i for i in session.get_inputs() if i.name == "state"), None)
@@ -51,8 +56,8 @@ clip's start) -> the feed dict."""
     shape = state_input_shape(session)
     if shape is not None:
         if state is None:
-            z0 = feeds["gamma"][:, 0] * feeds["z"] + feeds["beta"][:, 0] if feeds["gamma"].ndim == 3 \
-                else feeds["gamma"] * feeds["z"] + feeds["beta"]
+            first = (lambda x: x[:, 0]) if feeds["gamma"].ndim == 3 else (lambda x: x)  # noqa: E731
+            z0 = modulate(feeds["z"], first(feeds["gamma"]), first(feeds["beta"]))
             state = (np.zeros((shape[0], len(z), shape[1]), np.float32), z0, 1.0)
         feeds["state"] = np.ascontiguousarray(state[0], np.float32)
         feeds["state_z"] = np.ascontiguousarray(state[1], np.float32)

@@ -9,7 +9,8 @@ sequence's clock: umcvae.evaluate.sequence_ops.segment_clock), `<name>.foot_lock
 umcvae.foot_lock with the manifest's settings), for the case with a clock `<name>.root_continued.f32` (the root's
 6D rotation and translation [B, T, 9] after umcvae.root_continuation), and `index.json` listing them;
 `sequence.json` describes one more golden, a three-segment sequence (B = 2) decoded piece by piece with
-the state refresh and its root continued (umcvae.state_refresh): `sequence.{z,rows,clock,motion}.f32`. pytest checks
+the state refresh and its root continued (umcvae.state_refresh), and smoothed at the seams
+(umcvae.seam_smoothing): `sequence.{z,rows,clock,motion,smoothed}.f32`. pytest checks
 onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm) and
 web/body/footLock.ts against the same files; rerun after every re-export.
 """
@@ -30,6 +31,7 @@ from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.motion_joints import JointsFromPoses
 from umcvae.root_continuation import continue_root
 from umcvae.skeleton import TRANSLATION_SLICE
+from umcvae.seam_smoothing import SEAM_SMOOTHING, smooth_seams
 from umcvae.state_refresh import STATE_REFRESH, refreshed_pass, torch_step
 
 
@@ -85,7 +87,8 @@ SEQUENCE = {"frames": [30, 30, 20], "transition": 8, "easing": "linear"}
 def write_sequence_fixture(decoder, rows_pool: np.ndarray, out: str, decoder_onnx: str, gen: torch.Generator) -> dict:
     """The state refresh's golden: z [2, D], each segment's FiLM row [2, 3, 2D] (bank rows), the
     segments' clock [T, 3] and the motion [2, T, 147] of umcvae.state_refresh with the shipped
-    fraction, its root continued (as the page's decodeRefreshed returns it)."""
+    fraction, its root continued (as the page's decodeRefreshed returns it), and that motion smoothed
+    at the seams (umcvae.seam_smoothing, as the page's decodeSequence returns it)."""
     frames, transition, easing = SEQUENCE["frames"], SEQUENCE["transition"], SEQUENCE["easing"]
     dim = rows_pool.shape[1] // 2
     z = torch.randn(2, dim, generator=gen).numpy()
@@ -93,11 +96,12 @@ def write_sequence_fixture(decoder, rows_pool: np.ndarray, out: str, decoder_onn
     film = np.stack([schedule(r, frames, transition, easing) for r in rows])
     clock = segment_clock(frames, transition, easing)
     raw = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition,
-                         (len(decoder.grus), decoder.grus[0].hidden_size), STATE_REFRESH["fraction"])
+                         decoder.state_shape, STATE_REFRESH["fraction"])
     motion = continue_root(raw, clock)
+    smoothed = smooth_seams(motion, frames)
     entry = {**SEQUENCE, "B": 2, "T": int(sum(frames)), "fraction": STATE_REFRESH["fraction"],
-             "decoder_sha256": sha256_file(decoder_onnx)}
-    for key, tensor in (("z", z), ("rows", rows), ("clock", clock), ("motion", motion)):
+             "seam_smoothing": SEAM_SMOOTHING, "decoder_sha256": sha256_file(decoder_onnx)}
+    for key, tensor in (("z", z), ("rows", rows), ("clock", clock), ("motion", motion), ("smoothed", smoothed)):
         entry[key] = file = f"sequence.{key}.f32"
         atomic_write_bytes(os.path.join(out, file), np.ascontiguousarray(tensor).astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "sequence.json"), entry)

@@ -190,9 +190,11 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
     (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
     default), the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments) and the
-    state refresh over the transitions (umcvae.state_refresh), one random bank entry per segment and
-    one z per sample: what the page decodes."""
+    state refresh over the transitions (umcvae.state_refresh), the seams smoothed
+    (umcvae.seam_smoothing), one random bank entry per segment and one z per sample: what the page
+    decodes."""
     from umcvae.evaluate.sequence_ops import schedule, sequence_clock
+    from umcvae.seam_smoothing import smooth_seams
     from umcvae.state_refresh import STATE_REFRESH, refreshed_pass, torch_step
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
@@ -209,9 +211,9 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     settings = clock_settings(names)
     cyclic = cyclic_ids(settings, names)
     clock = sequence_clock(frames, transition, "linear", [names.index(a) in cyclic for a, _ in segments], settings)
-    shape = (len(model.decoder.grus), model.decoder.grus[0].hidden_size)
     motion = continue_root(refreshed_pass(torch_step(model.decoder), z.numpy(), rows, film, clock, frames, transition,
-                                          shape, STATE_REFRESH["fraction"]), clock)
+                                          model.decoder.state_shape, STATE_REFRESH["fraction"]), clock)
+    motion = smooth_seams(motion, frames)
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731

@@ -22,6 +22,7 @@ import torch
 
 from umcvae.evaluate.sequence_ops import layout, window
 from umcvae.model.temporal_decoder import film
+from umcvae.onnx_feeds import modulate
 
 # Half of the carried state replaced over each transition: on 40 six-segment sequences it recovered
 # segments 2-6 from 65% to 81% recognizer accuracy for 8% more seam jerk; a full refresh gave 84%
@@ -120,7 +121,7 @@ def refreshed_pass(step: Step, z: np.ndarray, rows: np.ndarray, film: np.ndarray
     out = []
     for a, b, target, pull in refresh_plan(frames, transition, fraction):
         row = rows[:, target]
-        state_z = (row[:, :d] * z + row[:, d:]).astype(np.float32)
+        state_z = modulate(z, row[:, :d], row[:, d:])
         motion, state = step(z, film[:, a:b, :d], film[:, a:b, d:], clock[a:b], state, state_z, pull)
         out.append(motion)
     return np.concatenate(out, axis=1)

@@ -159,7 +159,7 @@ class Trainer:
         weight = torch.rand(batch) * (torch.rand(batch) < self.cfg.train.carried_state_rate)
         last = self.carried
         if last is None or last.shape[1] != batch:
-            last = torch.zeros(len(dec.grus), batch, dec.grus[0].hidden_size)
+            last = torch.zeros(dec.state_shape[0], batch, dec.state_shape[1])
             weight = torch.zeros(batch)
         return last.roll(1, dims=1), weight
 

@@ -59,12 +59,18 @@ export interface PieceStart {
   readonly pull: number;
 }
 
+/** z' = gamma * z + beta for d channels: gamma from g, beta from b, z from z0, written at out[o..o+d). */
+export function modulateInto(out: Float32Array, o: number, gamma: ArrayLike<number>, g: number, beta: ArrayLike<number>, b: number,
+  z: ArrayLike<number>, z0: number, d: number): void {
+  for (let j = 0; j < d; j++) out[o + j] = (gamma[g + j] as number) * (z[z0 + j] as number) + (beta[b + j] as number);
+}
+
 /** A clip's start: zeros, pulled all the way to the start state of its first frame's z'. */
 function clipStart(batch: DecoderBatch, d: number, perFrame: boolean, layers: number, hidden: number): PieceStart {
   const stateZ = new Float32Array(batch.batch * d);
   for (let b = 0; b < batch.batch; b++) {
     const o = perFrame ? b * batch.length * d : b * d;
-    for (let j = 0; j < d; j++) stateZ[b * d + j] = (batch.gamma[o + j] as number) * (batch.z[b * d + j] as number) + (batch.beta[o + j] as number);
+    modulateInto(stateZ, b * d, batch.gamma, o, batch.beta, o, batch.z, b * d, d);
   }
   return { state: new Float32Array(layers * batch.batch * hidden), stateZ, pull: 1 };
 }

@@ -67,6 +67,8 @@ export interface Manifest {
   readonly clock?: ClockSettings;
   /** a sequence's transitions stepped frame by frame, the GRU state pulled toward the next segment (web/generator/stateRefresh); absent: the state carried as it is */
   readonly state_refresh?: { readonly fraction: number };
+  /** a sequence's seams blended with a Gaussian low-pass of the motion (web/generator/seamSmoothing); absent: none */
+  readonly seam_smoothing?: { readonly sigma: number; readonly half: number };
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
@@ -242,6 +244,12 @@ export function validateManifest(json: unknown): Manifest {
   if (m.state_refresh !== undefined) {
     const f = obj(m.state_refresh, 'state_refresh').fraction;
     if (typeof f !== 'number' || !(f >= 0 && f <= 1)) fail('state_refresh.fraction', 'must be a number in [0, 1]');
+  }
+
+  if (m.seam_smoothing !== undefined) {
+    const s = obj(m.seam_smoothing, 'seam_smoothing');
+    if (typeof s.sigma !== 'number' || !(s.sigma > 0 && s.sigma <= 10)) fail('seam_smoothing.sigma', 'must be a number of frames in (0, 10]');
+    int(s.half, 'seam_smoothing.half', 1);
   }
 
   const files = obj(m.files, 'files');

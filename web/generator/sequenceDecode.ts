@@ -1,7 +1,8 @@
 /**
  * Decoding a sequence request: the per-frame schedules (schedule.ts) decoded in pieces with the
  * state refresh over the transitions when the manifest asks for it (stateRefresh.ts), else in one
- * decoder run; a decoder that takes no schedules decodes each segment alone and the parts are
+ * decoder run, then smoothed at the seams when the manifest asks for it (seamSmoothing.ts); a
+ * decoder that takes no schedules decodes each segment alone and the parts are
  * joined (stitch.ts).
  */
 import type { FilmBank } from './bank';
@@ -10,6 +11,7 @@ import type { Manifest } from './manifest';
 import { latentFromSeed } from './prng';
 import type { DecoderBatch, GenerateRequest, SampleInfo } from './request';
 import { planSequence, segmentEntries, sequenceRecord, validateSequenceRequest } from './schedule';
+import { smoothSeams } from './seamSmoothing';
 import { decodeRefreshed, type PieceDecoder } from './stateRefresh';
 import { stitchSegments } from './stitch';
 
@@ -36,6 +38,7 @@ export async function decodeSequence(decoder: SequenceDecoder, manifest: Manifes
     const motion = fraction > 0 && decoder.runPiece && decoder.stateShape
       ? await decodeRefreshed(decoder as PieceDecoder, manifest, bank, batch, fraction)
       : await decoder.run(batch);
+    if (manifest.seam_smoothing) smoothSeams(motion, batch.sequence.segments.map((s) => s.frames), manifest.seam_smoothing);
     return { motion, samples: batch.samples, planMs, mode: 'schedule' };
   }
   const seq = validateSequenceRequest(manifest, req);

@@ -8,7 +8,7 @@
  * before left. Mirrors export/umcvae/state_refresh.py (the same plan, the same pulls).
  */
 import type { FilmBank } from './bank';
-import type { MotionTensor, PieceStart } from './decoder';
+import { modulateInto, type MotionTensor, type PieceStart } from './decoder';
 import type { Manifest } from './manifest';
 import type { DecoderBatch } from './request';
 import { continueRoot } from './rootContinuation';
@@ -93,7 +93,7 @@ export async function decodeRefreshed(
     const entries = record.segments[p.target]?.entries ?? [];
     for (let i = 0; i < B; i++) {
       const f = bank.film(entries[i] as number);
-      for (let j = 0; j < d; j++) stateZ[i * d + j] = (f.gamma[j] as number) * (plan.z[i * d + j] as number) + (f.beta[j] as number);
+      modulateInto(stateZ, i * d, f.gamma, 0, f.beta, 0, plan.z, i * d, d);
     }
     const piece: DecoderBatch = {
       batch: B, length: n, z: plan.z, samples: plan.samples,

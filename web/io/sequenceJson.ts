@@ -27,6 +27,7 @@ export function sequenceSection(record: SequenceRecord, manifest: Manifest): Rec
       placement: 'centred on each seam, clipped to both neighbouring segments',
       seams: record.seams.map((s) => ({ frame: s.frame, transition: s.width })),
       state_refresh: manifest.state_refresh?.fraction ?? 0,
+      seam_smoothing: manifest.seam_smoothing ? { sigma: manifest.seam_smoothing.sigma, half: manifest.seam_smoothing.half } : null,
     },
   };
 }

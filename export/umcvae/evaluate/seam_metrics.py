@@ -8,6 +8,7 @@
   per frame (m/s^3); over a 1-second window centred on each seam, Peak Jerk is its maximum and
   Area Under the Jerk the sum of |jerk - reference| / fps, the reference being real clips' mean
   jerk; both computed on real 1-second windows too.
+- inside Peak Jerk: the same peak over the 1-second windows clear of the seams, the motion's own.
 - transition distance (TEACH): the mean joint displacement between the last frame of a segment
   and the first of the next, pelvis-relative (cm), next to the same step's mean inside segments.
 """
@@ -67,6 +68,19 @@ def seam_jerk(joints: np.ndarray, frames, reference: float, fps: float = FPS) ->
         b = min(len(j), a + JERK_WINDOW)
         out.append((float(j[a:b].max()), float(np.abs(j[a:b] - reference).sum() / fps)))
     return out
+
+
+def inside_peak_jerk(joints: np.ndarray, frames, fps: float = FPS) -> list[float]:
+    """Peak Jerk of the 1-second windows clear of every seam's window (stepped by half a window):
+    the motion's own jerk, to read the seams' against."""
+    j = jerk(joints, fps)
+    _, seams = layout(frames, 0)
+    near = np.zeros(len(j), dtype=bool)
+    for frame, _ in seams:
+        a = max(0, frame - JERK_WINDOW // 2 - 1)
+        near[a:a + JERK_WINDOW] = True
+    return [float(j[a:a + JERK_WINDOW].max()) for a in range(0, len(j) - JERK_WINDOW + 1, JERK_WINDOW // 2)
+            if not near[a:a + JERK_WINDOW].any()]
 
 
 def window_jerk(joints: np.ndarray, reference: float, fps: float = FPS) -> tuple[np.ndarray, np.ndarray]:

@@ -11,13 +11,14 @@ entry per segment (of its action) and one z, shared by all methods. Rows: the sc
 (the page's default) transitions, each segment's time encoding counted from its own first
 frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock),
 restarted inside a cyclic action's segment (umcvae.decoder_clock; segments decoded alone: their
-clip clock), the root carried across every blend of the clock (umcvae.root_continuation) and the
-GRU state refreshed over each transition (umcvae.state_refresh): what the page does; the same with
-the state carried as it is (one pass); eased (smoothstep) transitions with the refresh; the linear
-schedule with one clock over the whole sequence (t = 0..T-1, past the 64-frame training windows
-after the first segment), state carried; and the baseline: segments decoded alone over their
-frames and the far half of each transition, rotations slerped over the transition (eased), the
-root re-based to continue where the motion so far is, heading included (sequence_ops.crossfade).
+clip clock), the root carried across every blend of the clock (umcvae.root_continuation), the
+GRU state refreshed over each transition (umcvae.state_refresh) and the seams smoothed
+(umcvae.seam_smoothing): what the page does; the same without the smoothing; with the state carried
+as it is (one pass); eased (smoothstep) transitions; the linear schedule with one clock over the
+whole sequence (t = 0..T-1, past the 64-frame training windows after the first segment), state
+carried; and the baseline: segments decoded alone over their frames and the far half of each
+transition, rotations slerped over the transition (eased), the root re-based to continue where the
+motion so far is, heading included (sequence_ops.crossfade).
 
 Measures (seam_metrics): the seam rotation ratio, FlowMDM's Peak Jerk and Area Under the Jerk
 over 1 s around each seam with real clips' jerk as the reference, TEACH's transition distance;
@@ -38,21 +39,23 @@ from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
 from umcvae.decoder_clock import clip_clock_for
 from umcvae.root_continuation import continue_root
+from umcvae.seam_smoothing import smooth_seams
 from umcvae.state_refresh import STATE_REFRESH, onnx_step, refreshed_pass, torch_step
 from umcvae.evaluate.sequence_ops import (crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans,
                                           sequence_clock)
 
 CLOCKS = ("segments", "one")
 REFRESH = STATE_REFRESH["fraction"]
-# (kind, easing, clock, state refresh fraction)
-METHODS = (("schedule", "linear", "segments", REFRESH), ("schedule", "linear", "segments", 0.0),
-           ("schedule", "smooth", "segments", REFRESH), ("schedule", "linear", "one", 0.0),
-           ("crossfade", "smooth", "segments", 0.0))
-LABELS = {METHODS[0]: "one pass, linear, state refresh (the page's)",
-          METHODS[1]: "one pass, linear, state carried",
-          METHODS[2]: "one pass, eased, state refresh",
-          METHODS[3]: "one pass, linear, one clock, state carried",
-          METHODS[4]: "alone + cross-fade (baseline)"}
+# (kind, easing, clock, state refresh fraction, seams smoothed)
+METHODS = (("schedule", "linear", "segments", REFRESH, True), ("schedule", "linear", "segments", REFRESH, False),
+           ("schedule", "linear", "segments", 0.0, False), ("schedule", "smooth", "segments", REFRESH, True),
+           ("schedule", "linear", "one", 0.0, False), ("crossfade", "smooth", "segments", 0.0, False))
+LABELS = {METHODS[0]: "one pass, linear, state refresh, seams smoothed (the page's)",
+          METHODS[1]: "one pass, linear, state refresh, seams not smoothed",
+          METHODS[2]: "one pass, linear, state carried, not smoothed",
+          METHODS[3]: "one pass, eased, state refresh, seams smoothed",
+          METHODS[4]: "one pass, linear, one clock, state carried, not smoothed",
+          METHODS[5]: "alone + cross-fade (baseline)"}
 
 
 class SequenceDecoder:
@@ -78,11 +81,12 @@ class SequenceDecoder:
         return action is not None and int(action) in getattr(self.gen, "cyclic", ())
 
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
-                 clock: str = "segments", actions=None, refresh: float = REFRESH) -> np.ndarray:
+                 clock: str = "segments", actions=None, refresh: float = REFRESH, smooth: bool = True) -> np.ndarray:
         """clock "segments": each segment's time encoding from its own first frame, restarted inside
         the segments of cyclic `actions` (what the page does); "one": one clock over the whole
         sequence (t = 0..T-1). refresh: the share of the GRU state pulled toward the next segment's
-        start state over each transition (umcvae.state_refresh; 0: the state carried as it is)."""
+        start state over each transition (umcvae.state_refresh; 0: the state carried as it is).
+        smooth: the seams blended with the motion's low-pass (umcvae.seam_smoothing), as the page does."""
         from umcvae.model import length_tensor
         from umcvae.onnx_feeds import decoder_feeds, state_input_shape, takes_schedules
         if clock not in CLOCKS:
@@ -97,7 +101,7 @@ class SequenceDecoder:
         if refresh > 0:
             decoder = None if onnx else self.gen.model.decoder
             step = onnx_step(self.gen.session) if onnx else torch_step(decoder)
-            shape = state_input_shape(self.gen.session) if onnx else (len(decoder.grus), decoder.grus[0].hidden_size)
+            shape = state_input_shape(self.gen.session) if onnx else decoder.state_shape
             if shape is None:
                 raise ValueError("this decoder.onnx takes no GRU state: re-export it with python -m umcvae.export")
             out = refreshed_pass(step, z[None], rows[None], film, times, frames, transition, shape, refresh)
@@ -109,7 +113,8 @@ class SequenceDecoder:
             with self.torch.no_grad():
                 out = self.gen.model.decoder(self.torch.from_numpy(z[None]), f[..., :self.d], f[..., self.d:],
                                              length_tensor(film.shape[1]), self.torch.from_numpy(times)).numpy()
-        return continue_root(out, times)[0]
+        motion = continue_root(out, times)[0]
+        return smooth_seams(motion, frames) if smooth else motion
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
         """One segment as a clip of its own, on the page's clip clock for its action."""
@@ -186,24 +191,26 @@ def real_reference(data: str, joints_fn, win: int, rng: np.random.Generator, rec
 
 
 def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, win, recognizer, names, real) -> dict:
-    kind, easing, clock, refresh = method
-    ratios, peaks, areas, dists, inside, windows, labels = [], [], [], [], [], [], []
+    kind, easing, clock, refresh, smooth = method
+    ratios, peaks, areas, dists, inside, windows, labels, inside_peaks = [], [], [], [], [], [], [], []
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"], refresh) if kind == "schedule"
+        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"], refresh, smooth) if kind == "schedule"
                 else dec.crossfaded(s["z"], rows, s["frames"], transition, easing, s["actions"]))
         joints = joints_fn(pose)
         ratios.append(sm.rotation_ratio(pose_rotations(pose), s["frames"], transition))
         for peak, area in sm.seam_jerk(joints, s["frames"], reference):
             peaks.append(peak)
             areas.append(area)
+        inside_peaks += sm.inside_peak_jerk(joints, s["frames"])
         d, rest = sm.transition_distance(joints, s["frames"])
         dists += d
         inside.append(rest)
         windows += middle_windows(joints_fn, pose, s["frames"], win)
         labels += s["actions"]
     out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock, "refresh": refresh,
+           "smooth": smooth, "inside_peak_jerk": float(np.mean(inside_peaks)) if inside_peaks else None,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
            "peak_jerk": float(np.mean(peaks)), "auj": float(np.mean(areas)),
            "transition_distance_cm": float(np.mean(dists)), "inside_step_cm": float(np.mean(inside))}
@@ -218,7 +225,7 @@ def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recogniz
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
         for key, clock, refresh in (("one_pass", "segments", REFRESH), ("carried", "segments", 0.0), ("one_clock", "one", 0.0)):
-            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"], refresh)
+            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"], refresh, key == "one_pass")
             for k, w in enumerate(middle_windows(joints_fn, pose, s["frames"], win)):
                 per[key].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
@@ -252,6 +259,8 @@ def markdown(result: dict) -> str:
         lines.append(f"| {name} | " + " | ".join(get(r) for r in rows) + (f" | {ref} |" if real else " |"))
     line("seam rotation change / p99 inside (mean, median)", lambda r: f"{fmt(r['rotation_ratio']['mean'])}, {fmt(r['rotation_ratio']['median'])}", "1 or less")
     line("Peak Jerk at the seams (m/s³)", lambda r: fmt(r["peak_jerk"], 0), real and fmt(real["peak_jerk"], 0))
+    line("Peak Jerk inside the segments (1-s windows clear of the seams)", lambda r: fmt(r.get("inside_peak_jerk"), 0),
+         real and fmt(real["peak_jerk"], 0))
     line("Area Under the Jerk at the seams (m/s²)", lambda r: fmt(r["auj"], 1), real and fmt(real["auj"], 1))
     line("transition distance (cm; inside segments)", lambda r: f"{fmt(r['transition_distance_cm'])} ({fmt(r['inside_step_cm'])})")
     line("recognizer accuracy per segment (middle window)", lambda r: f"{100 * r['accuracy']:.1f}%", real and f"{100 * real['accuracy']:.1f}%")

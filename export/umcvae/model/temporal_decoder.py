@@ -91,6 +91,11 @@ class TemporalDecoder(nn.Module):
         w = weight[None, :, None]
         return self.decode_from_state(z_mod, z, length, None, w * carried + (1 - w) * start)
 
+    @property
+    def state_shape(self) -> tuple[int, int]:
+        """The GRUs' state as (layers, hidden): a state tensor is [layers, B, hidden]."""
+        return len(self.grus), self.grus[0].hidden_size
+
     def start_state(self, z_mod: torch.Tensor) -> torch.Tensor | None:
         """z' [B, D] -> the GRUs' state a clip starts from, [layers, B, H] (None without
         decoder_initial_state: zeros)."""

@@ -116,14 +116,19 @@ def test_command_on_a_tiny_case(tiny, capsys):
             "--md", str(d / "sequences.md"), "--json", str(d / "sequences.json")]
     assert main(argv) == 0
     result = json.loads((d / "sequences.json").read_text())
-    assert [m["method"] for m in result["methods"]] == [
-        "one pass, linear, state refresh (the page's)", "one pass, linear, state carried", "one pass, eased, state refresh",
-        "one pass, linear, one clock, state carried", "alone + cross-fade (baseline)"]
-    assert [m["clock"] for m in result["methods"]] == ["segments", "segments", "segments", "one", "segments"]
-    assert [m["refresh"] for m in result["methods"]] == [0.5, 0.0, 0.5, 0.0, 0.0]
+    from umcvae.evaluate.sequences import LABELS, METHODS
+    from umcvae.state_refresh import STATE_REFRESH
+    assert [m["method"] for m in result["methods"]] == [LABELS[m] for m in METHODS]
+    assert result["methods"][0]["method"].endswith("(the page's)") and result["methods"][-1]["method"] == "alone + cross-fade (baseline)"
+    assert [(m["kind"], m["easing"], m["clock"], m["refresh"], m["smooth"]) for m in result["methods"]] == [tuple(m) for m in METHODS]
+    page = result["methods"][0]
+    assert page["smooth"] and page["refresh"] == STATE_REFRESH["fraction"] and page["clock"] == "segments"
+    assert any(not m["smooth"] and m["kind"] == "schedule" and m["clock"] == "segments" and m["easing"] == "linear"
+               and m["refresh"] == page["refresh"] for m in result["methods"]), "no row without the smoothing to read it against"
     for m in result["methods"]:
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
         assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
+        assert m["inside_peak_jerk"] is None or m["inside_peak_jerk"] > 0
     assert result["real"]["jerk_reference"] > 0
     assert [p["position"] for p in result["positions"]] == [1, 2, 3]
     assert all({"one_pass", "carried", "one_clock", "alone"} <= set(p) for p in result["positions"])
@@ -201,3 +206,12 @@ def _skew(v: torch.Tensor) -> torch.Tensor:
     z = torch.zeros_like(v[..., 0])
     return torch.stack([torch.stack([z, -v[..., 2], v[..., 1]], -1), torch.stack([v[..., 2], z, -v[..., 0]], -1),
                         torch.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+
+
+def test_inside_peak_jerk_reads_only_windows_clear_of_the_seams():
+    rng = np.random.default_rng(3)
+    joints = rng.standard_normal((120, 2, 3)) * 1e-3
+    joints[60:] += 0.5  # a jump at the seam only
+    inside = sm.inside_peak_jerk(joints, [60, 60])
+    assert inside and max(inside) < 0.01 * max(p for p, _ in sm.seam_jerk(joints, [60, 60], 0.0))
+    assert sm.inside_peak_jerk(joints[:30], [15, 15]) == []

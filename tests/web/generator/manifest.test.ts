@@ -40,6 +40,8 @@ describe('validateManifest', () => {
     ['GRU state without its layers', (m) => (m.decoder.inputs.state.shape = ['B', 4]), /decoder\.inputs\.state\.shape must be \[layers, "B", hidden\]/],
     ['no GRU state output', (m) => delete m.decoder.state_output, /decoder\.state_output/],
     ['state refresh out of range', (m) => (m.state_refresh = { fraction: 2 }), /state_refresh\.fraction must be a number in \[0, 1\]/],
+    ['seam smoothing without a sigma', (m) => (m.seam_smoothing = { half: 12 }), /seam_smoothing\.sigma must be a number of frames in \(0, 10\]/],
+    ['seam smoothing half not whole', (m) => (m.seam_smoothing = { sigma: 2, half: 1.5 }), /seam_smoothing\.half/],
     ['entry count', (m) => m.film_bank.entries.pop(), /film_bank\.entries/],
     ['entry action out of range', (m) => (m.film_bank.entries[0].action = 9), /entries\[0\]\.action/],
     ['bank dim', (m) => (m.film_bank.dim = 7), /film_bank\.dim/],

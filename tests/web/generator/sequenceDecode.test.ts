@@ -43,4 +43,14 @@ describe.skipIf(!present)('sequence decoding (onnxruntime-web in Node)', async (
     for (let i = 0; i < single.data.length; i++) worst = Math.max(worst, Math.abs(single.data[i]! - one.motion.data[i]!));
     expect(worst).toBeLessThan(1e-5);
   });
+
+  it.skipIf(!manifest?.seam_smoothing || !decoder?.takesSchedules)('smooths the seams of what it returns with the manifest\'s settings', async () => {
+    const req = { action: 'walk', length: 120, seed: 5, count: 1, sequence: { segments: [{ action: 'walk', frames: 60 }, { action: 'wave-both-hands', frames: 60 }], transition: 12 } };
+    const smoothed = await decodeSequence(decoder, manifest, bank, req);
+    const plain = await decodeSequence(decoder, { ...manifest, seam_smoothing: undefined }, bank, req);
+    const differs = (t: number) => { let m = 0; for (let c = 0; c < C; c++) m = Math.max(m, Math.abs(smoothed.motion.data[t * C + c]! - plain.motion.data[t * C + c]!)); return m; };
+    expect(differs(60)).toBeGreaterThan(1e-4);
+    expect(differs(20)).toBe(0);
+    expect(differs(100)).toBe(0);
+  });
 });

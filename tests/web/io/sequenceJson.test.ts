@@ -30,6 +30,9 @@ describe('sequence exports', () => {
     expect(doc.sequence.schedule).toMatchObject({ transition: 12, easing: 'smooth', seams: [{ frame: 3, transition: 3 }], state_refresh: 0 });
     const refreshed = motionDocument(sequenceMotions(), { ...manifest, state_refresh: { fraction: 0.5 } }) as Record<string, any>;
     expect(refreshed.sequence.schedule.state_refresh).toBe(0.5);
+    expect(doc.sequence.schedule.seam_smoothing).toBeNull();
+    const smoothed = motionDocument(sequenceMotions(), { ...manifest, seam_smoothing: { sigma: 2, half: 12 } }) as Record<string, any>;
+    expect(smoothed.sequence.schedule.seam_smoothing).toEqual({ sigma: 2, half: 12 });
     expect(doc.samples.map((s: any) => s.sequence_entries)).toEqual([[0, 2], [1, 2]]);
     expect(doc.samples[0].motion.length).toBe(7); // the whole sequence as one clip
   });
