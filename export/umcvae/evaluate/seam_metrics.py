@@ -8,6 +8,7 @@
   per frame (m/s^3); over a 1-second window centred on each seam, Peak Jerk is its maximum and
   Area Under the Jerk the sum of |jerk - reference| / fps, the reference being real clips' mean
   jerk; both computed on real 1-second windows too.
+- where the peak is: the share of seams whose Peak Jerk is at a wrist or a hand (SMPL joints 20-23).
 - inside Peak Jerk: the same peak over the 1-second windows clear of the seams, the motion's own.
 - transition distance (TEACH): the mean joint displacement between the last frame of a segment
   and the first of the next, pelvis-relative (cm), next to the same step's mean inside segments.
@@ -19,6 +20,7 @@ import numpy as np
 from umcvae.evaluate.sequence_ops import layout, window
 
 FPS = 20.0
+HAND_JOINTS = (20, 21, 22, 23)  # SMPL's wrists and hands (umcvae.skeleton.SMPL_JOINTS)
 JERK_WINDOW = 20  # frames: 1 s at 20 fps, centred on the seam
 INSIDE_MARGIN = 3
 
@@ -67,6 +69,17 @@ def seam_jerk(joints: np.ndarray, frames, reference: float, fps: float = FPS) ->
         a = max(0, frame - JERK_WINDOW // 2 - 1)  # jerk entries centred in [frame - 10, frame + 10)
         b = min(len(j), a + JERK_WINDOW)
         out.append((float(j[a:b].max()), float(np.abs(j[a:b] - reference).sum() / fps)))
+    return out
+
+
+def seam_peak_joints(joints: np.ndarray, frames, fps: float = FPS) -> list[int]:
+    """Per seam: the joint whose jerk is the Peak Jerk of its 1-second window."""
+    d3 = np.linalg.norm(np.diff(joints, n=3, axis=-3) * fps ** 3, axis=-1)  # [T - 3, J]
+    _, seams = layout(frames, 0)
+    out = []
+    for frame, _ in seams:
+        a = max(0, frame - JERK_WINDOW // 2 - 1)
+        out.append(int(np.unravel_index(d3[a:a + JERK_WINDOW].argmax(), d3[a:a + JERK_WINDOW].shape)[1]))
     return out
 
 

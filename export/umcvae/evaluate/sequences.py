@@ -192,7 +192,7 @@ def real_reference(data: str, joints_fn, win: int, rng: np.random.Generator, rec
 
 def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, win, recognizer, names, real) -> dict:
     kind, easing, clock, refresh, smooth = method
-    ratios, peaks, areas, dists, inside, windows, labels, inside_peaks = [], [], [], [], [], [], [], []
+    ratios, peaks, areas, dists, inside, windows, labels, inside_peaks, peak_joints = [], [], [], [], [], [], [], [], []
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
@@ -204,6 +204,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
             peaks.append(peak)
             areas.append(area)
         inside_peaks += sm.inside_peak_jerk(joints, s["frames"])
+        peak_joints += sm.seam_peak_joints(joints, s["frames"])
         d, rest = sm.transition_distance(joints, s["frames"])
         dists += d
         inside.append(rest)
@@ -211,6 +212,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
         labels += s["actions"]
     out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock, "refresh": refresh,
            "smooth": smooth, "inside_peak_jerk": float(np.mean(inside_peaks)) if inside_peaks else None,
+           "seam_peak_at_hands": float(np.isin(peak_joints, sm.HAND_JOINTS).mean()) if peak_joints else None,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
            "peak_jerk": float(np.mean(peaks)), "auj": float(np.mean(areas)),
            "transition_distance_cm": float(np.mean(dists)), "inside_step_cm": float(np.mean(inside))}
@@ -261,6 +263,8 @@ def markdown(result: dict) -> str:
     line("Peak Jerk at the seams (m/s³)", lambda r: fmt(r["peak_jerk"], 0), real and fmt(real["peak_jerk"], 0))
     line("Peak Jerk inside the segments (1-s windows clear of the seams)", lambda r: fmt(r.get("inside_peak_jerk"), 0),
          real and fmt(real["peak_jerk"], 0))
+    line("seams whose Peak Jerk is at a wrist or hand", lambda r: "n/a" if r.get("seam_peak_at_hands") is None
+         else f"{100 * r['seam_peak_at_hands']:.0f}%")
     line("Area Under the Jerk at the seams (m/s²)", lambda r: fmt(r["auj"], 1), real and fmt(real["auj"], 1))
     line("transition distance (cm; inside segments)", lambda r: f"{fmt(r['transition_distance_cm'])} ({fmt(r['inside_step_cm'])})")
     line("recognizer accuracy per segment (middle window)", lambda r: f"{100 * r['accuracy']:.1f}%", real and f"{100 * real['accuracy']:.1f}%")

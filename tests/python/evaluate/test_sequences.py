@@ -129,6 +129,7 @@ def test_command_on_a_tiny_case(tiny, capsys):
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
         assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
         assert m["inside_peak_jerk"] is None or m["inside_peak_jerk"] > 0
+        assert 0 <= m["seam_peak_at_hands"] <= 1
     assert result["real"]["jerk_reference"] > 0
     assert [p["position"] for p in result["positions"]] == [1, 2, 3]
     assert all({"one_pass", "carried", "one_clock", "alone"} <= set(p) for p in result["positions"])
@@ -215,3 +216,10 @@ def test_inside_peak_jerk_reads_only_windows_clear_of_the_seams():
     inside = sm.inside_peak_jerk(joints, [60, 60])
     assert inside and max(inside) < 0.01 * max(p for p, _ in sm.seam_jerk(joints, [60, 60], 0.0))
     assert sm.inside_peak_jerk(joints[:30], [15, 15]) == []
+
+
+def test_seam_peak_joints_name_the_joint_that_jumps():
+    joints = np.zeros((80, 24, 3))
+    joints[40:, 22] += 0.3  # the left hand jumps at the seam
+    assert sm.seam_peak_joints(joints, [40, 40]) == [22]
+    assert 22 in sm.HAND_JOINTS
