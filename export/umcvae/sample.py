@@ -219,7 +219,7 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
     labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
               for i in range(n)]
-    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} ({transition}-frame transitions, state refreshed, seed {seed})",
+    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} ({transition}-frame transitions, state refreshed, seams smoothed, seed {seed})",
                    labels, columns=12, column_labels=lambda f: f"{f}: {segment_of(f)}")
 
 
