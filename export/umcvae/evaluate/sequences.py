@@ -277,8 +277,8 @@ def markdown(result: dict) -> str:
         names = {"one_pass": "one pass", "carried": "state carried", "one_clock": "one clock", "alone": "alone"}
         lines += ["", f"Quality by a segment's position in {p['long_sequences']} sequences of {p['long_segments']} x "
                   f"{p['long_frames']} frames, one pass (each segment's clock from its first frame, the state refreshed "
-                  "over the transitions; the state carried as it is; one clock over the sequence, state carried), next "
-                  "to the same segments decoded alone:", "",
+                  "over the transitions and the seams smoothed, as the page does; the state carried as it is; one clock "
+                  "over the sequence, state carried), next to the same segments decoded alone:", "",
                   "| position (first frame) | " + " | ".join(f"accuracy, {names[k]}" for k in keys) + " | "
                   + " | ".join(f"limb speed / real, {names[k]}" for k in keys) + " |", "|---" * (1 + 2 * len(keys)) + "|"]
         for r in pos:
