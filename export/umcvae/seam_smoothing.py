@@ -61,6 +61,8 @@ def smooth_seams(motion: np.ndarray, frames, sigma: float = SEAM_SMOOTHING["sigm
         return out.astype(np.float32)
     k = gaussian_kernel(sigma)
     r = len(k) // 2
-    idx = np.clip(np.arange(total)[:, None] + np.arange(-r, r + 1)[None], 0, total - 1)  # [T, K]
+    at = np.flatnonzero(w)  # only the frames near a seam change
+    idx = np.clip(at[:, None] + np.arange(-r, r + 1)[None], 0, total - 1)  # [n, K]
     low = np.einsum("...tkc,k->...tc", out[..., idx, :], k)
-    return ((1 - w)[:, None] * out + w[:, None] * low).astype(np.float32)
+    out[..., at, :] = (1 - w[at])[:, None] * out[..., at, :] + w[at][:, None] * low
+    return out.astype(np.float32)

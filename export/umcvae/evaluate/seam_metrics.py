@@ -53,20 +53,28 @@ def rotation_ratio(rot: np.ndarray, frames, transition: int) -> float:
     return float(change[at].max() / max(np.percentile(change[inside], 99), 1e-9))
 
 
-def jerk(joints: np.ndarray, fps: float = FPS) -> np.ndarray:
-    """joints [..., T, J, 3] -> [..., T - 3]: the largest joint's jerk magnitude per frame (m/s^3).
+def joint_jerk(joints: np.ndarray, fps: float = FPS) -> np.ndarray:
+    """joints [..., T, J, 3] -> [..., T - 3, J]: each joint's jerk magnitude per frame (m/s^3).
     Entry i spans frames i..i+3 (centred at i + 1.5)."""
-    d3 = np.diff(joints, n=3, axis=-3) * fps ** 3
-    return np.linalg.norm(d3, axis=-1).max(axis=-1)
+    return np.linalg.norm(np.diff(joints, n=3, axis=-3) * fps ** 3, axis=-1)
+
+
+def jerk(joints: np.ndarray, fps: float = FPS) -> np.ndarray:
+    """joints [..., T, J, 3] -> [..., T - 3]: the largest joint's jerk magnitude per frame (m/s^3)."""
+    return joint_jerk(joints, fps).max(axis=-1)
+
+
+def seam_window_starts(frames) -> list[int]:
+    """Per seam: the first jerk entry of its 1-second window (entries centred in [seam - 10, seam + 10))."""
+    _, seams = layout(frames, 0)
+    return [max(0, frame - JERK_WINDOW // 2 - 1) for frame, _ in seams]
 
 
 def seam_jerk(joints: np.ndarray, frames, reference: float, fps: float = FPS) -> list[tuple[float, float]]:
     """(Peak Jerk, Area Under the Jerk) over the 1-second window of each seam."""
     j = jerk(joints, fps)
-    _, seams = layout(frames, 0)
     out = []
-    for frame, _ in seams:
-        a = max(0, frame - JERK_WINDOW // 2 - 1)  # jerk entries centred in [frame - 10, frame + 10)
+    for a in seam_window_starts(frames):
         b = min(len(j), a + JERK_WINDOW)
         out.append((float(j[a:b].max()), float(np.abs(j[a:b] - reference).sum() / fps)))
     return out
@@ -74,23 +82,16 @@ def seam_jerk(joints: np.ndarray, frames, reference: float, fps: float = FPS) ->
 
 def seam_peak_joints(joints: np.ndarray, frames, fps: float = FPS) -> list[int]:
     """Per seam: the joint whose jerk is the Peak Jerk of its 1-second window."""
-    d3 = np.linalg.norm(np.diff(joints, n=3, axis=-3) * fps ** 3, axis=-1)  # [T - 3, J]
-    _, seams = layout(frames, 0)
-    out = []
-    for frame, _ in seams:
-        a = max(0, frame - JERK_WINDOW // 2 - 1)
-        out.append(int(np.unravel_index(d3[a:a + JERK_WINDOW].argmax(), d3[a:a + JERK_WINDOW].shape)[1]))
-    return out
+    per_joint = joint_jerk(joints, fps)  # [T - 3, J]
+    return [int(per_joint[a:a + JERK_WINDOW].max(axis=0).argmax()) for a in seam_window_starts(frames)]
 
 
 def inside_peak_jerk(joints: np.ndarray, frames, fps: float = FPS) -> list[float]:
     """Peak Jerk of the 1-second windows clear of every seam's window (stepped by half a window):
     the motion's own jerk, to read the seams' against."""
     j = jerk(joints, fps)
-    _, seams = layout(frames, 0)
     near = np.zeros(len(j), dtype=bool)
-    for frame, _ in seams:
-        a = max(0, frame - JERK_WINDOW // 2 - 1)
+    for a in seam_window_starts(frames):
         near[a:a + JERK_WINDOW] = True
     return [float(j[a:a + JERK_WINDOW].max()) for a in range(0, len(j) - JERK_WINDOW + 1, JERK_WINDOW // 2)
             if not near[a:a + JERK_WINDOW].any()]
