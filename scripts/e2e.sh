@@ -34,4 +34,6 @@ if [[ -f tests/e2e/share.e2e.mjs ]]; then
 fi
 # Issue 17's action sequences (the link, seams, timeline, exports) serve dist/ themselves too.
 E2E_DIST=dist node tests/e2e/sequence.e2e.mjs || status=1
+# Issue 31's root path as the page gives it (no lurch, no slide back) serves dist/ itself.
+E2E_DIST=dist node tests/e2e/motion.e2e.mjs || status=1
 exit "$status"

@@ -17,13 +17,15 @@ from umcvae.skeleton import SMPL_JOINTS, TRANSLATION_SLICE
 
 FEET = (SMPL_JOINTS.index("left_foot"), SMPL_JOINTS.index("right_foot"))
 FPS = 20.0
-# What the export writes into the manifest and the page applies. Every foot below the skating
-# measure's 5 cm counts as planted (no speed limit): on 480 generations of the shipped model this
-# gave the least skating (30.4% -> 17.4%; a 1 m/s limit: 21.8%, 2 m/s: 18.2%) for 5% less root travel.
+# What the export writes into the manifest and the page applies. A foot below the skating measure's
+# 5 cm counts as planted while it moves slower than 2 m/s: on 480 generations of an earlier model
+# that cost little skating against no speed limit (18.2% against 17.4%; 1 m/s: 21.8%), and without
+# the limit a run's low swing foot, skimming forward in the flight phase, was "planted" and pulled
+# the body back 9-13 cm every stride (python -m umcvae.evaluate.root_steps measures slides back).
 # The root's correction is averaged over 3 frames: exact pinning doubled the root's 99th-percentile
 # acceleration on locomotion (27.7 -> 54 m/s^2, real 10.8); averaged, 29.5, for skating 75% -> 51%
 # of the frames there (exact: 44%, real clips: 23%).
-FOOT_LOCK = {"joints": ["left_foot", "right_foot"], "height_m": 0.05, "max_speed_ms": None, "smooth_frames": 3}
+FOOT_LOCK = {"joints": ["left_foot", "right_foot"], "height_m": 0.05, "max_speed_ms": 2.0, "smooth_frames": 3}
 
 
 def foot_lock_offsets(joints: np.ndarray, height: float = 0.05, speed: float = np.inf,

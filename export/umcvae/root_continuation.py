@@ -5,13 +5,16 @@ action's restart: umcvae.decoder_clock), the decoder starts its root trajectory 
 position, which it gives relative to frame 0, slides back towards the origin (a walk of 60 + 60
 frames went 1.7 m back over one 12-frame transition, 4 m/s) and a turn's heading falls back
 towards the start (80 -> 25 degrees). Per blend [lo, hi), on the motion so far: the part from lo
-on is turned about the vertical through the root at lo - 1 by the mean heading (yaw) of the 16
-frames before the blend minus that of the 16 after it (a turn's heading carries on; a walk's
-wobble averages out, where carrying the frame-to-frame turns over accumulated 40 degrees of drift
-in 180 frames); then moved so that the line fitted through the 16 root positions after the blend
-continues the line through the 16 before it, carried over the blend at the mean of both slopes.
-Both corrections ramp in over the blend's frames. Without blends the motion is unchanged; joint
-rotations and the root's height stay as decoded. The page runs the same step
+on is turned by the mean heading (yaw) of the 16 frames before the blend minus that of the 16 after
+it (a turn's heading carries on; a walk's wobble averages out, where carrying the frame-to-frame
+turns over accumulated 40 degrees of drift in 180 frames); then the root's path is rebuilt from its
+steps (frame-to-frame moves): over the blend, where the decoder's own steps run back, the mean step
+of the 16 frames before eases into the mean step of the 16 after; from the blend on, the decoder's
+steps, turned. A path made of steps cannot jump: fitting lines to the positions on both sides and
+shifting the rest (the rule before) moved a run 21-67 cm in one frame at the blend's edges and slid
+it back up to 1 m between them (real runs' 99th percentile: 19 cm a frame). The heading's turn
+ramps in over the blend's frames. Without blends the motion is unchanged; joint rotations and the
+root's height stay as decoded. The page runs the same step
 (web/generator/rootContinuation.ts).
 """
 from __future__ import annotations
@@ -54,15 +57,6 @@ def _turn(xz: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.stack((xz[..., 0] * c + xz[..., 1] * s, -xz[..., 0] * s + xz[..., 1] * c), axis=-1)
 
 
-def _fit(t: np.ndarray, v: np.ndarray, at: float) -> tuple[np.ndarray, np.ndarray]:
-    """Least-squares line through v [k, ...] at frames t [k] -> (its value at `at`, its slope)."""
-    if len(t) == 1:
-        return v[0], np.zeros_like(v[0])
-    tc = t - t.mean()
-    slope = np.tensordot(tc, v - v.mean(0), axes=(0, 0)) / (tc @ tc)
-    return v.mean(0) + slope * (at - t.mean()), slope
-
-
 def continue_root(motion: np.ndarray, clock: np.ndarray | None) -> np.ndarray:
     """motion [N, T, 147] decoded on clock [T, 3] -> the same motion with its root carried across
     the clock's blends (a copy; unchanged without blends)."""
@@ -78,24 +72,24 @@ def continue_root(motion: np.ndarray, clock: np.ndarray | None) -> np.ndarray:
     for lo, hi in windows:
         before = np.arange(max(0, lo - FIT), lo)
         after = np.arange(hi, min(frames, hi + FIT))
-        if len(before) == 0 or len(after) == 0:
+        if len(before) < 2 or len(after) < 2:
             continue
         ramp = np.zeros(frames)
         ramp[lo:hi] = (np.arange(lo, hi) - lo + 1) / (hi - lo + 1)
         ramp[hi:] = 1.0
-        gap = hi - lo + 1
         for n in range(len(out)):
-            # the heading: the line through the frames before, carried over the blend at the mean of both slopes
+            # the heading: turned by the mean heading before minus after, ramped in over the blend
             yaw = np.unwrap(_yaw(out[n, :, 0:6]))
             delta = ramp * (yaw[before].mean() - yaw[after].mean())
-            pivot = out[n, lo - 1, xz]
-            out[n, :, xz] = (pivot + _turn(out[n, :, xz].T - pivot, delta)).T
             for col in (0, 3):  # both stored columns of the root's rotation
                 out[n, :, [col, col + 2]] = _turn(out[n, :, [col, col + 2]].T, delta).T
-            # the position: the same, on the turned path
+            # the path, as steps: each frame's step turned with its frame; over the blend the mean
+            # step before it eases into the mean step after it; positions summed from lo - 1 on
             p = out[n, :, xz].T
-            level_b, rate_b = _fit(before, p[before], lo - 1)
-            level_a, rate_a = _fit(after, p[after], hi)
-            shift = level_b + gap * (rate_b + rate_a) / 2 - level_a
-            out[n, :, xz] += (ramp[:, None] * shift).T
+            step = _turn(np.diff(p, axis=0), delta[1:])
+            mean_before, mean_after = step[before[:-1]].mean(0), step[after[:-1]].mean(0)
+            w = ((np.arange(lo - 1, hi) - lo + 2) / (hi - lo + 2))[:, None]
+            step[lo - 1:hi] = (1 - w) * mean_before + w * mean_after
+            p[lo:] = p[lo - 1] + np.cumsum(step[lo - 1:], axis=0)
+            out[n, :, xz] = p.T
     return out.astype(np.float32)

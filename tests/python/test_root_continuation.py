@@ -36,6 +36,7 @@ def test_a_walk_that_slides_back_at_each_restart_walks_on():
     out = continue_root(m, clock)
     step = np.diff(out[0, :, Z])
     assert step.min() > 0.03 and abs(out[0, -1, Z] - 0.06 * 119) < 0.2  # on at about the same speed
+    assert step.max() <= 1.05 * np.abs(np.diff(m[0, :40, Z])).max()  # no step beyond the walk's own: no lurch
     np.testing.assert_array_equal(out[..., 6:144], m[..., 6:144])
     np.testing.assert_array_equal(out[..., TRANSLATION_SLICE.start + 1], m[..., TRANSLATION_SLICE.start + 1])
 

@@ -3,10 +3,12 @@
  * the decoder's clock blends from one time to another (a sequence's transition, a cyclic action's
  * restart: clock.ts), the decoder starts its root trajectory over, so its position slides back
  * towards the origin and a turn's heading falls back. Per blend [lo, hi): the heading after it is
- * turned by the mean heading of the 16 frames before minus that of the 16 after, about the root at
- * lo - 1; then the path after it is moved so that the line fitted through the 16 positions after
- * continues the line through the 16 before (carried over the blend at the mean of both slopes);
- * both corrections ramp in over the blend. Joint rotations and the root's height stay as decoded.
+ * turned by the mean heading of the 16 frames before minus that of the 16 after (ramped in over the
+ * blend); then the root's path is rebuilt from its frame-to-frame steps, turned with their frames:
+ * over the blend the mean step of the 16 frames before eases into the mean step of the 16 after,
+ * from the blend on the decoder's own steps. A path of steps cannot jump (fitted lines and a
+ * shifted path moved a run 21-67 cm in one frame). Joint rotations and the root's height stay as
+ * decoded.
  */
 
 const FIT = 16;
@@ -46,20 +48,6 @@ function turn(x: number, z: number, angle: number): [number, number] {
   return [x * c + z * s, -x * s + z * c];
 }
 
-/** Least-squares line through (t, v[t]) for t in [a, b): its value at `at` and its slope. */
-function fit(v: (t: number) => number, a: number, b: number, at: number): [number, number] {
-  const n = b - a;
-  let tm = 0;
-  let vm = 0;
-  for (let t = a; t < b; t++) { tm += t / n; vm += v(t) / n; }
-  if (n === 1) return [vm, 0];
-  let num = 0;
-  let den = 0;
-  for (let t = a; t < b; t++) { num += (t - tm) * (v(t) - vm); den += (t - tm) * (t - tm); }
-  const slope = num / den;
-  return [vm + slope * (at - tm), slope];
-}
-
 /**
  * Applies the step to every sample of data [count, T, C] in place (6D rotations in the columns
  * layout, joint-major, then the root translation at 6 * jointCount); nothing without blends.
@@ -79,10 +67,9 @@ export function continueRoot(data: Float32Array, dims: readonly [number, number,
     for (const [lo, hi] of windows) {
       const b0 = Math.max(0, lo - FIT);
       const a1 = Math.min(frames, hi + FIT);
-      if (b0 === lo || a1 === hi) continue;
+      if (lo - b0 < 2 || a1 - hi < 2) continue;
       ramp.fill(0);
       for (let t = lo; t < frames; t++) ramp[t] = t < hi ? (t - lo + 1) / (hi - lo + 1) : 1;
-      const gap = hi - lo + 1;
       // the heading: mean heading before minus after (unwrapped)
       for (let t = 0; t < frames; t++) {
         const y = yawOf(m, t * channels);
@@ -92,28 +79,36 @@ export function continueRoot(data: Float32Array, dims: readonly [number, number,
       let after = 0;
       for (let t = b0; t < lo; t++) before += (yaw[t] as number) / (lo - b0);
       for (let t = hi; t < a1; t++) after += (yaw[t] as number) / (a1 - hi);
-      const px = m[(lo - 1) * channels + tr] as number;
-      const pz = m[(lo - 1) * channels + tr + 2] as number;
       for (let t = 0; t < frames; t++) {
         const delta = (ramp[t] as number) * (before - after);
         if (delta === 0) continue;
         const o = t * channels;
-        const [x, z] = turn((m[o + tr] as number) - px, (m[o + tr + 2] as number) - pz, delta);
-        m[o + tr] = px + x;
-        m[o + tr + 2] = pz + z;
         for (const col of [0, 3]) {
           const [cx, cz] = turn(m[o + col] as number, m[o + col + 2] as number, delta);
           m[o + col] = cx;
           m[o + col + 2] = cz;
         }
       }
-      // the position: the line after continues the line before
-      for (const k of [0, 2]) {
-        const v = (t: number) => m[t * channels + tr + k] as number;
-        const [lb, rb] = fit(v, b0, lo, lo - 1);
-        const [la, ra] = fit(v, hi, a1, hi);
-        const shift = lb + (gap * (rb + ra)) / 2 - la;
-        for (let t = lo; t < frames; t++) m[t * channels + tr + k] = v(t) + (ramp[t] as number) * shift;
+      // the path, as steps: each frame's step turned with its frame; over the blend the mean step
+      // before it eases into the mean step after it; positions summed from lo - 1 on
+      const sx = new Float64Array(frames - 1);
+      const sz = new Float64Array(frames - 1);
+      for (let t = 0; t < frames - 1; t++) {
+        const o = t * channels + tr;
+        [sx[t], sz[t]] = turn((m[o + channels] as number) - (m[o] as number), (m[o + channels + 2] as number) - (m[o + 2] as number), (ramp[t + 1] as number) * (before - after));
+      }
+      const mean = (v: Float64Array, a: number, b: number) => { let acc = 0; for (let t = a; t < b; t++) acc += v[t] as number; return acc / (b - a); };
+      const [bx, bz] = [mean(sx, b0, lo - 1), mean(sz, b0, lo - 1)];
+      const [ax, az] = [mean(sx, hi, a1 - 1), mean(sz, hi, a1 - 1)];
+      for (let t = lo - 1; t < hi; t++) {
+        const w = (t - lo + 2) / (hi - lo + 2);
+        sx[t] = (1 - w) * bx + w * ax;
+        sz[t] = (1 - w) * bz + w * az;
+      }
+      for (let t = lo; t < frames; t++) {
+        const o = t * channels + tr;
+        m[o] = (m[o - channels] as number) + (sx[t - 1] as number);
+        m[o + 2] = (m[o - channels + 2] as number) + (sz[t - 1] as number);
       }
     }
     for (let i = 0; i < frames * channels; i++) data[base + i] = m[i] as number;

@@ -42,8 +42,15 @@ describe('continueRoot', () => {
     const out = data.slice();
     continueRoot(out, [1, 120, C], clock, J);
     let least = Infinity;
-    for (let t = 1; t < 120; t++) least = Math.min(least, (out[t * C + Z] as number) - (out[(t - 1) * C + Z] as number));
+    let most = 0;
+    let own = 0;
+    for (let t = 1; t < 120; t++) {
+      least = Math.min(least, (out[t * C + Z] as number) - (out[(t - 1) * C + Z] as number));
+      most = Math.max(most, (out[t * C + Z] as number) - (out[(t - 1) * C + Z] as number));
+      if (t < 40) own = Math.max(own, (data[t * C + Z] as number) - (data[(t - 1) * C + Z] as number));
+    }
     expect(least).toBeGreaterThan(0.03);
+    expect(most).toBeLessThanOrEqual(1.05 * own); // no step beyond the walk's own: no lurch
     expect(Math.abs((out[119 * C + Z] as number) - 0.06 * 119)).toBeLessThan(0.2);
     for (let t = 0; t < 120; t++) {
       for (let k = 6; k < 6 * J; k++) expect(out[t * C + k]).toBe(data[t * C + k]);
