@@ -66,7 +66,7 @@ class Trainer:
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
-                                     repeats=repeats)
+                                     repeats=repeats, decode_frames=tc.decode_frames)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
@@ -147,9 +147,9 @@ class Trainer:
     def next_batch(self):
         if self.batch_index >= self.batches.batches_per_epoch:
             self.epoch, self.batch_index = self.epoch + 1, 0
-        motion, action, _ = self.batches.batch(self.epoch, self.batch_index)
+        motion, action, _, valid, frames = self.batches.batch(self.epoch, self.batch_index)
         self.batch_index += 1
-        return motion, action
+        return motion, action, valid, frames
 
     def carried_batch(self, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
         """(state, weight) for train.carried_state_rate: the previous batch's final GRU states,
@@ -166,7 +166,7 @@ class Trainer:
     def train_step(self) -> dict:
         tc = self.cfg.train
         self.net.train()
-        motion, action = self.next_batch()
+        motion, action, valid, frames = self.next_batch()
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
         optimizers = [o for o in (self.optimizer, self.adversary_optimizer) if o is not None]
         for o in optimizers:
@@ -176,11 +176,12 @@ class Trainer:
         # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
-        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried)
+        out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
+                       frames if tc.decode_frames is not None else None)
         if carried is not None:
             self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,
-                                None if plain else self.vertex_body)
+                                None if plain else self.vertex_body, valid)
         backward = losses["total"]
         if self.adversary is not None and not plain:
             adv = self.adversary.losses(out["mu"], action)

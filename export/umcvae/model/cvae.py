@@ -43,7 +43,7 @@ class UMCVAE(nn.Module):
         return self.action_bias(action)
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, frames: int | None = None) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -52,7 +52,12 @@ class UMCVAE(nn.Module):
         carried (training only): (state [layers, B, H], weight [B]): the GRUs start from
         weight * state + (1 - weight) * their start state (train.carried_state_rate); the dict then
         has "state", the GRUs' final state.
+        frames (training only, train.decode_frames): the decoder reconstructs this many frames of
+        the window while the encoders read its first cfg.window_frames (default: the whole window).
         """
+        length = motion.shape[1] if frames is None else int(frames)
+        if frames is not None:
+            motion = motion[:, :self.cfg.window_frames]
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
         from_prior = None
@@ -62,9 +67,9 @@ class UMCVAE(nn.Module):
         gamma, beta = self.modulation(motion, action)
         state = None
         if carried is None:
-            recon = self.decoder(z, gamma, beta, length_tensor(motion.shape[1]))
+            recon = self.decoder(z, gamma, beta, length_tensor(length))
         else:
-            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(motion.shape[1]), *carried)
+            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(length), *carried)
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
                 "from_prior": from_prior, "state": state}
 

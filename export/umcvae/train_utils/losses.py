@@ -12,13 +12,18 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     return (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(dim=1)).mean()
 
 
-def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None) -> dict:
+def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None,
+                   valid: torch.Tensor | None = None) -> dict:
     """Pose L2 on the 147 channels (and, with tc.lambda_velocity, on their frame-to-frame change),
     vertex L2 through the body's skinning, KL; mean squared errors
     as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
-    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum")."""
+    train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum"). valid [B, T] (bool):
+    the frames inside their clips; the others (padding) count as reconstructed exactly."""
     recon = out["recon"]
+    motion = motion[:, :recon.shape[1]]
+    if valid is not None:  # padding past a clip's end (train.decode_frames): the target itself, no loss
+        recon = torch.where(valid[:, :recon.shape[1], None], recon, motion)
     row_pose = ((recon - motion) ** 2).mean((1, 2))
     keep = None  # rows under the pose loss and vertex L2 (None: all)
     if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):

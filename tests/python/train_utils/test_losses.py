@@ -44,3 +44,25 @@ def test_only_the_rows_under_the_pose_loss_count():
     assert prior_row["velocity"].item() < 1e-12  # the still row is a prior-z row: scored phase-blind instead
     with pytest.raises(ValueError, match="lambda_velocity"):
         TrainConfig(lambda_velocity=-1.0)
+
+
+def test_padding_past_a_clip_is_in_no_loss():
+    """train.decode_frames: frames marked invalid (past a clip's end) cost nothing in any term."""
+    torch.manual_seed(0)
+    motion = torch.randn(2, 40, 147)
+    recon = motion.clone()
+    recon[:, 30:] += 5.0  # wrong only on the padding
+    valid = torch.ones(2, 40, dtype=torch.bool)
+    valid[:, 30:] = False
+    out = {"recon": recon, "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4),
+           "from_prior": torch.tensor([False, True])}
+    tc = TrainConfig(body=None, lambda_velocity=4.0, prior_loss="spectrum")
+    masked = compute_losses(out, motion, tc, valid=valid)
+    assert float(masked["pose"]) == 0 and float(masked["velocity"]) == 0 and float(masked["prior_spectrum"]) == 0
+    assert float(compute_losses(out, motion, tc)["pose"]) > 1  # unmasked, the same padding costs
+
+
+def test_the_decoder_may_decode_fewer_frames_than_the_window_holds():
+    motion = torch.randn(2, 64, 147)
+    out = {"recon": motion[:, :40].clone(), "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4)}
+    assert float(compute_losses(out, motion, TrainConfig(body=None))["pose"]) == 0
