@@ -194,13 +194,11 @@ def to_glb_bytes(asset):
 
 
 def write_body(asset, path):
-    """Writes the asset to `path` (atomically: a half-written glb would be read as truncated)."""
-    import os
+    """Writes the asset to `path` (atomically: a half-written glb would be read as truncated; a
+    failed write leaves no temporary behind)."""
+    from umcvae.io_utils import atomic_write_bytes
     data = to_glb_bytes(asset)
-    tmp = f"{path}.tmp"
-    with open(tmp, "wb") as f:
-        f.write(data)
-    os.replace(tmp, path)
+    atomic_write_bytes(path, data)
     return data
 
 

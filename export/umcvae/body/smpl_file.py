@@ -1,0 +1,244 @@
+"""Reads a user's SMPL model file without running anything it holds.
+
+An .npz is read member by member: each array's .npy header is checked first (plain numeric
+dtype, no pickled objects, a size a body model can have) and only then is its data read, so a
+header that claims 10^7 x 10^7 or a zip member that inflates to gigabytes is refused before any
+memory is spent. A sparse J_regressor is rebuilt from its arrays (`J_regressor_data`,
+`J_regressor_indices`, `J_regressor_indptr`, `J_regressor_shape`, optional `J_regressor_format`
+"csr" or "csc": what scipy.sparse.save_npz writes, under the key's prefix).
+
+SMPL's own .pkl goes through an Unpickler that rebuilds only numpy arrays and dtypes, SMPL's
+sparse J_regressor (scipy.sparse csc/csr, taken apart into its arrays; scipy is never imported)
+and chumpy's `Ch` (only its plain array value `x`). Any other global in the file is refused
+before it is looked up, so a payload never runs.
+
+Every failure is an InputError naming the file and the key.
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import zipfile
+
+import numpy as np
+
+from umcvae.errors import InputError
+
+MAX_FILE_BYTES = 1 << 30  # SMPL and SMPL-X model files are 40-300 MB
+MAX_ARRAY_BYTES = 1 << 30  # ... so is everything they hold, inflated
+KIND = "an SMPL model file (.npz of plain arrays, or SMPL's .pkl)"
+SPARSE_PARTS = ("data", "indices", "indptr", "shape")
+
+
+def _check_dtype(path, key: str, dtype: np.dtype) -> None:
+    if key.endswith("_format") and dtype.kind in "US":
+        return  # a sparse matrix's format name ("csr", "csc")
+    if dtype.hasobject:
+        raise InputError(path, f"key '{key}' holds pickled Python objects, refused (loading them could run code); "
+                               "expected plain numeric arrays (store a sparse J_regressor as "
+                               "J_regressor_data/_indices/_indptr/_shape)")
+    if dtype.kind not in "biuf":
+        raise InputError(path, f"key '{key}' has dtype {dtype}, expected a numeric array")
+
+
+def _check_size(path, key: str, shape: tuple, itemsize: int) -> None:
+    count = 1
+    for n in shape:
+        count *= int(n)
+    if count * itemsize > MAX_ARRAY_BYTES:
+        raise InputError(path, f"key '{key}' claims shape {tuple(shape)} ({count * itemsize / 2**30:.3g} GiB), "
+                               f"larger than any SMPL model holds (at most {MAX_ARRAY_BYTES >> 30} GiB), refused")
+
+
+def _read_npz(path) -> dict:
+    arrays = {}
+    try:
+        with zipfile.ZipFile(path) as z:
+            for info in z.infolist():
+                key = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
+                if info.file_size > MAX_ARRAY_BYTES:
+                    raise InputError(path, f"key '{key}' inflates to {info.file_size / 2**30:.3g} GiB, larger than "
+                                           f"any SMPL model holds (at most {MAX_ARRAY_BYTES >> 30} GiB), refused")
+                with z.open(info) as f:
+                    version = np.lib.format.read_magic(f)
+                    if version not in ((1, 0), (2, 0)):
+                        raise InputError(path, f"key '{key}' is a .npy of version {version}, expected 1.0 or 2.0")
+                    read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else \
+                        np.lib.format.read_array_header_2_0
+                    shape, fortran, dtype = read_header(f, max_header_size=10000)
+                    _check_dtype(path, key, dtype)
+                    _check_size(path, key, shape, dtype.itemsize)
+                    count = int(np.prod(shape, dtype=np.int64))
+                    data = f.read(count * dtype.itemsize)
+                    if len(data) != count * dtype.itemsize:
+                        raise InputError(path, f"key '{key}' is truncated ({len(data)} of {count * dtype.itemsize} "
+                                               "bytes), expected a whole array")
+                    arrays[key] = np.frombuffer(data, dtype).reshape(shape, order="F" if fortran else "C")
+    except InputError:
+        raise
+    except (zipfile.BadZipFile, ValueError, EOFError, OSError, zipfile.LargeZipFile) as e:
+        raise InputError(path, f"is damaged or not an .npz of arrays ({type(e).__name__}: "
+                               f"{str(e).splitlines()[0] if str(e) else ''}), expected {KIND}") from None
+    return arrays
+
+
+class _Sparse:
+    """scipy's csc/csr matrix as its pickled state (a dict of arrays), never scipy itself."""
+
+    format = "csc"
+
+    def __setstate__(self, state):
+        self.state = state if isinstance(state, dict) else {}
+
+
+class _Csr(_Sparse):
+    format = "csr"
+
+
+class _Ch:
+    """chumpy's Ch as its pickled state; only a plain array value `x` is used."""
+
+    def __setstate__(self, state):
+        self.state = state if isinstance(state, dict) else {}
+
+
+_NUMPY_RECONSTRUCT = np.zeros(1).__reduce__()[0]
+
+
+def _ndarray_reconstruct(subtype, shape, dtype_code):
+    if subtype is not np.ndarray:
+        raise pickle.UnpicklingError(f"refused to rebuild an array of type {subtype!r}")
+    return _NUMPY_RECONSTRUCT(np.ndarray, shape, dtype_code)
+
+
+def _object_reconstruct(cls, base, state=None):
+    """copyreg._reconstructor (protocols 0 and 1), for the stand-ins only."""
+    if cls not in (_Sparse, _Csr, _Ch) or base is not object or state is not None:
+        raise pickle.UnpicklingError(f"refused to rebuild {cls!r}")
+    return object.__new__(cls)
+
+
+def _scalar(dtype, data=None):
+    if not isinstance(dtype, np.dtype) or dtype.hasobject or not isinstance(data, bytes):
+        raise pickle.UnpicklingError("refused a numpy scalar that is not plain numbers")
+    return np.frombuffer(data, dtype)[0]
+
+
+def _latin1_bytes(text, encoding="latin1"):
+    """_codecs.encode as protocol 2 uses it to write bytes: (str, 'latin1') -> bytes, nothing else."""
+    if not isinstance(text, str) or encoding not in ("latin1", "latin-1"):
+        raise pickle.UnpicklingError("refused a _codecs.encode call that does not rebuild bytes")
+    return text.encode("latin1")
+
+
+_NUMPY_CORE = ("numpy.core.multiarray", "numpy._core.multiarray")
+_SPARSE_MODULES = ("scipy.sparse.csc", "scipy.sparse._csc", "scipy.sparse.csr", "scipy.sparse._csr")
+
+
+class _SmplUnpickler(pickle.Unpickler):
+    """Admits only numpy arrays, dtypes and scalars, sparse matrices, chumpy's Ch, and the
+    latin1 bytes that protocol 2 writes through _codecs.encode."""
+
+    def find_class(self, module, name):
+        if module in _NUMPY_CORE and name == "_reconstruct":
+            return _ndarray_reconstruct
+        if module in _NUMPY_CORE and name == "scalar":
+            return _scalar
+        if module == "numpy" and name == "ndarray":
+            return np.ndarray
+        if module == "numpy" and name == "dtype":
+            return np.dtype
+        if module in _SPARSE_MODULES and name in ("csc_matrix", "csr_matrix"):
+            return _Sparse if name == "csc_matrix" else _Csr
+        if module in ("copy_reg", "copyreg") and name == "_reconstructor":
+            return _object_reconstruct
+        if module == "_codecs" and name == "encode":
+            return _latin1_bytes
+        if module == "chumpy.ch" and name == "Ch":
+            return _Ch
+        raise pickle.UnpicklingError(f"it names the Python global {module}.{name}, which an SMPL model file "
+                                     "does not hold")
+
+
+def _plain(path, key: str, value):
+    """A value of the .pkl's dict -> a numeric ndarray (Ch -> its x, sparse -> dense)."""
+    if isinstance(value, _Ch):
+        value = value.state.get("x")
+        if not isinstance(value, np.ndarray):
+            raise InputError(path, f"key '{key}' is a chumpy object without a plain array value, refused; "
+                                   "expected a numeric array (convert the file to .npz)")
+    if isinstance(value, _Sparse):
+        s = value.state
+        parts = {"data": s.get("data"), "indices": s.get("indices"), "indptr": s.get("indptr"),
+                 "shape": np.asarray(s.get("_shape", s.get("shape", ())))}
+        return _dense_from_parts(path, key, parts, value.format)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = np.asarray(value)
+    if not isinstance(value, np.ndarray):
+        raise InputError(path, f"key '{key}' is a {type(value).__name__}, expected a numeric array")
+    _check_dtype(path, key, value.dtype)
+    return value
+
+
+def _read_pkl(path) -> dict:
+    try:
+        with open(path, "rb") as f:
+            data = _SmplUnpickler(f, encoding="latin1").load()
+    except pickle.UnpicklingError as e:
+        raise InputError(path, f"refused: {e}") from None
+    except (EOFError, ValueError, TypeError, AttributeError, IndexError, KeyError, MemoryError) as e:
+        raise InputError(path, f"is damaged or not SMPL's pickle ({type(e).__name__}), expected {KIND}") from None
+    if not isinstance(data, dict):
+        raise InputError(path, f"holds a {type(data).__name__}, expected {KIND} (a dict of arrays)")
+    return {str(k): v for k, v in data.items()}
+
+
+def _dense_from_parts(path, key: str, parts: dict, fmt: str) -> np.ndarray:
+    try:
+        rows, cols = (int(n) for n in np.asarray(parts["shape"]).reshape(-1))
+        data = np.asarray(parts["data"], dtype=np.float64).reshape(-1)
+        indices = np.asarray(parts["indices"], dtype=np.int64).reshape(-1)
+        indptr = np.asarray(parts["indptr"], dtype=np.int64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(path, f"key '{key}' is a sparse matrix whose data/indices/indptr/shape are not numeric arrays "
+                               "of 2 dims") from None
+    major, minor = (rows, cols) if fmt == "csr" else (cols, rows)
+    _check_size(path, key, (rows, cols), 8)
+    if (len(indptr) != major + 1 or len(indices) != len(data) or indptr[0] != 0 or indptr[-1] != len(data)
+            or np.any(np.diff(indptr) < 0) or (len(indices) and (indices.min() < 0 or indices.max() >= minor))):
+        raise InputError(path, f"key '{key}' is a damaged sparse {fmt} matrix (indptr/indices do not fit its shape "
+                               f"{(rows, cols)})")
+    dense = np.zeros((major, minor))
+    np.add.at(dense, (np.repeat(np.arange(major), np.diff(indptr)), indices), data)
+    return dense if fmt == "csr" else dense.T
+
+
+def read_smpl(path, keys: tuple) -> dict:
+    """{key: numeric ndarray} for `keys` of the SMPL file at `path` (.npz or .pkl, told apart by
+    their first bytes); a sparse J_regressor comes back dense. InputError for anything else."""
+    if not os.path.isfile(path):
+        raise InputError(path, f"no such file, expected {KIND}")
+    size = os.path.getsize(path)
+    if size > MAX_FILE_BYTES:
+        raise InputError(path, f"is {size / 2**30:.3g} GiB, larger than any SMPL model file "
+                               f"(at most {MAX_FILE_BYTES >> 30} GiB), refused")
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head.startswith(b"PK"):
+        raw = _read_npz(path)
+    elif head[:1] == b"\x80":
+        raw = {k: _plain(path, k, v) for k, v in _read_pkl(path).items() if k in keys}
+    else:
+        raise InputError(path, f"is not {KIND}: it starts with {head!r}" if head else f"the file is empty, expected {KIND}")
+    for key in keys:
+        prefix = f"{key}_"
+        if key not in raw and all(prefix + p in raw for p in SPARSE_PARTS):
+            fmt = np.asarray(raw.get(prefix + "format", "csr")).reshape(-1)[0]
+            fmt = fmt.decode("latin1") if isinstance(fmt, bytes) else str(fmt)
+            if fmt not in ("csr", "csc"):
+                raise InputError(path, f"key '{prefix}format' is {fmt!r}, expected 'csr' or 'csc'")
+            raw[key] = _dense_from_parts(path, key, {p: raw[prefix + p] for p in SPARSE_PARTS}, fmt)
+    missing = [k for k in keys if k not in raw]
+    if missing:
+        raise InputError(path, f"lacks keys {missing}, expected {KIND} with {list(keys)}")
+    return {k: raw[k] for k in keys}
