@@ -50,7 +50,7 @@ class LadderData:
     actions); with every_action, the crops come from the clips of every action."""
 
     def __init__(self, path: str, rung: str, seed: int = 0, every_action: bool = False):
-        d = np.load(path)
+        d = np.load(path, allow_pickle=False)
         self.names = [str(n) for n in d["action_names"]]
         missing = [a for a in ACTIONS if a not in self.names]
         if missing:
@@ -181,7 +181,7 @@ def generate_rung(checkpoint: str, data_path: str, body_path: str, per_action: i
     from umcvae.motion_joints import JointsFromPoses
     torch.set_num_threads(1)
     model, _ = model_from_checkpoint(checkpoint)
-    d = np.load(data_path)
+    d = np.load(data_path, allow_pickle=False)
     names = [str(n) for n in d["action_names"]]
     rng = np.random.default_rng(seed)
     idx = np.concatenate([rng.choice(np.where((d["split"] == 0) & (d["action"] == a))[0], per_action)

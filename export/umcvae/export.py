@@ -216,12 +216,12 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
 def export(checkpoint: str, bank_path: str, out: str, body_file: str = "body.glb") -> dict:
     from umcvae.motion_joints import JointsFromPoses
     model, ckpt = model_from_checkpoint(checkpoint)
+    bank = load_bank(bank_path)  # every input checked before the minutes of the ONNX export
     ckpt["_sha256"] = sha256_file(checkpoint)
     cfg = model.cfg
     decoder = model.decoder.eval()
     onnx_bytes = decoder_onnx_bytes(decoder, cfg.latent_dim)
     worst = check_parity(decoder, onnx_bytes, cfg.latent_dim)
-    bank = load_bank(bank_path)
     body_path = os.path.join(out, body_file)
     joints_fn = JointsFromPoses(body_path)
     bank_dtype, f16_err = choose_bank_dtype(decoder, bank["film"], joints_fn, cfg.latent_dim)

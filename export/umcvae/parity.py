@@ -42,7 +42,7 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
     gen = torch.Generator().manual_seed(seed)
     # FiLM rows of the bank's locomotion entries: motions the page decodes, whose feet the lock holds
     # (random gamma and beta gave motions whose feet never touched the floor)
-    entries = np.load(bank)
+    entries = np.load(bank, allow_pickle=False)
     names = [str(n) for n in entries["action_names"]]
     steps = torch.from_numpy(np.flatnonzero(np.isin(entries["action"], [names.index(a) for a in LOCOMOTION])))
     film = torch.from_numpy(entries["film"].astype(np.float32))

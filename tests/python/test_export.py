@@ -137,3 +137,18 @@ def test_export_refuses_a_missing_checkpoint(tmp_path, capsys):
     from umcvae.export import main
     assert main(["--checkpoint", str(tmp_path / "nope.pt"), "--out", str(tmp_path)]) == 2
     assert "nope.pt: no such file" in capsys.readouterr().err
+
+
+def test_export_refuses_a_pickled_bank_before_the_onnx_export(tmp_path, monkeypatch):
+    """The bank is an input: checked before the decoder is exported (minutes), not after."""
+    from umcvae import export as export_module
+    from umcvae.errors import InputError
+
+    def exported(*_):
+        raise AssertionError("the ONNX export ran before the bank was checked")
+
+    monkeypatch.setattr(export_module, "decoder_onnx_bytes", exported)
+    bank = tmp_path / "bank.npz"
+    np.savez(bank, film=np.array([object()], dtype=object))
+    with pytest.raises(InputError, match="cannot be read as a FiLM bank .npz file .*allow_pickle=False"):
+        export_module.export(os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt"), str(bank), str(tmp_path))

@@ -80,7 +80,47 @@ CASES = [
     ("empty BVH", "umcvae.data.prepare", ["--source", "{empty-src}", "--cache", "{out}/cache", "--out", "{out}",
                                           "--only", "bandai10", "--workers", "1"],
      "{empty-src}/" + PART2 + "/data/dataset-2_run_active_001.bvh: the file is empty, expected a BVH file starting with 'HIERARCHY'", False),
+    ("SMPL .npz with a pickled payload", "umcvae.body.from_smpl", ["{payload.npz}", "--out", "{out}/body.glb"],
+     "{payload.npz}: key 'J_regressor' holds pickled Python objects, refused (loading them could run code)", False),
+    ("SMPL .pkl with a payload", "umcvae.body.from_smpl", ["{payload.pkl}", "--out", "{out}/body.glb"],
+     "{payload.pkl}: refused: it names the Python global builtins.exec", False),
+    ("text named .pkl as SMPL", "umcvae.body.from_smpl", ["{text.pkl}", "--out", "{out}/body.glb"],
+     "{text.pkl}: is not an SMPL model file (.npz of plain arrays, or SMPL's .pkl): it starts with b'not '", False),
+    ("plain-dict .pkl as SMPL", "umcvae.body.from_smpl", ["{dict.pkl}", "--out", "{out}/body.glb"],
+     "{dict.pkl}: lacks keys ['v_template', 'f', 'weights', 'J_regressor', 'kintree_table', 'shapedirs']", False),
+    ("SMPL .npz claiming 10^7 x 10^7", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}/body.glb"],
+     "{huge.npz}: key 'v_template' claims shape (10000000, 10000000)", False),
+    ("20 GiB sparse file as SMPL", "umcvae.body.from_smpl", ["{sparse.npz}", "--out", "{out}/body.glb"],
+     "{sparse.npz}: is 20 GiB, larger than any SMPL model file", False),
+    ("SMPL --out a folder", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}"],
+     "{out}: is a folder, expected the path of the .glb file to write", False),
+    ("SMPL --betas 1", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}/body.glb", "--betas", "1"],
+     "--betas: 1, expected a whole number >= 2", False),
+    ("HumanAct12 pickle with a payload", "umcvae.data.humanact12", ["{payload.pkl}", "--out", "{out}/h.npz"],
+     "{payload.pkl}: refused: it names the Python global builtins.exec", False),
 ]
+
+
+def _smpl_files(d, files: dict) -> None:
+    """SMPL model files a hostile user could give umcvae.body.from_smpl."""
+    import pickle
+    import zipfile
+
+    import numpy as np
+    for name in ("payload.npz", "payload.pkl", "text.pkl", "dict.pkl", "huge.npz", "sparse.npz"):
+        files[name] = str(d / name)
+    np.savez(files["payload.npz"], J_regressor=np.array([Payload(files["marker"])], dtype=object))
+    with open(files["payload.pkl"], "wb") as f:
+        pickle.dump({"J_regressor": Payload(files["marker"])}, f)
+    with open(files["text.pkl"], "w") as f:
+        f.write("not a model\n")
+    with open(files["dict.pkl"], "wb") as f:
+        pickle.dump({"a": np.zeros(3)}, f)
+    with zipfile.ZipFile(files["huge.npz"], "w") as z, z.open("v_template.npy", "w") as f:
+        np.lib.format.write_array_header_1_0(f, {"descr": "<f8", "fortran_order": False, "shape": (10**7, 10**7)})
+    with open(files["sparse.npz"], "wb") as f:
+        f.write(b"PK")
+        f.truncate(20 * 2**30)
 
 
 def _source(folder, name: str, text: str) -> str:
@@ -109,6 +149,7 @@ def hostile(tmp_path_factory):
         f.write("{not json")
     with open(files["unknown.json"], "w") as f:
         f.write('{"train": {"batch_sise": 3}}')
+    _smpl_files(d, files)
     files["run"] = str(d / "run")
     os.makedirs(files["run"])
     shutil.copy(RELEASE, os.path.join(files["run"], "checkpoint.pt"))

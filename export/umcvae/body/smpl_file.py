@@ -9,7 +9,8 @@ memory is spent. A sparse J_regressor is rebuilt from its arrays (`J_regressor_d
 
 SMPL's own .pkl goes through an Unpickler that rebuilds only numpy arrays and dtypes, SMPL's
 sparse J_regressor (scipy.sparse csc/csr, taken apart into its arrays; scipy is never imported)
-and chumpy's `Ch` (only its plain array value `x`). Any other global in the file is refused
+and chumpy's `Ch` (only its plain array value `x`): umcvae.safe_pickle's ArrayUnpickler with
+those stand-ins. Any other global in the file is refused
 before it is looked up, so a payload never runs.
 
 Every failure is an InputError naming the file and the key.
@@ -23,6 +24,7 @@ import zipfile
 import numpy as np
 
 from umcvae.errors import InputError
+from umcvae.safe_pickle import ArrayUnpickler, load_array_pickle
 
 MAX_FILE_BYTES = 1 << 30  # SMPL and SMPL-X model files are 40-300 MB
 MAX_ARRAY_BYTES = 1 << 30  # ... so is everything they hold, inflated
@@ -102,15 +104,6 @@ class _Ch:
         self.state = state if isinstance(state, dict) else {}
 
 
-_NUMPY_RECONSTRUCT = np.zeros(1).__reduce__()[0]
-
-
-def _ndarray_reconstruct(subtype, shape, dtype_code):
-    if subtype is not np.ndarray:
-        raise pickle.UnpicklingError(f"refused to rebuild an array of type {subtype!r}")
-    return _NUMPY_RECONSTRUCT(np.ndarray, shape, dtype_code)
-
-
 def _object_reconstruct(cls, base, state=None):
     """copyreg._reconstructor (protocols 0 and 1), for the stand-ins only."""
     if cls not in (_Sparse, _Csr, _Ch) or base is not object or state is not None:
@@ -118,46 +111,20 @@ def _object_reconstruct(cls, base, state=None):
     return object.__new__(cls)
 
 
-def _scalar(dtype, data=None):
-    if not isinstance(dtype, np.dtype) or dtype.hasobject or not isinstance(data, bytes):
-        raise pickle.UnpicklingError("refused a numpy scalar that is not plain numbers")
-    return np.frombuffer(data, dtype)[0]
-
-
-def _latin1_bytes(text, encoding="latin1"):
-    """_codecs.encode as protocol 2 uses it to write bytes: (str, 'latin1') -> bytes, nothing else."""
-    if not isinstance(text, str) or encoding not in ("latin1", "latin-1"):
-        raise pickle.UnpicklingError("refused a _codecs.encode call that does not rebuild bytes")
-    return text.encode("latin1")
-
-
-_NUMPY_CORE = ("numpy.core.multiarray", "numpy._core.multiarray")
 _SPARSE_MODULES = ("scipy.sparse.csc", "scipy.sparse._csc", "scipy.sparse.csr", "scipy.sparse._csr")
 
 
-class _SmplUnpickler(pickle.Unpickler):
-    """Admits only numpy arrays, dtypes and scalars, sparse matrices, chumpy's Ch, and the
-    latin1 bytes that protocol 2 writes through _codecs.encode."""
+class _SmplUnpickler(ArrayUnpickler):
+    """ArrayUnpickler's numpy types, and SMPL's sparse matrices and chumpy's Ch as stand-ins."""
 
     def find_class(self, module, name):
-        if module in _NUMPY_CORE and name == "_reconstruct":
-            return _ndarray_reconstruct
-        if module in _NUMPY_CORE and name == "scalar":
-            return _scalar
-        if module == "numpy" and name == "ndarray":
-            return np.ndarray
-        if module == "numpy" and name == "dtype":
-            return np.dtype
         if module in _SPARSE_MODULES and name in ("csc_matrix", "csr_matrix"):
             return _Sparse if name == "csc_matrix" else _Csr
         if module in ("copy_reg", "copyreg") and name == "_reconstructor":
             return _object_reconstruct
-        if module == "_codecs" and name == "encode":
-            return _latin1_bytes
         if module == "chumpy.ch" and name == "Ch":
             return _Ch
-        raise pickle.UnpicklingError(f"it names the Python global {module}.{name}, which an SMPL model file "
-                                     "does not hold")
+        return super().find_class(module, name)
 
 
 def _plain(path, key: str, value):
@@ -181,13 +148,7 @@ def _plain(path, key: str, value):
 
 
 def _read_pkl(path) -> dict:
-    try:
-        with open(path, "rb") as f:
-            data = _SmplUnpickler(f, encoding="latin1").load()
-    except pickle.UnpicklingError as e:
-        raise InputError(path, f"refused: {e}") from None
-    except (EOFError, ValueError, TypeError, AttributeError, IndexError, KeyError, MemoryError) as e:
-        raise InputError(path, f"is damaged or not SMPL's pickle ({type(e).__name__}), expected {KIND}") from None
+    data = load_array_pickle(path, KIND, _SmplUnpickler)
     if not isinstance(data, dict):
         raise InputError(path, f"holds a {type(data).__name__}, expected {KIND} (a dict of arrays)")
     return {str(k): v for k, v in data.items()}

@@ -23,7 +23,6 @@ Translation is scaled by target leg / SMPL-neutral leg (umcvae.data.target_body)
 from __future__ import annotations
 
 import argparse
-import pickle
 import sys
 from pathlib import Path
 
@@ -35,6 +34,7 @@ from umcvae.data.mirror import mirror_action_table
 from umcvae.data.prepare import write_npz_atomic
 from umcvae.data.retarget import canonicalize, pack_frames, resample_linear, resample_rotations
 from umcvae.data.split import stratified_split
+from umcvae.safe_pickle import load_array_pickle
 from umcvae.data.target_body import DEFAULT_BODY_PATH, DEFAULT_REST_JOINTS, TargetBody, \
     load_target_body
 from umcvae.skeleton import DEFAULT_FPS, NUM_JOINTS
@@ -68,8 +68,7 @@ def convert_clip(poses: np.ndarray, joints: np.ndarray, y_down: bool, src_fps: f
 
 def load_pickle(path) -> dict:
     """The pickle's dict, checked for ACTOR's keys."""
-    with open(path, "rb") as f:
-        data = pickle.load(f)
+    data = load_array_pickle(path, "ACTOR's humanact12poses.pkl (a dict of arrays)")
     if not isinstance(data, dict) or not all(k in data for k in ("poses", "joints3D", "y")):
         keys = list(data) if isinstance(data, dict) else type(data).__name__
         raise ValueError(f"{path}: expected a dict with keys poses, joints3D, y; found {keys}")
