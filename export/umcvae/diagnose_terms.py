@@ -43,7 +43,7 @@ def run_terms(checkpoint: str, config: str, terms, steps: int, data: str, body: 
     rows = [{"at": "before", "terms": sorted(terms), **generate_rung(checkpoint, data, body)}]
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(cfg, run_dir, quiet=True)
-        trainer.restore(checkpoint, fresh_adversary=True)  # a plain autoencoder has no classifier on mu
+        trainer.restore(checkpoint, fresh_adversary=True, allow_config_change=True)  # a plain autoencoder has no classifier on mu
         start = trainer.step
         trainer.planned_steps = start + steps
         for _ in range(steps):

@@ -9,6 +9,8 @@ Writes runs/<name>/: train.jsonl (one line of losses per log interval), checkpoi
 every few minutes and at the end: model, optimizer, step, sampler position, every RNG state)
 with config.json beside it, and final.json. `--resume` continues from checkpoint.pt and draws
 the same next batch with the same noise, so the next-step loss equals the uninterrupted run's.
+An existing run is never replaced without `--overwrite`, and `--resume` refuses another train
+config or dataset without `--allow-config-change` (train_utils.run_dir).
 """
 from __future__ import annotations
 
@@ -30,6 +32,7 @@ from umcvae.io_utils import atomic_torch_save, atomic_write_json, load_checkpoin
 from umcvae.model import UMCVAE, count_parameters, model_config_of
 from umcvae.train_utils.config import REPO_ROOT, Config, TrainConfig, load_config, repo_path  # noqa: F401
 from umcvae.train_utils.losses import compute_losses, kl_divergence  # noqa: F401
+from umcvae.train_utils.run_dir import check_resume, prepare_run_dir, truncate_log
 from umcvae.train_utils.run_state import (release_dict, rng_state, seed_everything, set_rng_state,  # noqa: F401
                                           write_release)
 from umcvae.train_utils.schedule import learning_rate, plan_steps  # noqa: F401
@@ -38,7 +41,8 @@ from umcvae.train_utils.schedule import learning_rate, plan_steps  # noqa: F401
 # Training loop
 # --------------------------------------------------------------------------------------------
 class Trainer:
-    def __init__(self, cfg: Config, run_dir: str, resume: bool = False, quiet: bool = False):
+    def __init__(self, cfg: Config, run_dir: str, resume: bool = False, quiet: bool = False,
+                 overwrite: bool = False, allow_config_change: bool = False):
         from umcvae.train_utils.data import VertexLossBody, load_body, load_clips
         from umcvae.train_utils.windows import WindowBatches
 
@@ -49,6 +53,8 @@ class Trainer:
             dist.init_process_group("gloo")
         self.rank = dist.get_rank() if self.distributed else 0
         self.world = dist.get_world_size() if self.distributed else 1
+        prepare_run_dir(run_dir, resume, overwrite, clean=self.rank == 0)  # before minutes of loading
+        self.allow_config_change, self.config_changes = allow_config_change, []
         threads = tc.num_threads or os.cpu_count() or 1
         torch.set_num_threads(max(1, threads // self.world))
         seed_everything(tc.seed + self.rank)
@@ -89,11 +95,8 @@ class Trainer:
         self.carried = None  # the previous batch's final GRU states (train.carried_state_rate)
         if resume:
             self.restore(os.path.join(run_dir, "checkpoint.pt"))
-        elif self.rank == 0:
-            os.makedirs(run_dir, exist_ok=True)
-            for f in ("train.jsonl", "final.json"):
-                if os.path.exists(os.path.join(run_dir, f)):
-                    os.remove(os.path.join(run_dir, f))
+            if self.rank == 0:
+                truncate_log(run_dir, self.step)
 
     # -- state ---------------------------------------------------------------------------------
     def state(self) -> dict:
@@ -103,18 +106,26 @@ class Trainer:
                 "planned_steps": self.planned_steps, "seconds_per_step": self.seconds_per_step,
                 "rng": rng_state(), "last_losses": self.last_losses, "fps": 20,
                 "dataset_sha256": self.dataset_sha256, "train_clips": len(self.clips),
+                **({"config_changes": self.config_changes} if self.config_changes else {}),
                 "action_names": self.clips.action_names, "style_names": self.clips.style_names,
                 **({"carried": self.carried} if self.carried is not None else {}),
                 **({"adversary": self.adversary.state_dict(), "adversary_optimizer": self.adversary_optimizer.state_dict()}
                    if self.adversary is not None else {})}
 
-    def restore(self, path: str, fresh_adversary: bool = False) -> None:
+    def restore(self, path: str, fresh_adversary: bool = False, allow_config_change: bool | None = None) -> None:
         """Restore a run from its checkpoint; fresh_adversary: a checkpoint trained without
-        lambda_agnostic starts this run's action classifier from its initial weights."""
+        lambda_agnostic starts this run's action classifier from its initial weights;
+        allow_config_change: continue under another train config or dataset (recorded in the
+        checkpoint's config_changes) instead of refusing (default: the Trainer's)."""
         s = load_checkpoint(path, "a training run checkpoint (--resume continues runs/<name>/checkpoint.pt)",
                             keys=("config", "model", "optimizer", "step", "epoch", "batch_index", "rng"))
         if model_config_of(s).to_dict() != self.cfg.model.to_dict():
             raise InputError(path, "was trained with another model config than --config gives (--resume needs the same)")
+        allow = self.allow_config_change if allow_config_change is None else allow_config_change
+        changes = check_resume(path, s, dataclasses.asdict(self.cfg.train), dataclasses.asdict(TrainConfig()),
+                               self.dataset_sha256, allow)
+        self.config_changes = list(s.get("config_changes", [])) + ([{"at_step": s["step"], "changes": changes}]
+                                                                   if changes else [])
         self.model.load_state_dict(s["model"])
         self.optimizer.load_state_dict(s["optimizer"])
         self.step, self.epoch, self.batch_index = s["step"], s["epoch"], s["batch_index"]
@@ -267,7 +278,8 @@ class Trainer:
         self.save()
         summary = {"name": self.cfg.name, "steps": self.step, "planned_steps": self.planned_steps,
                    "train_minutes": round(self.elapsed_s / 60, 2), "final_losses": self.last_losses,
-                   "parameters": count_parameters(self.model), "world_size": self.world}
+                   "parameters": count_parameters(self.model), "world_size": self.world,
+                   **({"config_changes": self.config_changes} if self.config_changes else {})}
         if self.rank == 0:
             atomic_write_json(os.path.join(self.run_dir, "final.json"), summary)
             done = self.step >= (self.planned_steps or tc.max_steps) or (
@@ -283,6 +295,9 @@ def main(argv=None) -> int:
     p.add_argument("--config", help="JSON config (export/configs/*.json)")
     p.add_argument("--name", help="run name: runs/<name>/ (default: the config's name)")
     p.add_argument("--resume", action="store_true", help="continue runs/<name>/checkpoint.pt")
+    p.add_argument("--overwrite", action="store_true", help="start runs/<name>/ afresh, deleting the run it holds")
+    p.add_argument("--allow-config-change", action="store_true",
+                   help="with --resume: continue under another train config or dataset (recorded in the checkpoint)")
     p.add_argument("--minutes", type=float, help="wall-clock budget (overrides train.minutes)")
     p.add_argument("--runs", default=os.path.join(REPO_ROOT, "runs"), help="folder of runs")
     p.add_argument("--release", metavar="RUN_DIR", help="write a weights-only float16 checkpoint of RUN_DIR (or of an older release file)")
@@ -301,7 +316,8 @@ def main(argv=None) -> int:
         cfg.name = args.name
     if args.minutes is not None:
         cfg.train = dataclasses.replace(cfg.train, minutes=args.minutes)
-    trainer = Trainer(cfg, os.path.join(args.runs, cfg.name), resume=args.resume)
+    trainer = Trainer(cfg, os.path.join(args.runs, cfg.name), resume=args.resume, overwrite=args.overwrite,
+                      allow_config_change=args.allow_config_change)
     summary = trainer.fit()
     if trainer.rank == 0:
         print(json.dumps(summary))

@@ -51,5 +51,7 @@ def test_a_checkpoint_without_the_adversary_gets_a_fresh_one_and_resume_still_re
     rows = run_terms(str(tmp_path / "ae" / "checkpoint.pt"), str(tmp_path / "cfg.json"), {"adversary"}, 2, data,
                      "public/models/body.glb")
     assert rows[1]["steps"] == [2, 4]
-    with pytest.raises(ValueError, match="without lambda_agnostic"):
+    with pytest.raises(ValueError, match=r"train.lambda_agnostic 0.0 -> 0.01"):
         Trainer(Config.from_dict(recipe), str(tmp_path / "ae"), resume=True, quiet=True)
+    with pytest.raises(ValueError, match="without lambda_agnostic"):
+        Trainer(Config.from_dict(recipe), str(tmp_path / "ae"), resume=True, quiet=True, allow_config_change=True)

@@ -73,6 +73,15 @@ CASES = [
      "{bad.json}: not valid JSON (Expecting property name enclosed in double quotes: line 1 column 2 (char 1))", False),
     ("config with a misspelt key", "umcvae.train", ["--config", "{unknown.json}"],
      "{unknown.json}: unknown train config key(s) ['batch_sise']", False),
+    ("config: a step count as a string", "umcvae.train", ["--config", "{steps-str.json}"],
+     '{steps-str.json}: train.max_steps is "5", expected a whole number', False),
+    ("config: a fractional step count", "umcvae.train", ["--config", "{steps-frac.json}"],
+     "{steps-frac.json}: train.max_steps is 5.7, expected a whole number", False),
+    ("config: mirror \"no\"", "umcvae.train", ["--config", "{mirror-no.json}"],
+     '{mirror-no.json}: train.mirror is "no", expected true or false', False),
+    ("a rerun without --resume", "umcvae.train", ["--config", "{rerun.json}", "--runs", "{runs}"],
+     "{run}: holds a run already (checkpoint.pt), refused to replace it: continue it with --resume, give a new --name, "
+     "or start it afresh with --overwrite", False),
     ("config missing", "umcvae.train", ["--config", "{out}/none.json"], "{out}/none.json: No such file or directory", False),
     ("truncated BVH, two workers", "umcvae.data.prepare", ["--source", "{truncated-src}", "--cache", "{out}/cache", "--out", "{out}",
                                                            "--only", "bandai10", "--workers", "2"],
@@ -149,6 +158,12 @@ def hostile(tmp_path_factory):
         f.write("{not json")
     with open(files["unknown.json"], "w") as f:
         f.write('{"train": {"batch_sise": 3}}')
+    for name, text in (("steps-str.json", '{"train": {"max_steps": "5"}}'), ("steps-frac.json", '{"train": {"max_steps": 5.7}}'),
+                       ("mirror-no.json", '{"train": {"mirror": "no"}}'), ("rerun.json", '{"name": "run"}')):
+        files[name] = str(d / name)
+        with open(files[name], "w") as f:
+            f.write(text)
+    files["runs"] = str(d)
     _smpl_files(d, files)
     files["run"] = str(d / "run")
     os.makedirs(files["run"])

@@ -348,3 +348,49 @@ def test_a_carried_state_of_weight_zero_is_the_decoder_itself():
         moved, _ = model.decoder.decode_carried(z, gamma, beta, length_tensor(20), torch.randn(2, 3, 256), torch.ones(3))
     assert torch.allclose(plain, same, atol=1e-6) and state.shape == (2, 3, 256)
     assert (plain - moved).abs().max() > 1e-3
+
+
+def test_a_second_run_without_resume_leaves_the_first_intact(dataset, tmp_path, capsys):
+    cfg = small_config(dataset, max_steps=3)
+    run = tmp_path / "t"
+    Trainer(cfg, str(run), quiet=True).fit()
+    before = {f: (run / f).read_bytes() for f in ("checkpoint.pt", "train.jsonl", "final.json")}
+    (tmp_path / "cfg.json").write_text(json.dumps(cfg.to_dict()))
+    assert main(["--config", str(tmp_path / "cfg.json"), "--runs", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"error: {run}: holds a run already (checkpoint.pt, train.jsonl, final.json), refused to replace "
+                   "it: continue it with --resume, give a new --name, or start it afresh with --overwrite\n")
+    assert {f: (run / f).read_bytes() for f in before} == before
+    Trainer(small_config(dataset, max_steps=2), str(run), quiet=True, overwrite=True).fit()
+    assert torch.load(run / "checkpoint.pt", weights_only=True)["step"] == 2
+
+
+def test_resume_refuses_another_train_config_or_dataset_unless_allowed(dataset, tmp_path):
+    run = str(tmp_path / "t")
+    Trainer(small_config(dataset, max_steps=4), run, quiet=True).fit(stop_at_step=2)
+    with pytest.raises(ValueError, match=r"other settings than this --resume gives \(train.lr 0.0005 -> 0.001; "
+                                         r"train.max_steps 4 -> 9\)"):
+        Trainer(small_config(dataset, max_steps=9, lr=1e-3), run, resume=True, quiet=True)
+    other = str(tmp_path / "other.npz")
+    make_synthetic_dataset(other, seed=5)
+    with pytest.raises(ValueError, match=r"\(train.dataset .* -> .*other.npz\"; dataset_sha256 [0-9a-f]{12}\.\.\. ->"):
+        Trainer(small_config(other, max_steps=4), run, resume=True, quiet=True)
+    resumed = Trainer(small_config(dataset, max_steps=9), run, resume=True, quiet=True, allow_config_change=True)
+    resumed.fit()
+    ckpt = torch.load(os.path.join(run, "checkpoint.pt"), weights_only=True)
+    assert ckpt["config_changes"] == [{"at_step": 2, "changes": {"train.max_steps": [4, 9]}}]
+    assert json.load(open(os.path.join(run, "final.json")))["config_changes"] == ckpt["config_changes"]
+
+
+def test_resume_removes_stale_temporaries_and_logs_each_step_once(dataset, tmp_path):
+    cfg = small_config(dataset, max_steps=6)
+    run = tmp_path / "t"
+    Trainer(cfg, str(run), quiet=True).fit(stop_at_step=3)
+    # a kill -9 after the checkpoint at step 3: two more rows logged, a write cut short
+    with open(run / "train.jsonl", "a") as f:
+        f.write(json.dumps({"step": 4}) + "\n" + json.dumps({"step": 5}) + "\n" + '{"step": 6, "to')
+    (run / ".tmp-abc123").write_bytes(b"\0" * 1000)
+    Trainer(cfg, str(run), resume=True, quiet=True).fit()
+    assert not (run / ".tmp-abc123").exists()
+    steps = [json.loads(line)["step"] for line in (run / "train.jsonl").read_text().splitlines()]
+    assert steps == [1, 2, 3, 4, 5, 6]

@@ -105,6 +105,42 @@ class TrainConfig:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
 
 
+_TYPE_WORDS = {"int": "a whole number", "float": "a number", "bool": "true or false", "str": "a string",
+               "dict": "an object", "tuple": "a list", "list": "a list"}
+
+
+def _fits(value, word: str) -> bool:
+    if word == "None":
+        return value is None
+    if word == "int":
+        return isinstance(value, int) and not isinstance(value, bool)
+    if word == "float":
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if word == "bool":
+        return isinstance(value, bool)
+    if word == "str":
+        return isinstance(value, str)
+    if word == "dict":
+        return isinstance(value, dict)
+    if word in ("tuple", "list"):
+        return isinstance(value, (list, tuple))
+    return True  # a type these configs do not use: left to the dataclass
+
+
+def check_types(cls, values: dict, block: str) -> None:
+    """ValueError naming `block.key`, the value and the expected type for the first value in
+    `values` (a config file's block) that does not have its field's type in dataclass `cls`:
+    "5" for a whole number, "no" for true/false, 5.7 for a step count are refused, not coerced."""
+    for f in dataclasses.fields(cls):
+        if f.name not in values:
+            continue
+        words = [w.strip() for w in str(f.type).split("|")]
+        value = values[f.name]
+        if not any(_fits(value, w) for w in words):
+            expected = " or ".join(_TYPE_WORDS.get(w, "null" if w == "None" else w) for w in words)
+            raise ValueError(f"{block}.{f.name} is {json.dumps(value)}, expected {expected}")
+
+
 @dataclass
 class Config:
     name: str = "run"
@@ -126,6 +162,13 @@ class Config:
         bad = sorted(set(train) - t_known)
         if bad:
             raise ValueError(f"unknown train config key(s) {bad}; known keys: {sorted(t_known)}")
+        if not isinstance(d.get("name", "run"), str):
+            raise ValueError(f"name is {json.dumps(d['name'])}, expected a string")
+        for block in ("model", "train"):
+            if not isinstance(d.get(block, {}), dict):
+                raise ValueError(f"{block} is {json.dumps(d[block])}, expected an object")
+        check_types(ModelConfig, dict(d.get("model", {})), "model")
+        check_types(TrainConfig, train, "train")
         return cls(name=d.get("name", "run"), model=ModelConfig.from_dict(dict(d.get("model", {}))),
                    train=TrainConfig(**train))
 
