@@ -2,7 +2,7 @@ import { createHash } from 'node:crypto';
 import fs from 'node:fs';
 import { createRequire } from 'node:module';
 import { defineConfig } from 'vitest/config';
-import { CONTENT_SECURITY_POLICY } from './web/io/csp.ts';
+import { CONTENT_SECURITY_POLICY, DEV_HEADERS, PAGE_HEADERS } from './web/io/csp.ts';
 import { describeUserBody } from './web/io/userBody.ts';
 
 // A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
@@ -22,11 +22,13 @@ export default defineConfig({
   worker: { format: 'es' },
   define: { __USER_BODY__: JSON.stringify(userBody), __ORT_WASM__: JSON.stringify(runtimeWasm) },
   build: { outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500 },
-  server: { host: '127.0.0.1' },
+  // The policy as a header too: it governs the inference worker, which the <meta> tag does not.
+  server: { host: '127.0.0.1', headers: { ...DEV_HEADERS } },
+  preview: { headers: { ...PAGE_HEADERS } },
   plugins: [
     {
-      // The built page carries the CSP (web/io/csp.ts); the dev server does not, because Vite's
-      // hot-reload client injects inline styles.
+      // The built page carries the CSP (web/io/csp.ts) for hosts that set no headers; the dev
+      // server's page does not (its header, DEV_HEADERS, allows the hot-reload client's inline styles).
       name: 'content-security-policy',
       apply: 'build',
       // Written as raw HTML so the policy's single quotes stay literal (no &#39; entities).

@@ -8,7 +8,8 @@ import './ui/about.css';
 import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { fetchManifest, type Manifest } from './generator/manifest';
+import { fetchManifest, PAGE_LENGTHS, type Manifest } from './generator/manifest';
+import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
 import { h, ICONS, section } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
@@ -33,7 +34,6 @@ import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
 
 const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
-const UI_LENGTH: readonly [number, number] = [40, 120];
 const MAX_SAMPLES = 6;
 
 const hook = installHook();
@@ -123,7 +123,7 @@ async function start(): Promise<void> {
         hook.timings.modelSession = g.timings.sessionMs;
         return g;
       }),
-      downloadFile(new URL(bodyFile, base).href, bodyFile, body.info, onProgress)
+      downloadFile(modelFileUrl(bodyFile, base), bodyFile, body.info, onProgress)
         .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
         .then((t) => {
           hook.timings.body = performance.now();
@@ -138,7 +138,7 @@ async function start(): Promise<void> {
 
   // --- state -----------------------------------------------------------------------------
   const [lo, hi] = manifest.decoder.length_range;
-  const lengthRange: [number, number] = [Math.max(lo, UI_LENGTH[0]), Math.min(hi, UI_LENGTH[1])];
+  const lengthRange: [number, number] = [Math.max(lo, PAGE_LENGTHS[0]), Math.min(hi, PAGE_LENGTHS[1])];
   const shapes = shapeSpecs(template);
   const ctx: UrlStateContext = {
     actions: manifest.actions.map((a) => a.name),

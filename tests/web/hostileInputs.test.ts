@@ -10,6 +10,14 @@ import { downloadFile, type Expected } from '../../web/generator/download';
 import { GenerationError } from '../../web/generator/errors';
 import { fetchManifest, parseManifestText } from '../../web/generator/manifest';
 import { formatNotice, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { makeManifest, mutable } from './generator/helpers';
+
+/** A well-formed manifest's text with one edit. */
+const edited = (edit: (m: Record<string, any>) => void): string => {
+  const m = mutable(makeManifest());
+  edit(m);
+  return JSON.stringify(m);
+};
 
 const filled = (head: number[], n: number) => Uint8Array.from({ length: n }, (_, i) => (i < head.length ? head[i]! : (i * 31) % 251));
 const FILES: Record<string, Uint8Array> = {
@@ -54,6 +62,16 @@ const MANIFESTS: [string, string, string, RegExp][] = [
   ['not JSON (the parser says where)', '{"schema": "umcvae-manifest/1",\n "fps": 20,,}', 'manifest-invalid', /^manifest\.json is not valid JSON: .*(position 43|line 2 column 12)/],
   ['index.html in its place', INDEX_HTML, 'manifest-missing', /^manifest\.json is missing on the server: it answered with a web page/],
   ['JSON of another shape', '[1, 2]', 'manifest-invalid', /^manifest\.json: \(root\) must be an object$/],
+  ['a decoder on another host, by backslashes', edited((m) => (m.decoder.file = '\\\\evil.example:8080\\models\\decoder.onnx')), 'manifest-invalid',
+    /^manifest\.json: decoder\.file must be a plain file name in the models folder/],
+  ['a bank outside the models folder, by backslashes', edited((m) => (m.film_bank.file = '..\\models\\film_bank.bin')), 'manifest-invalid',
+    /^manifest\.json: film_bank\.file must be a plain file name in the models folder/],
+  ['a foot lock smoothed over a billion frames', edited((m) => (m.foot_lock = { joints: ['left_hip'], height_m: 0.05, max_speed_ms: null, smooth_frames: 1_000_000_001 })),
+    'manifest-invalid', /^manifest\.json: foot_lock\.smooth_frames must be a whole number from 1 to 61, got 1000000001$/],
+  ['seams smoothed over 1e300 frames', edited((m) => (m.seam_smoothing = { sigma: 2, half: 1e300 })), 'manifest-invalid',
+    /^manifest\.json: seam_smoothing\.half must be a whole number from 1 to 60, got 1e\+300$/],
+  ['a length range the page does not offer', edited((m) => (m.decoder.length_range = [300, 400])), 'manifest-invalid',
+    /^manifest\.json: decoder\.length_range \[300, 400\] must overlap the clip lengths the page offers, 40 to 120 frames$/],
 ];
 
 const ctx: UrlStateContext = { actions: ['walk', 'run'], styles: ['normal'], bankCount: 4 };

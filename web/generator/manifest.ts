@@ -5,6 +5,7 @@
  */
 import { GenerationError } from './errors';
 import { htmlInsteadOf, looksLikeHtml } from './fileCheck';
+import { isPlainFileName } from './modelUrl';
 
 export interface Labelled {
   readonly id: number;
@@ -136,11 +137,29 @@ function labelled(v: unknown, field: string): Labelled[] {
   });
 }
 
-/** A manifest file path must stay inside the manifest's folder (no scheme, no "..", no "/"). */
+/** A number in [min, max] (a whole one with `whole`); the card names the field, the range and the value. */
+function bounded(v: unknown, field: string, min: number, max: number, whole = false): number {
+  if (typeof v !== 'number' || !Number.isFinite(v) || v < min || v > max || (whole && !Number.isInteger(v))) {
+    fail(field, `must be ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}, got ${JSON.stringify(v) ?? String(v)}`);
+  }
+  return v;
+}
+
+/** The clip lengths the page offers (frames): a decoder's length_range must reach into them. */
+export const PAGE_LENGTHS: readonly [number, number] = [40, 120];
+/** Ranges of the manifest's numbers: beyond them a value is a damaged or hostile manifest. */
+export const LIMITS = {
+  fps: [1, 240], restJointM: 10, latentDim: [1, 4096], gruLayers: [1, 16], gruHidden: [1, 4096],
+  frames: [1, 1200], bankCount: [1, 100_000], fileBytes: [1, 2 ** 31],
+  footHeightM: [0.001, 1], footSpeedMs: [0.01, 100], smoothFrames: [1, 61], seamSigma: [0.1, 10], seamHalf: [1, 60],
+} as const;
+
+/** A manifest file must be a plain file name in the models folder: letters, digits, ".", "_", "-"
+ * (no "/", "\\", "..", scheme, "%" or leading dot); the fetch checks where it resolves again (modelUrl.ts). */
 function relativeFile(v: unknown, field: string): string {
   const s = str(v, field);
-  if (/^[a-z][a-z0-9+.-]*:/i.test(s) || s.startsWith('/') || s.split('/').includes('..')) {
-    fail(field, `must be a path relative to the manifest's folder, got "${s}"`);
+  if (!isPlainFileName(s)) {
+    fail(field, `must be a plain file name in the models folder (letters, digits, ".", "_", "-"), got ${JSON.stringify(s)}`);
   }
   return s;
 }
@@ -150,7 +169,7 @@ export function validateManifest(json: unknown): Manifest {
   const m = obj(json, '(root)');
   str(m.schema, 'schema');
   if (!String(m.schema).startsWith('umcvae-manifest/')) fail('schema', `is "${String(m.schema)}", expected umcvae-manifest/<n>`);
-  if (typeof m.fps !== 'number' || !(m.fps > 0)) fail('fps', 'must be a positive number');
+  bounded(m.fps, 'fps', ...LIMITS.fps);
   const actions = labelled(m.actions, 'actions');
   if (actions.length === 0) fail('actions', 'must not be empty');
   const styles = labelled(m.styles ?? [], 'styles');
@@ -169,8 +188,8 @@ export function validateManifest(json: unknown): Manifest {
   if (rest.length !== joints.length) fail('skeleton.rest_joints_m', 'must have one row per joint');
   rest.forEach((r, i) => {
     const row = arr(r, `skeleton.rest_joints_m[${i}]`);
-    if (row.length !== 3 || !row.every((x) => typeof x === 'number' && Number.isFinite(x))) {
-      fail(`skeleton.rest_joints_m[${i}]`, 'must be 3 finite numbers');
+    if (row.length !== 3 || !row.every((x) => typeof x === 'number' && Math.abs(x) <= LIMITS.restJointM)) {
+      fail(`skeleton.rest_joints_m[${i}]`, `must be 3 numbers from -${LIMITS.restJointM} to ${LIMITS.restJointM} (metres)`);
     }
   });
 
@@ -188,19 +207,23 @@ export function validateManifest(json: unknown): Manifest {
   str(obj(dec.state_output, 'decoder.state_output').name, 'decoder.state_output.name');
   const stateShape = arr(obj(inputs.state, 'decoder.inputs.state').shape, 'decoder.inputs.state.shape');
   if (stateShape.length !== 3) fail('decoder.inputs.state.shape', 'must be [layers, "B", hidden]');
-  int(stateShape[0], 'decoder.inputs.state.shape[0]', 1);
-  int(stateShape[2], 'decoder.inputs.state.shape[2]', 1);
-  const latentDim = int(dec.latent_dim, 'decoder.latent_dim', 1);
+  bounded(stateShape[0], 'decoder.inputs.state.shape[0]', ...LIMITS.gruLayers, true);
+  bounded(stateShape[2], 'decoder.inputs.state.shape[2]', ...LIMITS.gruHidden, true);
+  const latentDim = bounded(dec.latent_dim, 'decoder.latent_dim', ...LIMITS.latentDim, true);
   const range = arr(dec.length_range, 'decoder.length_range');
   if (range.length !== 2) fail('decoder.length_range', 'must be [min, max]');
-  const lo = int(range[0], 'decoder.length_range[0]', 1);
-  const hi = int(range[1], 'decoder.length_range[1]', 1);
-  if (hi < lo) fail('decoder.length_range', 'must have min <= max');
+  const lo = bounded(range[0], 'decoder.length_range[0]', ...LIMITS.frames, true);
+  const hi = bounded(range[1], 'decoder.length_range[1]', ...LIMITS.frames, true);
+  if (hi < lo) fail('decoder.length_range', `must have min <= max, got [${lo}, ${hi}]`);
+  if (lo > PAGE_LENGTHS[1] || hi < PAGE_LENGTHS[0]) {
+    fail('decoder.length_range', `[${lo}, ${hi}] must overlap the clip lengths the page offers, ${PAGE_LENGTHS[0]} to ${PAGE_LENGTHS[1]} frames`);
+  }
+  if (dec.train_length !== undefined) bounded(dec.train_length, 'decoder.train_length', ...LIMITS.frames, true);
 
   const bank = obj(m.film_bank, 'film_bank');
   relativeFile(bank.file, 'film_bank.file');
   if (bank.dtype !== 'float16' && bank.dtype !== 'float32') fail('film_bank.dtype', 'must be "float16" or "float32"');
-  const count = int(bank.count, 'film_bank.count', 1);
+  const count = bounded(bank.count, 'film_bank.count', ...LIMITS.bankCount, true);
   const dim = int(bank.dim, 'film_bank.dim', 2);
   if (dim !== 2 * latentDim) fail('film_bank.dim', `is ${dim}, expected 2 x latent_dim = ${2 * latentDim}`);
   const entries = arr(bank.entries, 'film_bank.entries');
@@ -224,11 +247,14 @@ export function validateManifest(json: unknown): Manifest {
     feet.forEach((j, i) => {
       if (!joints.includes(str(j, `foot_lock.joints[${i}]`))) fail(`foot_lock.joints[${i}]`, `"${String(j)}" is not a skeleton joint`);
     });
-    if (typeof lock.height_m !== 'number' || !(lock.height_m > 0)) fail('foot_lock.height_m', 'must be a positive number');
+    bounded(lock.height_m, 'foot_lock.height_m', ...LIMITS.footHeightM);
     if (lock.max_speed_ms !== null && (typeof lock.max_speed_ms !== 'number' || !(lock.max_speed_ms > 0))) {
       fail('foot_lock.max_speed_ms', 'must be a positive number or null');
     }
-    if (int(lock.smooth_frames, 'foot_lock.smooth_frames', 1) % 2 !== 1) fail('foot_lock.smooth_frames', 'must be odd');
+    if (lock.max_speed_ms !== null) bounded(lock.max_speed_ms, 'foot_lock.max_speed_ms', ...LIMITS.footSpeedMs);
+    if (bounded(lock.smooth_frames, 'foot_lock.smooth_frames', ...LIMITS.smoothFrames, true) % 2 !== 1) {
+      fail('foot_lock.smooth_frames', `must be odd, got ${String(lock.smooth_frames)}`);
+    }
   }
 
   if (m.clock !== undefined) {
@@ -249,13 +275,14 @@ export function validateManifest(json: unknown): Manifest {
   if (m.seam_smoothing !== undefined) {
     const s = obj(m.seam_smoothing, 'seam_smoothing');
     if (typeof s.sigma !== 'number' || !(s.sigma > 0 && s.sigma <= 10)) fail('seam_smoothing.sigma', 'must be a number of frames in (0, 10]');
-    int(s.half, 'seam_smoothing.half', 1);
+    bounded(s.sigma, 'seam_smoothing.sigma', ...LIMITS.seamSigma);
+    bounded(s.half, 'seam_smoothing.half', ...LIMITS.seamHalf, true);
   }
 
   const files = obj(m.files, 'files');
   for (const f of [dec.file, bank.file, body.file] as string[]) {
     const info = obj(files[f], `files["${f}"]`);
-    int(info.bytes, `files["${f}"].bytes`, 1);
+    bounded(info.bytes, `files["${f}"].bytes`, ...LIMITS.fileBytes, true);
     if (typeof info.sha256 !== 'string' || !/^[0-9a-f]{64}$/.test(info.sha256)) {
       fail(`files["${f}"].sha256`, 'must be 64 lowercase hex digits');
     }

@@ -11,6 +11,7 @@ import { Decoder } from './decoder';
 import { downloadFile } from './download';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
+import { modelFileUrl } from './modelUrl';
 import type { FromWorker, ToWorker } from './protocol';
 import { planBatch } from './request';
 import { decodeSequence } from './sequenceDecode';
@@ -31,7 +32,7 @@ async function load(m: Manifest, baseUrl: string): Promise<void> {
   if (typeof WebAssembly !== 'object') throw new GenerationError('wasm-unsupported', 'this browser cannot run WebAssembly');
   const started = performance.now();
   const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
-  const url = (file: string) => new URL(file, baseUrl).href;
+  const url = (file: string) => modelFileUrl(file, baseUrl); // only plain names inside the models folder
   const wasmAbsolute = new URL(wasmUrl, import.meta.url).href;
   const [modelBytes, bankBytes, wasmBytes] = await Promise.all([
     downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),

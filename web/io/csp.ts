@@ -1,5 +1,6 @@
 /**
- * The Content-Security-Policy of the built page (a <meta http-equiv> in index.html).
+ * The Content-Security-Policy of the built page (a <meta http-equiv> in index.html, and the
+ * header of every response where the project serves the page: PAGE_HEADERS below).
  *
  * Why each allowance is there:
  *   script-src 'self' 'wasm-unsafe-eval'  onnxruntime-web compiles its .wasm (no 'unsafe-eval': import
@@ -15,7 +16,9 @@
  *                                         are not governed by CSP, so no 'unsafe-inline' is needed
  *   object-src 'none'; base-uri 'self'; form-action 'self'   no plugins, no <base> or form hijacking
  * No request can leave the page's origin under this policy (frame-ancestors and report-uri only
- * work as HTTP headers, so they are not here).
+ * work as HTTP headers, so they are not here). The <meta> policy does not reach the worker; the
+ * worker fetches only plain file names inside the models folder (generator/modelUrl.ts) and,
+ * where the header is sent, is held to the same policy.
  *
  * Apply it at build time only: Vite's dev server injects inline <style> and a websocket, which
  * this policy (rightly) blocks. A vite.config.ts plugin:
@@ -35,6 +38,26 @@ export const CSP_DIRECTIVES: Readonly<Record<string, readonly string[]>> = {
   'form-action': ["'self'"],
 };
 
-export const CONTENT_SECURITY_POLICY: string = Object.entries(CSP_DIRECTIVES)
-  .map(([k, v]) => `${k} ${v.join(' ')}`)
-  .join('; ');
+const policy = (directives: Readonly<Record<string, readonly string[]>>): string =>
+  Object.entries(directives)
+    .map(([k, v]) => `${k} ${v.join(' ')}`)
+    .join('; ');
+
+export const CONTENT_SECURITY_POLICY: string = policy(CSP_DIRECTIVES);
+
+/**
+ * The HTTP headers of every response the project serves (vite.config.ts: `npm run preview`), and
+ * the ones a static host should set (docs/architecture.md, "Headers"). Unlike the <meta> policy,
+ * a header also governs the inference worker: a worker takes its policy from its own script's
+ * response, not from the page. One object, so that further headers join it in one place.
+ */
+export const PAGE_HEADERS: Readonly<Record<string, string>> = {
+  'Content-Security-Policy': CONTENT_SECURITY_POLICY,
+  'X-Content-Type-Options': 'nosniff',
+};
+
+/** `npm run dev`: the same, but Vite's hot-reload client injects inline <style> elements. */
+export const DEV_HEADERS: Readonly<Record<string, string>> = {
+  ...PAGE_HEADERS,
+  'Content-Security-Policy': policy({ ...CSP_DIRECTIVES, 'style-src': ["'self'", "'unsafe-inline'"] }),
+};

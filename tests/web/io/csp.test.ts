@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { CONTENT_SECURITY_POLICY, CSP_DIRECTIVES } from '../../../web/io/csp';
+import { CONTENT_SECURITY_POLICY, CSP_DIRECTIVES, DEV_HEADERS, PAGE_HEADERS } from '../../../web/io/csp';
 
 describe('csp', () => {
   it('allows WASM compilation but never eval, and nothing outside the origin', () => {
@@ -12,5 +12,16 @@ describe('csp', () => {
       expect(k).toMatch(/^[a-z-]+$/);
       for (const s of v) expect(["'self'", "'none'", "'wasm-unsafe-eval'", 'blob:', 'data:']).toContain(s);
     }
+  });
+});
+
+describe('headers', () => {
+  it('the preview server sends the policy as a header (it governs the worker, the <meta> tag does not)', async () => {
+    const config = (await import('../../../vite.config')).default as { server: { headers: Record<string, string> }; preview: { headers: Record<string, string> } };
+    expect(config.preview.headers).toEqual(PAGE_HEADERS);
+    expect(config.server.headers).toEqual(DEV_HEADERS);
+    expect(PAGE_HEADERS['Content-Security-Policy']).toBe(CONTENT_SECURITY_POLICY);
+    // the dev server differs only in the inline styles Vite's hot-reload client injects
+    expect(DEV_HEADERS['Content-Security-Policy']).toBe(CONTENT_SECURITY_POLICY.replace("style-src 'self'", "style-src 'self' 'unsafe-inline'"));
   });
 });
