@@ -13,7 +13,8 @@
 import type * as OrtModule from 'onnxruntime-web';
 import { clipClock } from './clock';
 import { GenerationError } from './errors';
-import { DECODER_INPUTS, type Manifest } from './manifest';
+import { checkGraph } from './graphCheck';
+import type { Manifest } from './manifest';
 import type { DecoderBatch } from './request';
 import { continueRoot } from './rootContinuation';
 
@@ -92,13 +93,11 @@ export class Decoder {
     } catch (err) {
       throw openFailure(err, manifest.decoder.file);
     }
-    const missing = DECODER_INPUTS.filter((n) => !session.inputNames.includes(n));
-    if (missing.length > 0 || !session.outputNames.includes(manifest.decoder.output.name)) {
-      throw new GenerationError(
-        'file-unreadable',
-        `${manifest.decoder.file} has inputs [${session.inputNames.join(', ')}] and outputs [${session.outputNames.join(', ')}]; ` +
-          `the manifest expects [${DECODER_INPUTS.join(', ')}] -> ${manifest.decoder.output.name}`,
-      );
+    try {
+      checkGraph(session, manifest);
+    } catch (err) {
+      await session.release();
+      throw err;
     }
     return new Decoder(ort, session, manifest);
   }

@@ -10,6 +10,7 @@ export type GenerationErrorCode =
   | 'file-truncated' // fewer (or more) bytes than the manifest says
   | 'file-corrupt' // wrong first bytes for its kind, or its sha256 differs from the manifest's
   | 'file-unreadable' // size and sha256 match, but onnxruntime could not open the file
+  | 'model-mismatch' // the decoder graph's inputs, outputs or shapes do not fit the manifest and the bank
   | 'wasm-unsupported' // this browser cannot run WebAssembly (or onnxruntime's runtime would not start)
   | 'unknown-action'
   | 'unknown-style'

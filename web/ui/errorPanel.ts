@@ -45,6 +45,10 @@ const ADVICE: Partial<Record<StudioErrorKind, Advice>> = {
     title: 'A model file could not be opened',
     todo: 'The file arrived complete and matches its checksum, but onnxruntime could not open it: the export and this page\'s onnxruntime-web do not fit together. Re-run the export (python -m umcvae.export) with the versions in export/requirements.txt and rebuild the page.',
   },
+  'model-mismatch': {
+    title: 'The model files do not fit together',
+    todo: 'decoder.onnx does not fit manifest.json and film_bank.bin (the message says which input, output or size differs): they come from different exports. Deploy the files of one export together: re-run python -m umcvae.export and deploy public/models unchanged.',
+  },
   'body-invalid': {
     title: 'The body model could not be read',
     todo: 'body.glb does not have the expected skeleton. Rebuild it (python -m umcvae.body.build) and deploy it with the matching manifest.',

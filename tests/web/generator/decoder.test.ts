@@ -58,6 +58,24 @@ describe.skipIf(!present)('decoder (onnxruntime-web in Node)', async () => {
     await decoder.release();
   });
 
+  it('refuses at load a decoder that does not fit the manifest and the bank, naming the mismatch', async () => {
+    const bytes = read(manifest.decoder.file);
+    const latent = { ...manifest, decoder: { ...manifest.decoder, latent_dim: 128 } };
+    await expect(Decoder.create(ort, bytes, latent)).rejects.toMatchObject({
+      code: 'model-mismatch',
+      message: `${manifest.decoder.file} does not fit manifest.json: it takes z of 256 channels, the manifest's latent_dim and the FiLM bank (dim 512 = 2 x 256) give 128`,
+    });
+    const output = { ...manifest, decoder: { ...manifest.decoder, state_output: { ...manifest.decoder.state_output, name: 'state_after' } } };
+    await expect(Decoder.create(ort, bytes, output)).rejects.toMatchObject({
+      code: 'model-mismatch', message: expect.stringMatching(/does not fit manifest\.json: it has no output "state_after" \(its outputs are \[motion, state_out\]\)$/),
+    });
+    const { z, ...others } = manifest.decoder.inputs;
+    const renamed = { ...manifest, decoder: { ...manifest.decoder, inputs: { ...others, latent: z } } };
+    await expect(Decoder.create(ort, bytes, renamed)).rejects.toMatchObject({
+      code: 'model-mismatch', message: expect.stringMatching(/its inputs are \[z, .*\], the manifest's \[.*latent\] \(missing latent\) \(not in the manifest: z\)$/),
+    });
+  });
+
   it('rejects a model onnxruntime cannot open with a typed error naming the file (not a checksum error)', async () => {
     const bytes = read(manifest.decoder.file).slice(0, 1000);
     await expect(Decoder.create(ort, bytes, manifest)).rejects.toBeInstanceOf(GenerationError);
