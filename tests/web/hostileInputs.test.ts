@@ -9,7 +9,7 @@ import { createHash } from 'node:crypto';
 import { downloadFile, type Expected } from '../../web/generator/download';
 import { GenerationError } from '../../web/generator/errors';
 import { fetchManifest, parseManifestText } from '../../web/generator/manifest';
-import { formatNotice, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { formatNotice, parseLocation, parseState, type UrlStateContext } from '../../web/ui/urlState';
 import { makeManifest, mutable } from './generator/helpers';
 
 /** A well-formed manifest's text with one edit. */
@@ -83,6 +83,9 @@ const LINKS: [string, string, (notices: string[]) => void][] = [
     (n) => expect(n).toEqual(['Ignored "x\uFFFDy=1": unknown parameter.'])],
   ['piled-up combining marks', `a=${encodeURIComponent('e' + '\u0301'.repeat(60))}`, (n) => expect(n).toEqual(['Ignored "a=e\uFFFD": not an action of this model.'])],
   ['a long value is cut to 40 characters', `a=${'w'.repeat(150)}`, (n) => expect(n).toEqual([`Ignored "a=${'w'.repeat(40)}…": not an action of this model.`])],
+  ['a sequence of empty segments with a transition', 'seq=,,,&tr=99', (n) => expect(n).toEqual([
+    'Ignored "seq=,,,": no segments (expected action:frames,action:frames,...); no sequence was made.',
+    'Ignored "tr=99": only used with a sequence, and the link made none.'])],
   ['500 parameters give 20 notices and a count', Array.from({ length: 500 }, (_, i) => `k${i}=${i}`).join('&'),
     (n) => expect([n.length, n.at(-1)]).toEqual([21, 'and 480 more parameters were ignored.'])],
 ];
@@ -144,4 +147,13 @@ describe('hostile links', () => {
   for (const [name, link, check] of LINKS) {
     it(name, () => check(parseState(link, ctx).notices.map(formatNotice)));
   }
+
+  it('a query mixed with the hash is not mixed in: the hash is used and the query named', () => {
+    const r = parseLocation({ search: '?seq=run:60&tr=5', hash: '#seq=walk:60' }, ctx);
+    expect(r.state.sequence?.segments.map((s) => s.action)).toEqual(['walk']);
+    expect(r.state.sequence?.transition).not.toBe(5);
+    expect(r.notices.map(formatNotice)).toEqual([
+      'Ignored "?seq=run:60": the settings after "#" were used; the "?" part of the link was ignored.',
+      'Ignored "?tr=5": the settings after "#" were used; the "?" part of the link was ignored.']);
+  });
 });

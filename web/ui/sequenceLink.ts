@@ -111,7 +111,12 @@ export function parseSequence(seq: string | undefined, tr: string | undefined, e
     total += s.frames;
     segments.push(s);
   });
-  if (segments.length === 0) return null;
+  if (segments.length === 0) {
+    if (parts.every((text) => text === '')) note('seq', seq, 'no segments (expected action:frames,action:frames,...); no sequence was made');
+    if (tr !== undefined) note('tr', tr, 'only used with a sequence, and the link made none');
+    if (ease !== undefined) note('ease', ease, 'only used with a sequence, and the link made none');
+    return null;
+  }
   let transition = DEFAULT_TRANSITION;
   if (tr !== undefined) {
     const t = readWhole(tr, TRANSITION_FRAMES[0], TRANSITION_FRAMES[1]);

@@ -170,11 +170,13 @@ export function parseState(input: string, ctx: UrlStateContext): ParseResult {
 export function parseLocation(loc: { readonly search: string; readonly hash: string }, ctx: UrlStateContext): ParseResult {
   try {
     const hash = stripLead(String(loc.hash ?? ''));
-    const search = new URLSearchParams(stripLead(String(loc.search ?? '')));
-    const inHash = new Set(new URLSearchParams(hash).keys());
-    const merged = new URLSearchParams(hash);
-    for (const [k, v] of search) if (!inHash.has(k)) merged.append(k, v);
-    return parseState(merged.toString(), ctx);
+    const search = stripLead(String(loc.search ?? ''));
+    if (hash === '' || search === '') return parseState(hash || search, ctx);
+    // Both: the hash is the link's state (shareUrl writes it there); the query is not mixed in.
+    const r = parseState(hash, ctx);
+    const ignored = [...new URLSearchParams(search)].slice(0, MAX_NOTICES).map(([k, v]): UrlNotice =>
+      ({ key: echo(`?${k}`), value: echo(v), reason: 'the settings after "#" were used; the "?" part of the link was ignored' }));
+    return { state: r.state, notices: [...ignored, ...r.notices].slice(0, MAX_NOTICES + 1) };
   } catch {
     return parseState('', ctx);
   }

@@ -158,10 +158,15 @@ describe('urlState', () => {
     expect(r.notices.map((n) => n.key)).toEqual(['m']);
   });
 
-  it('reads query and hash together, hash first', () => {
+  it('reads the query or the hash; with both, the hash alone and a notice for each query parameter', () => {
+    expect(parseLocation({ search: '?a=run&len=50', hash: '' }, ctx).state.lengthFrames).toBe(50);
     const r = parseLocation({ search: '?a=run&len=50', hash: '#a=kick' }, ctx);
     expect(r.state.action).toBe('kick');
-    expect(r.state.lengthFrames).toBe(50);
+    expect(r.state.lengthFrames).toBe(defaultState(ctx).lengthFrames);
+    expect(r.notices.map(formatNotice)).toEqual([
+      'Ignored "?a=run": the settings after "#" were used; the "?" part of the link was ignored.',
+      'Ignored "?len=50": the settings after "#" were used; the "?" part of the link was ignored.',
+    ]);
   });
 
   it('writes a share link into the hash of the page address, keeping the sub-path', () => {
