@@ -67,3 +67,36 @@ export function segmentAt(seq: SequenceState, frame: number): number {
   }
   return Math.max(0, seq.segments.length - 1);
 }
+
+/** What a typed field of segment k becomes: the new sequence, the text the field must show (the
+ * value used) and why it differs from what was typed (null when it does not). */
+export interface TypedEdit {
+  readonly seq: SequenceState;
+  readonly shown: string;
+  readonly why: string | null;
+}
+
+/** A typed length: a cleared or non-numeric field keeps the length; one outside the limits is clamped, and said. */
+export function typeLength(seq: SequenceState, k: number, text: string): TypedEdit {
+  const old = seq.segments[k];
+  if (!old) return { seq, shown: text, why: null };
+  const name = `Segment ${k + 1} length`;
+  const typed = text.trim() === '' ? NaN : Number(text);
+  if (!Number.isFinite(typed)) return { seq, shown: String(old.frames), why: `${name}: a number of frames is needed; it stays ${old.frames}` };
+  const next = updateSegment(seq, k, { frames: typed });
+  const used = (next.segments[k] as SegmentState).frames;
+  if (used === typed) return { seq: next, shown: String(used), why: null };
+  const room = MAX_SEQUENCE_FRAMES - (totalFrames(seq) - old.frames);
+  const limit = typed > room && room < SEGMENT_FRAMES[1] ? `the sequence holds ${MAX_SEQUENCE_FRAMES} frames in all` : `a segment has ${SEGMENT_FRAMES[0]}-${SEGMENT_FRAMES[1]} whole frames`;
+  return { seq: next, shown: String(used), why: `${name}: ${text.trim()} is not possible (${limit}); ${used} frames are used` };
+}
+
+/** A typed bank entry: empty means a random one; one that is not an entry of the bank is said, and a random one used. */
+export function typeEntry(seq: SequenceState, k: number, text: string, bankCount: number): TypedEdit {
+  const t = text.trim();
+  const v = t === '' ? null : Number(t);
+  const ok = v === null || (Number.isInteger(v) && v >= 0 && v < bankCount);
+  const next = updateSegment(seq, k, { entry: ok ? v : null });
+  if (ok) return { seq: next, shown: t, why: null };
+  return { seq: next, shown: '', why: `Segment ${k + 1} bank entry: ${t} is not an entry of the bank (0-${bankCount - 1}); a random entry is used` };
+}

@@ -12,7 +12,7 @@ import { displayName, type Manifest } from '../generator/manifest';
 import { DEFAULT_EASING, DEFAULT_TRANSITION, EASINGS, SEGMENT_FRAMES, TRANSITION_FRAMES, type Easing } from '../generator/schedule';
 import type { PlaybackClock } from '../viewer/clock';
 import { h } from './dom';
-import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, updateSegment } from './sequenceEdit';
+import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, typeEntry, typeLength, updateSegment, type TypedEdit } from './sequenceEdit';
 import { DEFAULT_SEGMENT_FRAMES, type SegmentState, type SequenceState } from './sequenceLink';
 import type { StateStore } from './store';
 
@@ -41,6 +41,7 @@ export class Timeline {
   private readonly transitionOut: HTMLOutputElement;
   private readonly easing: HTMLSelectElement;
   private readonly total: HTMLElement;
+  private readonly why: HTMLElement;
   private blocks: HTMLElement[] = [];
   private playing = -1;
   private dragFrom = -1;
@@ -66,9 +67,10 @@ export class Timeline {
     this.easing = select(EASINGS.map((e) => ({ value: e, label: e === 'smooth' ? 'Eased' : 'Linear' })), DEFAULT_EASING, 'Transition easing', 'easing');
     this.easing.addEventListener('change', () => this.edit((q) => ({ ...q, easing: this.easing.value as Easing })));
     this.total = h('span', { class: 'mono readout-small', 'data-role': 'sequence-total' });
+    this.why = h('span', { class: 'readout-small', role: 'status', 'data-role': 'sequence-why', hidden: true });
     this.strip = h('div', { class: 'seq-strip', role: 'list', 'aria-label': 'Segments' });
     this.playhead = h('div', { class: 'seq-playhead', 'aria-hidden': 'true' });
-    const controls = h('div', { class: 'seq-controls' }, h('b', {}, 'Sequence'), this.add, h('label', { class: 'seq-tr' }, 'Transition', this.transition, this.transitionOut), this.easing, this.total);
+    const controls = h('div', { class: 'seq-controls' }, h('b', {}, 'Sequence'), this.add, h('label', { class: 'seq-tr' }, 'Transition', this.transition, this.transitionOut), this.easing, this.total, this.why);
     this.el = h('section', { class: 'sequence', 'aria-label': 'Sequence timeline', 'data-control': 'sequence' }, h('div', { class: 'seq-track' }, this.strip, this.playhead), controls);
     store.subscribe((s, changed) => {
       if (changed.has('sequence')) this.render(s.sequence);
@@ -79,6 +81,18 @@ export class Timeline {
   private edit(change: (q: SequenceState) => SequenceState): void {
     const q = this.o.store.get().sequence;
     if (q) this.o.store.set({ sequence: change(q) });
+  }
+
+  /** A typed field's edit: the store gets what is used, the field shows it (also when the
+   * sequence is unchanged, so nothing re-renders), and the timeline says why it differs. */
+  private typed(field: HTMLInputElement, change: (q: SequenceState) => TypedEdit): void {
+    const q = this.o.store.get().sequence;
+    if (!q) return;
+    const r = change(q);
+    this.why.textContent = r.why ?? '';
+    this.why.hidden = r.why === null;
+    this.o.store.set({ sequence: r.seq });
+    field.value = r.shown;
   }
 
   private render(seq: SequenceState | null): void {
@@ -109,13 +123,9 @@ export class Timeline {
     const style = select([{ value: 'any', label: 'Any style' }, ...manifest.styles.map((st) => ({ value: st.name, label: displayName(st) }))], s.style, `Segment ${k + 1} style`, 'segment-style');
     style.addEventListener('change', () => this.edit((q) => updateSegment(q, k, { style: style.value, entry: null })));
     const frames = h('input', { type: 'number', class: 'input compact', min: SEGMENT_FRAMES[0], max: SEGMENT_FRAMES[1], step: 1, value: s.frames, 'aria-label': `Segment ${k + 1} length (frames)`, 'data-control': 'segment-frames' });
-    frames.addEventListener('change', () => this.edit((q) => updateSegment(q, k, { frames: Number(frames.value) })));
+    frames.addEventListener('change', () => this.typed(frames, (q) => typeLength(q, k, frames.value)));
     const entry = h('input', { type: 'number', class: 'input compact', min: 0, max: manifest.film_bank.count - 1, step: 1, placeholder: 'auto', value: s.entry ?? '', 'aria-label': `Segment ${k + 1} bank entry (empty: a random one)`, 'data-control': 'segment-entry' });
-    entry.addEventListener('change', () => {
-      const v = entry.value.trim() === '' ? null : Number(entry.value);
-      const ok = v === null || (Number.isInteger(v) && v >= 0 && v < manifest.film_bank.count);
-      this.edit((q) => updateSegment(q, k, { entry: ok ? v : null }));
-    });
+    entry.addEventListener('change', () => this.typed(entry, (q) => typeEntry(q, k, entry.value, manifest.film_bank.count)));
     const button = (text: string, title: string, control: string, disabled: boolean, act: () => void) => {
       const b = h('button', { type: 'button', class: 'icon-mini', title, 'aria-label': title, 'data-control': control, disabled }, text);
       b.addEventListener('click', act);

@@ -70,7 +70,7 @@ describe.skipIf(!present)('decoder (onnxruntime-web in Node)', async () => {
       code: 'model-mismatch', message: expect.stringMatching(/does not fit manifest\.json: it has no output "state_after" \(its outputs are \[motion, state_out\]\)$/),
     });
     const { z, ...others } = manifest.decoder.inputs;
-    const renamed = { ...manifest, decoder: { ...manifest.decoder, inputs: { ...others, latent: z } } };
+    const renamed = { ...manifest, decoder: { ...manifest.decoder, inputs: { ...others, latent: z! } } };
     await expect(Decoder.create(ort, bytes, renamed)).rejects.toMatchObject({
       code: 'model-mismatch', message: expect.stringMatching(/its inputs are \[z, .*\], the manifest's \[.*latent\] \(missing latent\) \(not in the manifest: z\)$/),
     });

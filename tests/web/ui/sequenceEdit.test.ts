@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, updateSegment } from '../../../web/ui/sequenceEdit';
+import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, typeEntry, typeLength, updateSegment } from '../../../web/ui/sequenceEdit';
 import type { SegmentState, SequenceState } from '../../../web/ui/sequenceLink';
 
 const seg = (action: string, frames: number): SegmentState => ({ action, frames, style: 'any', entry: null });
@@ -43,5 +43,32 @@ describe('sequence edits', () => {
 
   it('finds the segment playing at a frame', () => {
     expect([0, 59.9, 60, 119, 120, 159, 500].map((f) => segmentAt(seq, f))).toEqual([0, 0, 1, 1, 2, 2, 2]);
+  });
+});
+
+describe('typed fields show what is used and say why', () => {
+  const short: SequenceState = { ...seq, segments: [seg('walk', 20), seg('run', 40)] };
+  it('a length below the limit shows the length used', () => {
+    const r = typeLength(short, 0, '10');
+    expect([r.seq.segments[0]!.frames, r.shown, r.why]).toEqual([20, '20', 'Segment 1 length: 10 is not possible (a segment has 20-200 whole frames); 20 frames are used']);
+  });
+  it('a cleared or non-numeric length keeps the length, and says so', () => {
+    for (const text of ['', '  ', 'abc']) {
+      const r = typeLength(short, 1, text);
+      expect([r.seq, r.shown, r.why]).toEqual([short, '40', 'Segment 2 length: a number of frames is needed; it stays 40']);
+    }
+  });
+  it('a length past the sequence total names the total', () => {
+    const full: SequenceState = { ...seq, segments: [...Array.from({ length: 5 }, () => seg('walk', 200)), seg('run', 60), seg('kick', 40)] };
+    expect(typeLength(full, 6, '200').why).toBe('Segment 7 length: 200 is not possible (the sequence holds 1200 frames in all); 140 frames are used');
+  });
+  it('a length that fits is used as typed, without a reason', () => {
+    expect(typeLength(short, 0, '75')).toEqual({ seq: updateSegment(short, 0, { frames: 75 }), shown: '75', why: null });
+  });
+  it('a bank entry that does not exist shows empty (a random entry) and says why', () => {
+    const r = typeEntry(short, 0, '5000', 37);
+    expect([r.seq.segments[0]!.entry, r.shown, r.why]).toEqual([null, '', 'Segment 1 bank entry: 5000 is not an entry of the bank (0-36); a random entry is used']);
+    expect(typeEntry(short, 0, '7', 37)).toMatchObject({ shown: '7', why: null });
+    expect(typeEntry(short, 0, '', 37)).toMatchObject({ shown: '', why: null });
   });
 });
