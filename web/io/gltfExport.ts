@@ -12,6 +12,7 @@
 import { AnimationClip, QuaternionKeyframeTrack, VectorKeyframeTrack, type Object3D, type SkinnedMesh } from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
 import { clone as cloneSkinned } from 'three/examples/jsm/utils/SkeletonUtils.js';
+import { fullDetail } from '../viewer/bodyLod';
 import { NUM_JOINTS, matrixToQuaternion, motionToLocalTransforms } from './motionTracks';
 
 /**
@@ -64,7 +65,8 @@ export function restBonePosition(body: Object3D, boneName: string): [number, num
 /**
  * The .glb bytes of `body` (an Object3D holding a SkinnedMesh and its bones, e.g. the body asset's
  * scene) with `clips`. The body is cloned and put in its bind pose at the origin first, so what
- * the viewer currently shows (a posed, offset sample) does not leak into the file.
+ * the viewer currently shows (a posed, offset sample, the simplified body of a low render
+ * quality) does not leak into the file.
  */
 export async function exportGlb(body: Object3D, clips: readonly AnimationClip[]): Promise<ArrayBuffer> {
   const copy = cloneSkinned(body);
@@ -72,7 +74,10 @@ export async function exportGlb(body: Object3D, clips: readonly AnimationClip[])
   copy.quaternion.identity();
   copy.scale.set(1, 1, 1);
   copy.traverse((o) => {
-    if ((o as SkinnedMesh).isSkinnedMesh) (o as SkinnedMesh).skeleton.pose();
+    if (!(o as SkinnedMesh).isSkinnedMesh) return;
+    const mesh = o as SkinnedMesh;
+    mesh.skeleton.pose();
+    mesh.geometry = fullDetail(mesh.geometry); // the full body even while the page draws the simplified one
   });
   copy.updateMatrixWorld(true);
   const out = await new GLTFExporter().parseAsync(copy, {

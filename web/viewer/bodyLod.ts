@@ -34,7 +34,14 @@ export function simplifiedGeometry(geometry: BufferGeometry, simplifier: Simplif
   lod.boundingSphere = geometry.boundingSphere;
   lod.boundingBox = geometry.boundingBox;
   lod.name = `${geometry.name || 'body'}-lod`;
+  lod.userData.fullDetail = geometry;
   return lod;
+}
+
+/** The full mesh a simplified geometry was made from (itself for any other geometry): what every
+ * download carries, whatever the page happens to draw. */
+export function fullDetail(geometry: BufferGeometry): BufferGeometry {
+  return (geometry.userData.fullDetail as BufferGeometry | undefined) ?? geometry;
 }
 
 let loading: Promise<Simplifier> | null = null;

@@ -18,6 +18,7 @@ import {
 } from 'three';
 import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { exportGlb, motionClip, restBonePosition } from '../../../web/io/gltfExport';
+import { simplifiedGeometry } from '../../../web/viewer/bodyLod';
 import { installFileReader } from './nodeFileReader';
 import { parseBody } from '../../../web/body/asset';
 import { SkinnedBody } from '../../../web/body/skinnedBody';
@@ -204,6 +205,20 @@ describe('gltfExport', () => {
     }
     expect(worst).toBeLessThan(1e-4);
     console.log(`glTF round trip (SkinnedBody, shape [${shape.join(', ')}]): worst posed-vertex error ${worst.toExponential(2)} m`);
+  });
+
+  it('exports the full body while the page draws the simplified one (a low render quality)', async () => {
+    const body = syntheticBody();
+    const mesh = findMesh(body);
+    const full = mesh.geometry;
+    full.setIndex(Array.from({ length: 300 }, (_, i) => i)); // 100 triangles
+    // a stand-in simplifier keeping the first 12 triangles, as meshoptimizer would keep some
+    const simplifier = { ready: Promise.resolve(), simplify: (ix: Uint32Array, _p: Float32Array, _s: number, n: number): [Uint32Array, number] => [ix.slice(0, 36), 0] };
+    mesh.geometry = simplifiedGeometry(full, simplifier);
+    expect(mesh.geometry.getIndex()!.count).toBe(36);
+    const gltf = await roundTrip(body, [motionClip('walk', randomMotion(4, 1), FPS, SMPL_JOINTS, REST_JOINTS_M[0]!)]);
+    expect(findMesh(gltf.scene).geometry.getIndex()!.count).toBe(300);
+    expect(mesh.geometry.getIndex()!.count).toBe(36); // the page's own body is left as it draws
   });
 
   it('rejects a clip for a skeleton of the wrong size', () => {
