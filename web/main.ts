@@ -9,6 +9,7 @@ import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
 import { fetchManifest, PAGE_LENGTHS, type Manifest } from './generator/manifest';
+import { QUALITY_LEVELS } from './viewer/renderQuality';
 import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
 import { h, ICONS, section } from './ui/dom';
@@ -155,11 +156,14 @@ async function start(): Promise<void> {
   // --- view and controls ------------------------------------------------------------------
   // Tests read pixels back; they set this flag with an init script before the page loads.
   // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
-  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean };
+  // __studioTestQuality (a QUALITY_LEVELS index) forces that render quality: downloads must not depend on it.
+  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean; __studioTestQuality?: number };
   const testing = flags.__studioTest === true;
   // Tests also keep the resolution fixed (their pixels and screenshots are compared).
   const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true, adaptiveResolution: false } : {});
   viewer.setTemplate(template);
+  const forced = testing && flags.__studioTestQuality !== undefined ? QUALITY_LEVELS[flags.__studioTestQuality] : undefined;
+  if (forced) viewer.applyQuality(forced);
   const dice = () => store.set({ seed: randomSeed() });
   const about = new AboutDialog(manifest);
   document.body.append(about.el);

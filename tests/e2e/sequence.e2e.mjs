@@ -171,6 +171,42 @@ await check('every export holds the whole sequence as one clip and reads back', 
   assert(input.count === 160, `glb clip has ${input.count} keys`);
 });
 
+/** Triangle indices of a .glb's first mesh primitive. */
+function glbIndexCount(bytes) {
+  const gltf = JSON.parse(bytes.toString('utf8', 20, 20 + bytes.readUInt32LE(12)));
+  return gltf.accessors[gltf.meshes[0].primitives[0].indices].count;
+}
+
+await check('a typed length or bank entry that is not used shows the value used and says why', async () => {
+  const frames = page.locator('[data-control=segment-frames]').first();
+  const why = page.locator('[data-role=sequence-why]');
+  for (const _ of [0, 1]) await frames.fill('10').then(() => frames.dispatchEvent('change')); // the second: the sequence is unchanged
+  assert((await frames.inputValue()) === '20', `the length field shows ${await frames.inputValue()}`);
+  assert(/Segment 1 length: 10 is not possible .*; 20 frames are used/.test(await why.textContent()), `the timeline says ${await why.textContent()}`);
+  const entry = page.locator('[data-control=segment-entry]').first();
+  await entry.fill('5000');
+  await entry.dispatchEvent('change');
+  assert((await entry.inputValue()) === '', `the entry field shows ${await entry.inputValue()}`);
+  assert(/Segment 1 bank entry: 5000 is not an entry of the bank .*; a random entry is used/.test(await why.textContent()), `the timeline says ${await why.textContent()}`);
+  await frames.fill('');
+  await frames.dispatchEvent('change');
+  assert((await frames.inputValue()) === '20' && /a number of frames is needed; it stays 20/.test(await why.textContent()), 'a cleared length');
+});
+
+await check('the glTF download carries the full body while the page draws the simplified one', async () => {
+  const low = await context.newPage();
+  await low.addInitScript(() => (window.__studioTestQuality = 6)); // the lowest render quality: the simplified body
+  await low.goto(ORIGIN + '/' + LINK);
+  await low.waitForFunction(() => window.__studio?.ready === true && window.__studio.settled() && window.__studio.probe()?.lowDetail === true, null, { timeout: READY_MS, polling: 100 });
+  const [d] = await Promise.all([low.waitForEvent('download', { timeout: 60000 }), low.locator('[data-export=glb]').click()]);
+  const path = join(OUT, `low-quality-${d.suggestedFilename()}`);
+  await d.saveAs(path);
+  const full = glbIndexCount(readFileSync(join(DIST, 'models', 'body.glb')));
+  const got = glbIndexCount(readFileSync(path));
+  assert(got === full, `the download has ${got / 3} triangles, the full body ${full / 3}`);
+  await low.close();
+});
+
 await check('no request left the origin, no page or console error', async () => {
   assert(offOrigin.length === 0, `off-origin requests: ${offOrigin.slice(0, 3).join(', ')}`);
   assert(problems.length === 0, problems.slice(0, 5).join('\n'));

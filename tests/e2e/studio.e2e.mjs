@@ -321,6 +321,18 @@ test('no request leaves the origin and no console error was logged', async () =>
   return `0 external requests, 0 console errors`;
 });
 
+test('the preview server sends the CSP as a header, to the page and to the inference worker', async () => {
+  const worker = readdirSync(join(DIST, 'assets')).find((f) => /^worker-.*\.js$/.test(f));
+  assert(worker, `no worker script in ${DIST}/assets`);
+  for (const path of ['', `assets/${worker}`]) {
+    const res = await fetch(new URL(path, BASE));
+    const csp = res.headers.get('content-security-policy');
+    assert(csp && /default-src 'self'/.test(csp) && /connect-src 'self';/.test(csp) && !/unsafe-inline/.test(csp), `${path || 'index.html'}: Content-Security-Policy header ${csp}`);
+    assert(res.headers.get('x-content-type-options') === 'nosniff', `${path || 'index.html'}: no X-Content-Type-Options`);
+  }
+  return `index.html and assets/${worker} carry the policy`;
+});
+
 test('JavaScript budget: <= 700 kB gzipped without the wasm', async () => {
   const dir = join(DIST, 'assets');
   let gz = 0;

@@ -142,8 +142,9 @@ export class Viewer {
   }
 
   /** For the browser tests and the page bench: the camera, the followed point, each body's lowest
-   * surface point per frame, and the adaptive render quality's level (QUALITY_LEVELS index; -1: off). */
-  probe(groundFrames = 0, stride = 4): { camera: number[]; target: number[]; follow: number[]; mode: CameraMode; lowest: number[][]; quality: number } {
+   * surface point per frame, the adaptive render quality's level (QUALITY_LEVELS index; -1: off) and
+   * whether the bodies are drawn with the simplified mesh. */
+  probe(groundFrames = 0, stride = 4): { camera: number[]; target: number[]; follow: number[]; mode: CameraMode; lowest: number[][]; quality: number; lowDetail: boolean } {
     const cam = this.stage.camera.position;
     const target = this.camera.controls.target;
     const frame = this.clock.frame;
@@ -154,6 +155,7 @@ export class Viewer {
       mode: this.camera.mode,
       lowest: groundFrames > 0 ? this.performers.map((p) => p.lowestSurface(groundFrames, stride, frame)) : [],
       quality: this.quality?.levelIndex ?? -1,
+      lowDetail: this.detailGeometry !== null,
     };
   }
 
