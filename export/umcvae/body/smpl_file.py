@@ -52,12 +52,15 @@ def _check_size(path, key: str, shape: tuple, itemsize: int) -> None:
                                f"larger than any SMPL model holds (at most {MAX_ARRAY_BYTES >> 30} GiB), refused")
 
 
-def _read_npz(path) -> dict:
+def _read_npz(path, wanted) -> dict:
+    """The members `wanted(key)` accepts; the others (posedirs, ...) are never inflated."""
     arrays = {}
     try:
         with zipfile.ZipFile(path) as z:
             for info in z.infolist():
                 key = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
+                if not wanted(key):
+                    continue
                 if info.file_size > MAX_ARRAY_BYTES:
                     raise InputError(path, f"key '{key}' inflates to {info.file_size / 2**30:.3g} GiB, larger than "
                                            f"any SMPL model holds (at most {MAX_ARRAY_BYTES >> 30} GiB), refused")
@@ -186,7 +189,7 @@ def read_smpl(path, keys: tuple) -> dict:
     with open(path, "rb") as f:
         head = f.read(4)
     if head.startswith(b"PK"):
-        raw = _read_npz(path)
+        raw = _read_npz(path, lambda key: key in keys or any(key.startswith(f"{k}_") for k in keys))
     elif head[:1] == b"\x80":
         raw = {k: _plain(path, k, v) for k, v in _read_pkl(path).items() if k in keys}
     else:
