@@ -13,27 +13,39 @@ import numpy as np
 
 from umcvae.errors import InputError
 
+class Refused(pickle.UnpicklingError):
+    """A global the unpickler does not admit (as opposed to a damaged pickle)."""
+
+
 _NUMPY_RECONSTRUCT = np.zeros(1).__reduce__()[0]
 _NUMPY_CORE = ("numpy.core.multiarray", "numpy._core.multiarray")
 
 
 def _ndarray_reconstruct(subtype, shape, dtype_code):
     if subtype is not np.ndarray:
-        raise pickle.UnpicklingError(f"refused to rebuild an array of type {subtype!r}")
+        raise Refused(f"refused to rebuild an array of type {subtype!r}")
     return _NUMPY_RECONSTRUCT(np.ndarray, shape, dtype_code)
 
 
 def _scalar(dtype, data=None):
     if not isinstance(dtype, np.dtype) or dtype.hasobject or not isinstance(data, bytes):
-        raise pickle.UnpicklingError("refused a numpy scalar that is not plain numbers")
+        raise Refused("refused a numpy scalar that is not plain numbers")
     return np.frombuffer(data, dtype)[0]
 
 
 def _latin1_bytes(text, encoding="latin1"):
     """_codecs.encode as protocol 2 uses it to write bytes: (str, 'latin1') -> bytes, nothing else."""
     if not isinstance(text, str) or encoding not in ("latin1", "latin-1"):
-        raise pickle.UnpicklingError("refused a _codecs.encode call that does not rebuild bytes")
+        raise Refused("refused a _codecs.encode call that does not rebuild bytes")
     return text.encode("latin1")
+
+
+def _frombuffer(buf, dtype, shape, order):
+    """numpy's protocol-5 array rebuild, for plain numeric dtypes only."""
+    dtype = np.dtype(dtype)
+    if dtype.hasobject or order not in ("C", "F"):
+        raise Refused("refused a protocol-5 array that is not plain numbers")
+    return np.frombuffer(buf, dtype).reshape(shape, order=order).copy()
 
 
 class ArrayUnpickler(pickle.Unpickler):
@@ -48,7 +60,9 @@ class ArrayUnpickler(pickle.Unpickler):
             return getattr(np, name)
         if module == "_codecs" and name == "encode":
             return _latin1_bytes
-        raise pickle.UnpicklingError(f"it names the Python global {module}.{name}, which a pickle of plain "
+        if module in ("numpy.core.numeric", "numpy._core.numeric") and name == "_frombuffer":
+            return _frombuffer
+        raise Refused(f"it names the Python global {module}.{name}, which a pickle of plain "
                                      "arrays does not hold")
 
 
@@ -58,7 +72,7 @@ def load_array_pickle(path, expected: str, unpickler=ArrayUnpickler):
     try:
         with open(path, "rb") as f:
             return unpickler(f, encoding="latin1").load()
-    except pickle.UnpicklingError as e:
+    except Refused as e:
         raise InputError(path, f"refused: {e}") from None
-    except (EOFError, ValueError, TypeError, AttributeError, IndexError, KeyError, MemoryError) as e:
+    except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError, IndexError, KeyError, MemoryError) as e:
         raise InputError(path, f"is damaged or not a pickle ({type(e).__name__}), expected {expected}") from None

@@ -18,13 +18,12 @@ Every failure is an InputError naming the file and the key.
 from __future__ import annotations
 
 import os
-import pickle
 import zipfile
 
 import numpy as np
 
 from umcvae.errors import InputError
-from umcvae.safe_pickle import ArrayUnpickler, load_array_pickle
+from umcvae.safe_pickle import ArrayUnpickler, Refused, load_array_pickle
 
 MAX_FILE_BYTES = 1 << 30  # SMPL and SMPL-X model files are 40-300 MB
 MAX_ARRAY_BYTES = 1 << 30  # ... so is everything they hold, inflated
@@ -110,7 +109,7 @@ class _Ch:
 def _object_reconstruct(cls, base, state=None):
     """copyreg._reconstructor (protocols 0 and 1), for the stand-ins only."""
     if cls not in (_Sparse, _Csr, _Ch) or base is not object or state is not None:
-        raise pickle.UnpicklingError(f"refused to rebuild {cls!r}")
+        raise Refused(f"refused to rebuild {cls!r}")
     return object.__new__(cls)
 
 
