@@ -8,7 +8,9 @@ import './ui/about.css';
 import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { fetchManifest, type Manifest } from './generator/manifest';
+import { fetchManifest, PAGE_LENGTHS, type Manifest } from './generator/manifest';
+import { QUALITY_LEVELS } from './viewer/renderQuality';
+import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
 import { h, ICONS, section } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
@@ -33,7 +35,6 @@ import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
 
 const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
-const UI_LENGTH: readonly [number, number] = [40, 120];
 const MAX_SAMPLES = 6;
 
 const hook = installHook();
@@ -123,7 +124,7 @@ async function start(): Promise<void> {
         hook.timings.modelSession = g.timings.sessionMs;
         return g;
       }),
-      downloadFile(new URL(bodyFile, base).href, bodyFile, body.info, onProgress)
+      downloadFile(modelFileUrl(bodyFile, base), bodyFile, body.info, onProgress)
         .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
         .then((t) => {
           hook.timings.body = performance.now();
@@ -138,7 +139,7 @@ async function start(): Promise<void> {
 
   // --- state -----------------------------------------------------------------------------
   const [lo, hi] = manifest.decoder.length_range;
-  const lengthRange: [number, number] = [Math.max(lo, UI_LENGTH[0]), Math.min(hi, UI_LENGTH[1])];
+  const lengthRange: [number, number] = [Math.max(lo, PAGE_LENGTHS[0]), Math.min(hi, PAGE_LENGTHS[1])];
   const shapes = shapeSpecs(template);
   const ctx: UrlStateContext = {
     actions: manifest.actions.map((a) => a.name),
@@ -155,11 +156,14 @@ async function start(): Promise<void> {
   // --- view and controls ------------------------------------------------------------------
   // Tests read pixels back; they set this flag with an init script before the page loads.
   // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
-  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean };
+  // __studioTestQuality (a QUALITY_LEVELS index) forces that render quality: downloads must not depend on it.
+  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean; __studioTestQuality?: number };
   const testing = flags.__studioTest === true;
   // Tests also keep the resolution fixed (their pixels and screenshots are compared).
   const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true, adaptiveResolution: false } : {});
   viewer.setTemplate(template);
+  const forced = testing && flags.__studioTestQuality !== undefined ? QUALITY_LEVELS[flags.__studioTestQuality] : undefined;
+  if (forced) viewer.applyQuality(forced);
   const dice = () => store.set({ seed: randomSeed() });
   const about = new AboutDialog(manifest);
   document.body.append(about.el);

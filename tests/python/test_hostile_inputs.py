@@ -73,6 +73,15 @@ CASES = [
      "{bad.json}: not valid JSON (Expecting property name enclosed in double quotes: line 1 column 2 (char 1))", False),
     ("config with a misspelt key", "umcvae.train", ["--config", "{unknown.json}"],
      "{unknown.json}: unknown train config key(s) ['batch_sise']", False),
+    ("config: a step count as a string", "umcvae.train", ["--config", "{steps-str.json}"],
+     '{steps-str.json}: train.max_steps is "5", expected a whole number', False),
+    ("config: a fractional step count", "umcvae.train", ["--config", "{steps-frac.json}"],
+     "{steps-frac.json}: train.max_steps is 5.7, expected a whole number", False),
+    ("config: mirror \"no\"", "umcvae.train", ["--config", "{mirror-no.json}"],
+     '{mirror-no.json}: train.mirror is "no", expected true or false', False),
+    ("a rerun without --resume", "umcvae.train", ["--config", "{rerun.json}", "--runs", "{runs}"],
+     "{run}: holds a run already (checkpoint.pt), refused to replace it: continue it with --resume, give a new --name, "
+     "or start it afresh with --overwrite", False),
     ("config missing", "umcvae.train", ["--config", "{out}/none.json"], "{out}/none.json: No such file or directory", False),
     ("truncated BVH, two workers", "umcvae.data.prepare", ["--source", "{truncated-src}", "--cache", "{out}/cache", "--out", "{out}",
                                                            "--only", "bandai10", "--workers", "2"],
@@ -80,7 +89,47 @@ CASES = [
     ("empty BVH", "umcvae.data.prepare", ["--source", "{empty-src}", "--cache", "{out}/cache", "--out", "{out}",
                                           "--only", "bandai10", "--workers", "1"],
      "{empty-src}/" + PART2 + "/data/dataset-2_run_active_001.bvh: the file is empty, expected a BVH file starting with 'HIERARCHY'", False),
+    ("SMPL .npz with a pickled payload", "umcvae.body.from_smpl", ["{payload.npz}", "--out", "{out}/body.glb"],
+     "{payload.npz}: key 'J_regressor' holds pickled Python objects, refused (loading them could run code)", False),
+    ("SMPL .pkl with a payload", "umcvae.body.from_smpl", ["{payload.pkl}", "--out", "{out}/body.glb"],
+     "{payload.pkl}: refused: it names the Python global builtins.exec", False),
+    ("text named .pkl as SMPL", "umcvae.body.from_smpl", ["{text.pkl}", "--out", "{out}/body.glb"],
+     "{text.pkl}: is not an SMPL model file (.npz of plain arrays, or SMPL's .pkl): it starts with b'not '", False),
+    ("plain-dict .pkl as SMPL", "umcvae.body.from_smpl", ["{dict.pkl}", "--out", "{out}/body.glb"],
+     "{dict.pkl}: lacks keys ['v_template', 'f', 'weights', 'J_regressor', 'kintree_table', 'shapedirs']", False),
+    ("SMPL .npz claiming 10^7 x 10^7", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}/body.glb"],
+     "{huge.npz}: key 'v_template' claims shape (10000000, 10000000)", False),
+    ("20 GiB sparse file as SMPL", "umcvae.body.from_smpl", ["{sparse.npz}", "--out", "{out}/body.glb"],
+     "{sparse.npz}: is 20 GiB, larger than any SMPL model file", False),
+    ("SMPL --out a folder", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}"],
+     "{out}: is a folder, expected the path of the .glb file to write", False),
+    ("SMPL --betas 1", "umcvae.body.from_smpl", ["{huge.npz}", "--out", "{out}/body.glb", "--betas", "1"],
+     "--betas: 1, expected a whole number >= 2", False),
+    ("HumanAct12 pickle with a payload", "umcvae.data.humanact12", ["{payload.pkl}", "--out", "{out}/h.npz"],
+     "{payload.pkl}: refused: it names the Python global builtins.exec", False),
 ]
+
+
+def _smpl_files(d, files: dict) -> None:
+    """SMPL model files a hostile user could give umcvae.body.from_smpl."""
+    import pickle
+    import zipfile
+
+    import numpy as np
+    for name in ("payload.npz", "payload.pkl", "text.pkl", "dict.pkl", "huge.npz", "sparse.npz"):
+        files[name] = str(d / name)
+    np.savez(files["payload.npz"], J_regressor=np.array([Payload(files["marker"])], dtype=object))
+    with open(files["payload.pkl"], "wb") as f:
+        pickle.dump({"J_regressor": Payload(files["marker"])}, f)
+    with open(files["text.pkl"], "w") as f:
+        f.write("not a model\n")
+    with open(files["dict.pkl"], "wb") as f:
+        pickle.dump({"a": np.zeros(3)}, f)
+    with zipfile.ZipFile(files["huge.npz"], "w") as z, z.open("v_template.npy", "w") as f:
+        np.lib.format.write_array_header_1_0(f, {"descr": "<f8", "fortran_order": False, "shape": (10**7, 10**7)})
+    with open(files["sparse.npz"], "wb") as f:
+        f.write(b"PK")
+        f.truncate(20 * 2**30)
 
 
 def _source(folder, name: str, text: str) -> str:
@@ -109,6 +158,13 @@ def hostile(tmp_path_factory):
         f.write("{not json")
     with open(files["unknown.json"], "w") as f:
         f.write('{"train": {"batch_sise": 3}}')
+    for name, text in (("steps-str.json", '{"train": {"max_steps": "5"}}'), ("steps-frac.json", '{"train": {"max_steps": 5.7}}'),
+                       ("mirror-no.json", '{"train": {"mirror": "no"}}'), ("rerun.json", '{"name": "run"}')):
+        files[name] = str(d / name)
+        with open(files[name], "w") as f:
+            f.write(text)
+    files["runs"] = str(d)
+    _smpl_files(d, files)
     files["run"] = str(d / "run")
     os.makedirs(files["run"])
     shutil.copy(RELEASE, os.path.join(files["run"], "checkpoint.pt"))

@@ -9,7 +9,15 @@ import { createHash } from 'node:crypto';
 import { downloadFile, type Expected } from '../../web/generator/download';
 import { GenerationError } from '../../web/generator/errors';
 import { fetchManifest, parseManifestText } from '../../web/generator/manifest';
-import { formatNotice, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { formatNotice, parseLocation, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { makeManifest, mutable } from './generator/helpers';
+
+/** A well-formed manifest's text with one edit. */
+const edited = (edit: (m: Record<string, any>) => void): string => {
+  const m = mutable(makeManifest());
+  edit(m);
+  return JSON.stringify(m);
+};
 
 const filled = (head: number[], n: number) => Uint8Array.from({ length: n }, (_, i) => (i < head.length ? head[i]! : (i * 31) % 251));
 const FILES: Record<string, Uint8Array> = {
@@ -54,6 +62,16 @@ const MANIFESTS: [string, string, string, RegExp][] = [
   ['not JSON (the parser says where)', '{"schema": "umcvae-manifest/1",\n "fps": 20,,}', 'manifest-invalid', /^manifest\.json is not valid JSON: .*(position 43|line 2 column 12)/],
   ['index.html in its place', INDEX_HTML, 'manifest-missing', /^manifest\.json is missing on the server: it answered with a web page/],
   ['JSON of another shape', '[1, 2]', 'manifest-invalid', /^manifest\.json: \(root\) must be an object$/],
+  ['a decoder on another host, by backslashes', edited((m) => (m.decoder.file = '\\\\evil.example:8080\\models\\decoder.onnx')), 'manifest-invalid',
+    /^manifest\.json: decoder\.file must be a plain file name in the models folder/],
+  ['a bank outside the models folder, by backslashes', edited((m) => (m.film_bank.file = '..\\models\\film_bank.bin')), 'manifest-invalid',
+    /^manifest\.json: film_bank\.file must be a plain file name in the models folder/],
+  ['a foot lock smoothed over a billion frames', edited((m) => (m.foot_lock = { joints: ['left_hip'], height_m: 0.05, max_speed_ms: null, smooth_frames: 1_000_000_001 })),
+    'manifest-invalid', /^manifest\.json: foot_lock\.smooth_frames must be a whole number from 1 to 61, got 1000000001$/],
+  ['seams smoothed over 1e300 frames', edited((m) => (m.seam_smoothing = { sigma: 2, half: 1e300 })), 'manifest-invalid',
+    /^manifest\.json: seam_smoothing\.half must be a whole number from 1 to 60, got 1e\+300$/],
+  ['a length range the page does not offer', edited((m) => (m.decoder.length_range = [300, 400])), 'manifest-invalid',
+    /^manifest\.json: decoder\.length_range \[300, 400\] must overlap the clip lengths the page offers, 40 to 120 frames$/],
 ];
 
 const ctx: UrlStateContext = { actions: ['walk', 'run'], styles: ['normal'], bankCount: 4 };
@@ -65,6 +83,9 @@ const LINKS: [string, string, (notices: string[]) => void][] = [
     (n) => expect(n).toEqual(['Ignored "x\uFFFDy=1": unknown parameter.'])],
   ['piled-up combining marks', `a=${encodeURIComponent('e' + '\u0301'.repeat(60))}`, (n) => expect(n).toEqual(['Ignored "a=e\uFFFD": not an action of this model.'])],
   ['a long value is cut to 40 characters', `a=${'w'.repeat(150)}`, (n) => expect(n).toEqual([`Ignored "a=${'w'.repeat(40)}…": not an action of this model.`])],
+  ['a sequence of empty segments with a transition', 'seq=,,,&tr=99', (n) => expect(n).toEqual([
+    'Ignored "seq=,,,": no segments (expected action:frames,action:frames,...); no sequence was made.',
+    'Ignored "tr=99": only used with a sequence, and the link made none.'])],
   ['500 parameters give 20 notices and a count', Array.from({ length: 500 }, (_, i) => `k${i}=${i}`).join('&'),
     (n) => expect([n.length, n.at(-1)]).toEqual([21, 'and 480 more parameters were ignored.'])],
 ];
@@ -126,4 +147,13 @@ describe('hostile links', () => {
   for (const [name, link, check] of LINKS) {
     it(name, () => check(parseState(link, ctx).notices.map(formatNotice)));
   }
+
+  it('a query mixed with the hash is not mixed in: the hash is used and the query named', () => {
+    const r = parseLocation({ search: '?seq=run:60&tr=5', hash: '#seq=walk:60' }, ctx);
+    expect(r.state.sequence?.segments.map((s) => s.action)).toEqual(['walk']);
+    expect(r.state.sequence?.transition).not.toBe(5);
+    expect(r.notices.map(formatNotice)).toEqual([
+      'Ignored "?seq=run:60": the settings after "#" were used; the "?" part of the link was ignored.',
+      'Ignored "?tr=5": the settings after "#" were used; the "?" part of the link was ignored.']);
+  });
 });
