@@ -21,12 +21,10 @@ import torch
 from umcvae import skeleton
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
-from umcvae.decoder_clock import clock_settings, plain_clock, restart_clock
 from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
 from umcvae.seam_smoothing import SEAM_SMOOTHING
-from umcvae.state_refresh import STATE_REFRESH, StatefulDecoder, onnx_step, refreshed_pass, torch_step
 
 DECODER_FILE = "decoder.onnx"
 BANK_FILE = "film_bank.bin"
@@ -34,7 +32,7 @@ MANIFEST_FILE = "manifest.json"
 PARITY_LENGTHS = (40, 60, 120)
 PARITY_BATCHES = (1, 8)
 PARITY_TOLERANCE = 1e-4
-GRAPH_INPUTS = ("z", "gamma", "beta", "clock", "state", "state_z", "pull")
+GRAPH_INPUTS = ("z", "gamma", "beta")
 FLOAT16_TOLERANCE_M = 1e-3  # joint positions may move at most 1 mm when the bank is float16
 
 DATA_CREDIT = ("Bandai Namco Research Inc., Bandai-Namco-Research-Motiondataset, CC BY-NC 4.0 "
@@ -43,22 +41,31 @@ BODY_CREDIT = ("Body mesh: MakeHuman / MPFB2 base mesh (CC0 1.0) via the anny pa
                "code Apache-2.0), re-rigged to SMPL's 24 joints by umcvae.body.build")
 
 
+class ScheduledDecoder(torch.nn.Module):
+    """The exported graph: z [B, D], gamma and beta as per-frame schedules [B, T, D] -> motion
+    [B, T, 147] on one plain clock t = 0..T-1 (T is gamma's second axis): a clip repeats one row,
+    a sequence's schedule moves from segment to segment, both in one pass."""
+
+    def __init__(self, decoder: torch.nn.Module):
+        super().__init__()
+        self.decoder = decoder
+
+    def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor) -> torch.Tensor:
+        return self.decoder(z, gamma, beta, None)
+
+
 def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
     """The decoder as ONNX (TorchScript exporter, opset 17; B and T dynamic), canonical bytes."""
     decoder.eval()
-    frames = 60  # gamma and beta are exported as per-frame schedules [B, T, D], the clock as [T, 3]
-    layers, hidden = decoder.state_shape
-    args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim),
-            torch.from_numpy(plain_clock(frames)), torch.zeros(layers, 1, hidden), torch.zeros(1, latent_dim),
-            torch.ones(1))
+    frames = 60
+    args = (torch.zeros(1, latent_dim), torch.ones(1, frames, latent_dim), torch.zeros(1, frames, latent_dim))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, DECODER_FILE)
         torch.onnx.export(
-            StatefulDecoder(decoder), args, path, dynamo=False, opset_version=17,
-            input_names=list(GRAPH_INPUTS), output_names=["motion", "state_out"],
+            ScheduledDecoder(decoder), args, path, dynamo=False, opset_version=17,
+            input_names=list(GRAPH_INPUTS), output_names=["motion"],
             dynamic_axes={"z": {0: "B"}, "gamma": {0: "B", 1: "T"}, "beta": {0: "B", 1: "T"},
-                          "clock": {0: "T"}, "state": {1: "B"}, "state_z": {0: "B"},
-                          "motion": {0: "B", 1: "T"}, "state_out": {1: "B"}},
+                          "motion": {0: "B", 1: "T"}},
         )
         model = onnx.load(path)
     # Drop what varies between runs or machines, so a re-export gives the same bytes.
@@ -70,9 +77,8 @@ def decoder_onnx_bytes(decoder: torch.nn.Module, latent_dim: int) -> bytes:
 
 def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, seed: int = 0) -> float:
     """Max |torch - onnxruntime| over T in PARITY_LENGTHS, B in PARITY_BATCHES, for one (gamma, beta)
-    row per sample and for a schedule that changes every frame with a clock that restarts halfway
-    (a two-segment sequence), and for a three-segment sequence decoded piece by piece with the state
-    refresh; raises above tolerance."""
+    row per sample (torch's clip path) and for a schedule that changes every frame (a sequence);
+    raises above tolerance."""
     import onnxruntime as ort
     session = ort.InferenceSession(onnx_bytes, providers=["CPUExecutionProvider"])
     gen = torch.Generator().manual_seed(seed)
@@ -86,27 +92,13 @@ def check_parity(decoder: torch.nn.Module, onnx_bytes: bytes, latent_dim: int, s
             ramp = torch.linspace(0, 1, frames)[None, :, None]
             g2 = gamma[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
             b2 = beta[:, None] + ramp * 0.3 * torch.randn(batch, 1, latent_dim, generator=gen)
-            restart = torch.from_numpy(restart_clock(plain_clock(frames), frames // 2 - 4, 8))
-            for g, b, clock in ((gamma, beta, None), (g2, b2, restart)):
+            for g, b in ((gamma, beta), (g2, b2)):
                 with torch.no_grad():
-                    ref = decoder(z, g, b, length_tensor(frames), clock).numpy()
-                feeds = decoder_feeds(session, z.numpy(), g.numpy(), b.numpy(), frames,
-                                      None if clock is None else clock.numpy())
-                out = session.run(["motion"], feeds)[0]
+                    ref = decoder(z, g, b, length_tensor(frames)).numpy()
+                out = session.run(["motion"], decoder_feeds(z.numpy(), g.numpy(), b.numpy(), frames))[0]
                 if out.shape != (batch, frames, skeleton.POSE_CHANNELS):
                     raise RuntimeError(f"ONNX decoder gave shape {out.shape} for B={batch}, T={frames}")
                 worst = max(worst, float(np.abs(out - ref).max()))
-    # a three-segment sequence decoded piece by piece with the state refresh (umcvae.state_refresh)
-    from umcvae.evaluate.sequence_ops import schedule, segment_clock
-    frames, transition = [30, 30, 20], 8
-    z = torch.randn(2, latent_dim, generator=gen).numpy()
-    rows = np.concatenate((1 + 0.3 * torch.randn(2, 3, latent_dim, generator=gen).numpy(),
-                           0.3 * torch.randn(2, 3, latent_dim, generator=gen).numpy()), axis=2).astype(np.float32)
-    film = np.stack([schedule(r, frames, transition, "linear") for r in rows])
-    clock = segment_clock(frames, transition, "linear")
-    ref = refreshed_pass(torch_step(decoder), z, rows, film, clock, frames, transition, decoder.state_shape)
-    out = refreshed_pass(onnx_step(session), z, rows, film, clock, frames, transition, decoder.state_shape)
-    worst = max(worst, float(np.abs(out - ref).max()))
     if worst > PARITY_TOLERANCE:
         raise RuntimeError(f"ONNX decoder differs from torch by {worst:.2e} > {PARITY_TOLERANCE}")
     return worst
@@ -164,17 +156,9 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "inputs": {"z": {"dtype": "float32", "shape": ["B", cfg.latent_dim]},
                        "gamma": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim],
                                  "detail": "per-frame schedule: one row per output frame (a clip repeats one row)"},
-                       "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]},
-                       "clock": {"dtype": "float32", "shape": ["T", 3],
-                                 "detail": "each frame's time encoding as (t, t_next, w): (1 - w) TE(t) + w TE(t_next); a clip is (t, t, 0), t = 0..T-1; a sequence restarts t per segment and blends over transitions; a cyclic action restarts it (see clock)"},
-                       "state": {"dtype": "float32", "shape": [cfg.decoder_gru_layers, "B", cfg.decoder_hidden],
-                                 "detail": "the GRUs' state to start from, mixed as (1 - pull) state + pull start_state(state_z); a clip: zeros"},
-                       "state_z": {"dtype": "float32", "shape": ["B", cfg.latent_dim],
-                                   "detail": "the modulated latent z' = gamma * z + beta whose start state the GRUs are pulled toward; a clip: its first frame's"},
-                       "pull": {"dtype": "float32", "shape": [1], "detail": "a clip: 1; see state_refresh"}},
-            "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS]},
-            "state_output": {"name": "state_out", "dtype": "float32", "shape": [cfg.decoder_gru_layers, "B", cfg.decoder_hidden],
-                             "detail": "each GRU's state after the last frame: the next piece's state"},
+                       "beta": {"dtype": "float32", "shape": ["B", "T", cfg.latent_dim]}},
+            "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS],
+                       "detail": "every frame on one clock t = 0..T-1, the root's X/Z relative to frame 0"},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
         },
         "film_bank": {
@@ -189,14 +173,6 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                       "slower than max_speed_ms, null: any speed), the root's step is the one that keeps the slower "
                       "such foot in place, that correction averaged over smooth_frames frames (umcvae.foot_lock, "
                       "web/body/footLock.ts)"},
-        "clock": {**clock_settings(action_names), "detail": "a clip of a cyclic action decodes with a clock whose "
-                  "t restarts every restart_every frames, blended from t to the restarted t over crossfade frames, "
-                  "as between a sequence's segments (inside a sequence: only in a cyclic action's segment, outside its "
-                  "transitions); the other actions keep t = 0..T-1 (umcvae.decoder_clock, web/generator/clock.ts)"},
-        "state_refresh": {**STATE_REFRESH, "detail": "a sequence decodes each transition's frames one at a time, "
-                          "each from the state the frame before left pulled toward the next segment's start state by "
-                          "f = 1 - (1 - fraction)^(1/n) for an n-frame transition, the frames between in one piece "
-                          "(umcvae.state_refresh, web/generator/stateRefresh.ts)"},
         "seam_smoothing": {**SEAM_SMOOTHING, "detail": "a sequence's motion, within half frames of each seam, blended "
                            "with its Gaussian low-pass of sigma frames by a raised cosine, 1 at the seam frame "
                            "(umcvae.seam_smoothing, web/generator/seamSmoothing.ts)"},

@@ -5,9 +5,7 @@ import os
 
 import numpy as np
 
-from umcvae.decoder_clock import clip_clock_for, cyclic_ids
 from umcvae.onnx_feeds import decoder_feeds
-from umcvae.root_continuation import continue_root
 from umcvae.skeleton import POSE_CHANNELS
 
 
@@ -58,29 +56,14 @@ class OnnxGenerator(BankGenerator):
         self.session = ort.InferenceSession(os.path.join(models_dir, self.manifest["decoder"]["file"]), opts,
                                             providers=["CPUExecutionProvider"])
         self.batch = batch
-        # the page's clock: the cyclic actions' clips restart it (umcvae.decoder_clock)
-        self.clock = self.manifest.get("clock")
-        self.cyclic = cyclic_ids(self.clock, [a["name"] for a in self.manifest["actions"]])
 
-    def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
-        """As BankGenerator.generate (the same draws), each group of actions on its clock, the root
-        carried across the clock's restarts (umcvae.root_continuation), as the page does."""
-        rows = bank_rows_for(actions, self.bank_action, rng)
-        z = rng.standard_normal((len(actions), self.latent_dim)).astype(np.float32)
-        cyclic = np.isin(actions, sorted(self.cyclic))
-        out = np.empty((len(actions), length, POSE_CHANNELS), dtype=np.float32)
-        for group, restarts in ((cyclic, True), (~cyclic, False)):
-            if group.any():
-                clock = clip_clock_for(length, restarts, self.clock)
-                out[group] = continue_root(self.decode(z[group], self.film[rows[group]], length, clock), clock)
-        return out
-
-    def decode(self, z: np.ndarray, film: np.ndarray, length: int, clock: np.ndarray | None = None) -> np.ndarray:
+    def decode(self, z: np.ndarray, film: np.ndarray, length: int) -> np.ndarray:
+        """z [B, D], film [B, 2D] (one row per clip) or [B, T, 2D] (a schedule) -> [B, length, 147]."""
         out = []
         for i in range(0, len(z), self.batch):
             zz, ff = z[i:i + self.batch], film[i:i + self.batch]
             out.append(self.session.run(["motion"], decoder_feeds(
-                self.session, zz, ff[:, :self.latent_dim], ff[:, self.latent_dim:], length, clock))[0])
+                zz, ff[..., :self.latent_dim], ff[..., self.latent_dim:], length))[0])
         return np.concatenate(out)
 
 
@@ -111,16 +94,16 @@ class TorchGenerator(BankGenerator):
             self.film = torch.cat((gamma, beta), 1).numpy()
             self.bank_action = acts.numpy()
 
-    def decode(self, z: np.ndarray, film: np.ndarray, length: int, clock: np.ndarray | None = None) -> np.ndarray:
+    def decode(self, z: np.ndarray, film: np.ndarray, length: int) -> np.ndarray:
+        """As OnnxGenerator.decode, with the checkpoint's decoder."""
         from umcvae.model import length_tensor
         out = np.empty((len(z), length, POSE_CHANNELS), dtype=np.float32)
-        times = None if clock is None else self.torch.from_numpy(np.asarray(clock, np.float32))
         with self.torch.no_grad():
             for i in range(0, len(z), self.batch):
-                f = self.torch.from_numpy(film[i:i + self.batch])
+                f = self.torch.from_numpy(np.ascontiguousarray(film[i:i + self.batch]))
                 out[i:i + self.batch] = self.model.decoder(
-                    self.torch.from_numpy(z[i:i + self.batch]), f[:, :self.latent_dim], f[:, self.latent_dim:],
-                    length_tensor(length), times).numpy()
+                    self.torch.from_numpy(z[i:i + self.batch]), f[..., :self.latent_dim], f[..., self.latent_dim:],
+                    length_tensor(length)).numpy()
         return out
 
 

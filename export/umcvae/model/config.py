@@ -10,6 +10,7 @@ from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
 MODULATIONS = ("film", "bias")
 AAGE_READOUTS = ("first_step", "all_steps")
 DECODER_INPUTS = ("linear", "mlp")
+DECODER_ROOTS = ("position", "velocity")
 
 
 @dataclass
@@ -81,6 +82,11 @@ class ModelConfig:
     decoder_residual: bool = False
     # Each GRU's initial hidden state is tanh(Linear(z')) instead of zeros.
     decoder_initial_state: bool = False
+    # The root's horizontal position. "position" (paper): the decoder outputs it per frame, relative
+    # to frame 0, so a motion can only go as far as the training windows went (a walk decoded for 700
+    # frames stopped 7 m out, after frame 160: docs/experiments.md, "Any length"). "velocity" (ours):
+    # the decoder outputs each frame's X/Z step and sums them (its output is still the position).
+    decoder_root: str = "position"
 
     def __post_init__(self):
         for name in ("aage_channels", "aage_kernels", "aawe_node_channels"):
@@ -91,6 +97,8 @@ class ModelConfig:
             raise ValueError(f"model.aage_readout must be one of {AAGE_READOUTS}, got {self.aage_readout!r}")
         if self.decoder_input not in DECODER_INPUTS:
             raise ValueError(f"model.decoder_input must be one of {DECODER_INPUTS}, got {self.decoder_input!r}")
+        if self.decoder_root not in DECODER_ROOTS:
+            raise ValueError(f"model.decoder_root must be one of {DECODER_ROOTS}, got {self.decoder_root!r}")
         if len(self.aage_channels) != 6 or len(self.aage_kernels) != 6:
             raise ValueError("the AAGE has 6 temporal conv layers: aage_channels and aage_kernels need 6 values")
         if any(k < 1 or k % 2 == 0 for k in self.aage_kernels):

@@ -54,16 +54,24 @@ class TemporalDecoder(nn.Module):
             for _ in range(cfg.decoder_gru_layers)
         )
         self.to_pose = nn.Linear(cfg.decoder_hidden, cfg.pose_channels)
+        self.root_steps = cfg.decoder_root == "velocity"
+        self.root_xz = (cfg.num_joints * 6, cfg.num_joints * 6 + 2)  # the root translation's X and Z channels
+        if self.root_steps:  # start from standing still: a random step bias, summed, drifts metres per clip
+            with torch.no_grad():
+                for c in self.root_xz:
+                    self.to_pose.weight[c].zero_()
+                    self.to_pose.bias[c].zero_()
 
     def encode_time(self, t: torch.Tensor) -> torch.Tensor:
         """[T] time indices -> [T, time_encoding_dim] (sin then cos)."""
         angles = t.to(self.inv_freq.dtype)[:, None] * self.inv_freq[None, :]
         return torch.cat((torch.sin(angles), torch.cos(angles)), dim=1)
 
-    def time_encoding(self, length: torch.Tensor | None, clock: torch.Tensor | None = None) -> torch.Tensor:
-        """length int64 [1] (t = 0..T-1) or clock [T, 3] (t, t_next, w) -> [T, time_encoding_dim]."""
+    def time_encoding(self, length: torch.Tensor | int | None, clock: torch.Tensor | None = None) -> torch.Tensor:
+        """length int64 [1] or int (t = 0..T-1) or clock [T, 3] (t, t_next, w) -> [T, time_encoding_dim]."""
         if clock is None:
-            return self.encode_time(torch.arange(length[0], device=self.inv_freq.device))
+            frames = length[0] if torch.is_tensor(length) and length.dim() == 1 else length  # traced: a 0-dim size
+            return self.encode_time(torch.arange(frames, device=self.inv_freq.device))
         w = clock[:, 2:3].to(self.inv_freq.dtype)
         return (1 - w) * self.encode_time(clock[:, 0]) + w * self.encode_time(clock[:, 1])
 
@@ -110,7 +118,7 @@ class TemporalDecoder(nn.Module):
         motion in consecutive pieces, each from the state the previous one left, gives the motion of
         one pass (a sequence's state refresh steps its transitions this way, umcvae.state_refresh)."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
-        te = self.time_encoding(length, clock)
+        te = self.time_encoding(z_mod.shape[1] if length is None and clock is None else length, clock)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
         if self.input_mlp is not None:
@@ -123,7 +131,12 @@ class TemporalDecoder(nn.Module):
             y, h_n = gru(x, None if state is None else state[i:i + 1].contiguous())
             last.append(h_n)
             h = h + y if self.residual else y
-        return self.to_pose(h), torch.cat(last, 0)
+        pose = self.to_pose(h)
+        if self.root_steps:  # decoder_root "velocity": X/Z are per-frame steps, summed into the position
+            x, z_ = self.root_xz
+            pose = torch.cat((pose[..., :x], pose[..., x:x + 1].cumsum(1), pose[..., x + 1:z_],
+                              pose[..., z_:z_ + 1].cumsum(1), pose[..., z_ + 1:]), dim=-1)
+        return pose, torch.cat(last, 0)
 
 def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
     """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""
