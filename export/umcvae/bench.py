@@ -87,7 +87,7 @@ def main(argv=None) -> int:
     for batch, frames in CASES:
         rng = np.random.default_rng(0)
         z, g, b = (rng.standard_normal((batch, cfg.latent_dim)).astype(np.float32) for _ in range(3))
-        feeds = decoder_feeds(session, z, g, b, frames)
+        feeds = decoder_feeds(z, g, b, frames)
         tz, tg, tb = (torch.from_numpy(a) for a in (z, g, b))
         with torch.no_grad():
             t_torch = median_ms(lambda: model.decoder(tz, tg, tb, length_tensor(frames)), args.repeats)

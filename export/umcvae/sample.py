@@ -11,9 +11,8 @@ distance the root travelled, for the hand actions the swings per second). Left l
 limbs red. The hand actions (waves, raise-ups)
 get a last panel per row with both wrists over every frame (swings per second:
 umcvae.evaluate.dynamics.wrist_swings): a filmstrip's spaced frames alias a 2 Hz wave. The motions
-are decoded on the page's clock (umcvae.decoder_clock: a cyclic action's restarts), the root
-carried across its blends (umcvae.root_continuation), and go through
-its foot lock (umcvae.foot_lock) unless --no-foot-lock is given.
+are decoded as the page decodes them (one pass on one clock t = 0..T-1) and go through its foot
+lock (umcvae.foot_lock) unless --no-foot-lock is given.
 """
 from __future__ import annotations
 
@@ -26,10 +25,8 @@ import torch
 
 from umcvae.bank import load_bank
 from umcvae.cli import command
-from umcvae.decoder_clock import clip_clock_for, clock_settings, cyclic_ids
 from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
-from umcvae.root_continuation import continue_root
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 from umcvae.train import repo_path
 
@@ -44,9 +41,8 @@ def joint_positions(poses: np.ndarray, body_path: str) -> np.ndarray:
     return joints.numpy().reshape(poses.shape[:-1] + (24, 3))
 
 
-def generate(model, bank: dict, action: int, n: int, frames: int, seed: int,
-             clock: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """-> (motions [n, frames, 147], bank rows used [n]); clock [frames, 3] (default t = 0..T-1)."""
+def generate(model, bank: dict, action: int, n: int, frames: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """-> (motions [n, frames, 147], bank rows used [n])."""
     rows = np.flatnonzero(bank["action"] == action)
     if len(rows) == 0:
         raise ValueError(f"the FiLM bank has no entry of action {action}")
@@ -56,8 +52,7 @@ def generate(model, bank: dict, action: int, n: int, frames: int, seed: int,
     d = model.cfg.latent_dim
     z = torch.randn(n, d, generator=torch.Generator().manual_seed(seed))
     with torch.no_grad():
-        motion = model.decoder(z, film[:, :d], film[:, d:], length_tensor(frames),
-                               None if clock is None else torch.from_numpy(clock))
+        motion = model.decoder(z, film[:, :d], film[:, d:], length_tensor(frames))
     return motion.numpy(), pick
 
 
@@ -65,11 +60,12 @@ def _side(name: str) -> str:
     return "#1f5fbf" if name.startswith("left") else "#c8322d" if name.startswith("right") else "#222222"
 
 
-def wrist_traces(joints: np.ndarray) -> np.ndarray:
-    """joints [n, T, 24, 3] -> [n, 2, T]: each wrist's position relative to the pelvis along the
-    axis it moves most on (its first principal axis), centred, in cm; left wrist first. A wave is a
-    sine here, a held hand a flat line: evenly spaced frames cannot show a 2 Hz swing."""
-    rel = joints[:, :, [SMPL_JOINTS.index("left_wrist"), SMPL_JOINTS.index("right_wrist")]] - joints[:, :, :1]
+def limb_traces(joints: np.ndarray, limb: str = "wrist") -> np.ndarray:
+    """joints [n, T, 24, 3] -> [n, 2, T]: each wrist's (or ankle's) position relative to the pelvis
+    along the axis it moves most on (its first principal axis), centred, in cm; the left one first.
+    A wave or a stride is a sine here, a held hand a flat line: evenly spaced frames cannot show a
+    2 Hz swing."""
+    rel = joints[:, :, [SMPL_JOINTS.index(f"left_{limb}"), SMPL_JOINTS.index(f"right_{limb}")]] - joints[:, :, :1]
     out = np.zeros((rel.shape[0], 2, rel.shape[1]))
     for i in range(rel.shape[0]):
         for w in range(2):
@@ -81,10 +77,10 @@ def wrist_traces(joints: np.ndarray) -> np.ndarray:
 
 
 def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, columns: int = 8,
-                   column_labels=None, traces: np.ndarray | None = None) -> None:
+                   column_labels=None, traces: np.ndarray | None = None, limb: str = "wrist") -> None:
     """joints [n, T, 24, 3] -> PNG with n rows x `columns` panels; column_labels(frame) -> the
-    caption above a column (default "frame N"); traces [n, 2, T] (wrist_traces) add a panel per
-    row with the wrists over every frame."""
+    caption above a column (default "frame N"); traces [n, 2, T] (limb_traces of `limb`) add a
+    panel per row with the two wrists or ankles over every frame."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -99,14 +95,14 @@ def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, c
         span = max(5.0, float(np.abs(traces).max()) * 1.1)
         for r in range(n):
             ax = axes[r, columns]
-            for w, (name, color) in enumerate((("left wrist", "#1f5fbf"), ("right wrist", "#c8322d"))):
+            for w, (name, color) in enumerate(((f"left {limb}", "#1f5fbf"), (f"right {limb}", "#c8322d"))):
                 ax.plot(np.arange(t), traces[r, w], color=color, lw=1.4, label=name)
             ax.set_ylim(-span, span)
             ax.set_xlim(0, t - 1)
             ax.tick_params(labelsize=6)
             ax.set_ylabel("cm", fontsize=6)
             if r == 0:
-                ax.set_title("wrists, every frame (along\neach one's main axis)", fontsize=8)
+                ax.set_title(f"{limb}s, every frame (along\neach one's main axis)", fontsize=8)
                 ax.legend(fontsize=6, loc="upper right")
             if r == n - 1:
                 ax.set_xlabel("frame", fontsize=7)
@@ -155,9 +151,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     if action_name not in names:
         raise ValueError(f"unknown action {action_name!r}; actions: {names}")
     a = names.index(action_name)
-    clock = clip_clock_for(frames, a in cyclic_ids(clock_settings(names), names))  # as the page
-    motion, rows = generate(model, bank, a, n, frames, seed, clock)
-    motion = continue_root(motion, clock)
+    motion, rows = generate(model, bank, a, n, frames, seed)
     _, joints = locked(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
     hands = "wave" in action_name or "raise" in action_name  # the actions scored by their wrists
@@ -169,7 +163,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
         measure = f"{swings[i]:.1f} swings/s" if hands else f"root moved {travel:.2f} m"
         labels.append(f"bank #{row} ({style})\n{measure}")
     draw_filmstrip(joints, out, f"UM-CVAE: '{action_name}', {n} samples of {frames} frames (seed {seed})", labels,
-                   traces=wrist_traces(joints) if hands else None)
+                   traces=limb_traces(joints, "wrist" if hands else "ankle"), limb="wrist" if hands else "ankle")
 
 
 def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
@@ -189,13 +183,10 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
     (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
-    default), the segments' clock (sequence_ops.segment_clock, restarted in cyclic segments) and the
-    state refresh over the transitions (umcvae.state_refresh), the seams smoothed
-    (umcvae.seam_smoothing), one random bank entry per segment and one z per sample: what the page
-    decodes."""
-    from umcvae.evaluate.sequence_ops import schedule, sequence_clock
+    default) on one clock, the seams smoothed (umcvae.seam_smoothing), one random bank entry per
+    segment and one z per sample: what the page decodes."""
+    from umcvae.evaluate.sequence_ops import schedule
     from umcvae.seam_smoothing import smooth_seams
-    from umcvae.state_refresh import STATE_REFRESH, refreshed_pass, torch_step
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
@@ -207,19 +198,16 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
         rows.append(np.asarray(bank["film"][[rng.choice(np.flatnonzero(bank["action"] == names.index(a)))
                                              for a, _ in segments]], dtype=np.float32))
     rows = np.stack(rows)
-    film = np.stack([schedule(r, frames, transition, "linear") for r in rows])
-    settings = clock_settings(names)
-    cyclic = cyclic_ids(settings, names)
-    clock = sequence_clock(frames, transition, "linear", [names.index(a) in cyclic for a, _ in segments], settings)
-    motion = continue_root(refreshed_pass(torch_step(model.decoder), z.numpy(), rows, film, clock, frames, transition,
-                                          model.decoder.state_shape, STATE_REFRESH["fraction"]), clock)
+    film = torch.from_numpy(np.stack([schedule(r, frames, transition, "linear") for r in rows]))
+    with torch.no_grad():
+        motion = model.decoder(z, film[..., :d], film[..., d:], None).numpy()
     motion = smooth_seams(motion, frames)
     _, joints = locked(motion, body, foot_lock)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
     labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
               for i in range(n)]
-    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} ({transition}-frame transitions, state refreshed, seams smoothed, seed {seed})",
+    draw_filmstrip(joints, out, f"UM-CVAE: the sequence {text} ({transition}-frame transitions, one pass, seams smoothed, seed {seed})",
                    labels, columns=12, column_labels=lambda f: f"{f}: {segment_of(f)}")
 
 

@@ -61,42 +61,44 @@ def test_onnxruntime_matches_torch_goldens():
     session = ort.InferenceSession(decoder, providers=["CPUExecutionProvider"])
     load = lambda name, shape: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape)
     assert {(c["B"], c["T"]) for c in cases} == {(b, t) for b in (1, 8) for t in (40, 60, 120)}
-    assert any("clock" in c for c in cases), "no case with a sequence's clock"
+    assert [i.name for i in session.get_inputs()] == ["z", "gamma", "beta"]
     for c in cases:
         b, t = c["B"], c["T"]
         from umcvae.onnx_feeds import decoder_feeds
         z, gamma, beta = (load(c[k], (b, 256)) for k in ("z", "gamma", "beta"))
-        clock = load(c["clock"], (t, 3)) if "clock" in c else None
-        out = session.run(["motion"], decoder_feeds(session, z, gamma, beta, t, clock))[0]
+        out = session.run(["motion"], decoder_feeds(z, gamma, beta, t))[0]
         assert out.shape == (b, t, 147)
         assert np.abs(out - load(c["motion"], (b, t, 147))).max() <= 1e-4, c["name"]
 
 
-def test_state_refresh_golden_matches_onnxruntime_and_torch():
-    """sequence.json: a three-segment sequence decoded in pieces with the state refresh (umcvae.state_refresh),
-    through decoder.onnx and through the checkpoint's decoder, against the committed golden."""
+def test_sequence_golden_matches_onnxruntime_and_torch():
+    """sequence.json: a three-segment sequence decoded in one pass from its per-frame FiLM schedule,
+    through decoder.onnx and through the checkpoint's decoder, against the committed golden; and the
+    seam smoothing of that motion against its golden."""
     import onnxruntime as ort
+    import torch
 
     from umcvae.model import model_from_checkpoint
     from umcvae.evaluate.sequence_ops import schedule
-    from umcvae.root_continuation import continue_root
-    from umcvae.state_refresh import onnx_step, refreshed_pass, torch_step
+    from umcvae.onnx_feeds import decoder_feeds
+    from umcvae.seam_smoothing import smooth_seams
     with open(os.path.join(PARITY, "sequence.json")) as f:
         c = json.load(f)
     decoder = os.path.join(MODELS, "decoder.onnx")
     assert c["decoder_sha256"] == sha256_file(decoder), "parity fixtures are stale: run `python -m umcvae.parity`"
-    manifest = json.load(open(os.path.join(MODELS, "manifest.json")))
-    assert c["fraction"] == manifest["state_refresh"]["fraction"]
     load = lambda name, shape: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape)
     b, t, s = c["B"], c["T"], len(c["frames"])
-    z, rows, clock, want = load(c["z"], (b, 256)), load(c["rows"], (b, s, 512)), load(c["clock"], (t, 3)), load(c["motion"], (b, t, 147))
+    z, rows, want = load(c["z"], (b, 256)), load(c["rows"], (b, s, 512)), load(c["motion"], (b, t, 147))
     film = np.stack([schedule(r, c["frames"], c["transition"], c["easing"]) for r in rows])
     session = ort.InferenceSession(decoder, providers=["CPUExecutionProvider"])
+    got = session.run(["motion"], decoder_feeds(z, film[..., :256], film[..., 256:], t))[0]
+    assert np.abs(got - want).max() <= 1e-4
     model, _ = model_from_checkpoint(os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt"))
-    shape = tuple(manifest["decoder"]["inputs"]["state"]["shape"][i] for i in (0, 2))
-    for step in (onnx_step(session), torch_step(model.decoder)):
-        got = continue_root(refreshed_pass(step, z, rows, film, clock, c["frames"], c["transition"], shape, c["fraction"]), clock)
-        assert np.abs(got - want).max() <= 1e-4
+    f = torch.from_numpy(film)
+    with torch.no_grad():
+        got = model.decoder(torch.from_numpy(z), f[..., :256], f[..., 256:], None).numpy()
+    assert np.abs(got - want).max() <= 1e-4
+    assert np.abs(smooth_seams(want, c["frames"]) - load(c["smoothed"], (b, t, 147))).max() <= 1e-6
 
 
 def test_torch_checkpoint_reproduces_goldens():
@@ -107,12 +109,11 @@ def test_torch_checkpoint_reproduces_goldens():
     with open(os.path.join(PARITY, "index.json")) as f:
         cases = json.load(f)
     load = lambda name, shape: torch.from_numpy(np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(shape))
-    for case in (cases[0], next(c for c in cases if "clock" in c)):
+    for case in (cases[0], cases[-1]):
         b, t = case["B"], case["T"]
-        clock = load(case["clock"], (t, 3)) if "clock" in case else None
         with torch.no_grad():
             out = model.decoder(load(case["z"], (b, 256)), load(case["gamma"], (b, 256)), load(case["beta"], (b, 256)),
-                                length_tensor(t), clock).numpy()
+                                length_tensor(t)).numpy()
         assert np.abs(out - load(case["motion"], (b, t, 147)).numpy()).max() <= 1e-5, case["name"]
 
 

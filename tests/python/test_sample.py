@@ -22,21 +22,18 @@ def test_segments_parse_and_bad_ones_are_named():
 
 
 def test_a_sequence_is_drawn_as_the_page_decodes_it(tmp_path, monkeypatch):
-    """One motion, decoded in pieces with the state refresh (umcvae.state_refresh): up to the
-    transition, its frames one by one, the rest; a FiLM row per frame, the segments' clock."""
+    """One motion, decoded in one pass: a FiLM row per frame, on one clock."""
     torch.manual_seed(0)
     model = UMCVAE(ModelConfig(num_actions=2, aawe_node_channels=(6, 8, 6), gagcn_gating_hidden=16,
                                aawe_temporal_channels=32)).eval()
     rng = np.random.default_rng(0)
     bank = {"film": rng.standard_normal((4, 512)).astype(np.float32), "action": np.array([0, 0, 1, 1]),
             "action_names": np.array(["walk", "run"])}
-    pieces, clocks = [], []
+    pieces = []
     decode = model.decoder.decode_from_state
-    monkeypatch.setattr(model.decoder, "decode_from_state", lambda zm, z, n, c, h: pieces.append(tuple(zm.shape))
-                        or clocks.append(c) or decode(zm, z, n, c, h))
+    monkeypatch.setattr(model.decoder, "decode_from_state", lambda zm, z, n, h: pieces.append(tuple(zm.shape))
+                        or decode(zm, z, n, h))
     out = tmp_path / "seq.png"
     render_sequence(model, bank, "walk:30,run:20", 2, 8, 0, str(out), BODY)
-    assert pieces == [(2, 26, 256)] + [(2, 1, 256)] * 8 + [(2, 16, 256)]  # the 8-frame transition centred on frame 30
-    clock = torch.cat(clocks)
-    assert clock[[0, 29, 49], 0].tolist() == [0, 29, 23]  # the second segment's clock from its transition's start
+    assert pieces == [(2, 50, 256)]  # one pass over the 50 frames, a row per frame
     assert out.stat().st_size > 1000

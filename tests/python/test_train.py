@@ -162,7 +162,9 @@ def test_shipped_configs_parse():
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
     # the ablations are of the shipped model's switches: its model block with one part taken away
-    shipped_model = dataclasses.asdict(cfgs["bandai10.json"].model)
+    # (the equal-budget rows were trained before the any-length recipe: the root as a position,
+    # windows of 64 frames; docs/experiments.md "Any length")
+    shipped_model = {**dataclasses.asdict(cfgs["bandai10.json"].model), "decoder_root": "position"}
     assert dataclasses.asdict(cfgs["shipped_equal_budget.json"].model) == shipped_model
     for name, key in (("wo_in.json", "instance_norm"), ("wo_film.json", "modulation"), ("wo_lr.json", "latent_reinforcement")):
         diff = {k for k, v in dataclasses.asdict(cfgs[name].model).items() if v != shipped_model[k]}
@@ -175,7 +177,8 @@ def test_shipped_configs_parse():
     # ... which they take from it: the shipped train block with the equal budget's step count, its
     # plain-autoencoder phase and constant-LR hold scaled to it (the change term pinned: the rows were
     # trained without it)
-    budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "lr_hold_steps", "lambda_velocity")
+    budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "lr_hold_steps", "lambda_velocity",
+              "decode_frames", "carried_state_rate")
     assert all(cfgs[n].train.lambda_velocity == 0 for n in rows)
     same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in budget}  # noqa: E731
     assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)

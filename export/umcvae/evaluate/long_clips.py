@@ -1,19 +1,23 @@
-"""Clips longer than the training windows: how each action fares past frame 64, on the page's clock
-(umcvae.decoder_clock: a cyclic action's clock restarts) and on a plain one (t = 0..T-1).
+"""Clips longer than the training windows, as the page gives them: how each action fares window by
+window up to frame 300.
 
-    python -m umcvae.evaluate.long_clips [--frames 200] [--n 24] [--json docs/long_clips.json] [--readme README.md]
-    python -m umcvae.evaluate.long_clips --render docs/long_clips.json --readme README.md
+    python -m umcvae.evaluate.long_clips [--frames 300] [--n 24] [--json docs/long_clips.json]
+                                         [--figure docs/long_clips.png] [--readme docs/results.md]
+    python -m umcvae.evaluate.long_clips --render docs/long_clips.json [--figure ...] [--readme ...]
 
---readme fills the README's table between <!-- long-clips:start --> and <!-- long-clips:end -->;
---render writes it from a saved result without decoding.
+--readme fills the table between <!-- long-clips:start --> and <!-- long-clips:end -->; --render
+writes the table and the figure from a saved result without decoding.
 
-The exported decoder and bank (public/models, what the page runs, without the foot lock) decode
-`n` clips of `frames` frames per action, z ~ N(0, I) and a random bank entry; the same z and
-entries on both clocks. Each clip is cut into 64-frame windows 4 frames apart from each other
-([0, 64), [68, 132), [136, 200) for 200 frames), each re-based to start at the origin facing +Z as
-the training windows do, and scored by window: the recognizer's accuracy, and the dynamics over
-real test windows' (umcvae.evaluate.dynamics: ankles of locomotion, wrists of the hand actions,
-steps and swings per second).
+The exported decoder and bank (public/models, what the page runs) decode `n` clips of `frames`
+frames per action (z ~ N(0, I), a random bank entry of the action), one pass on one clock, and the
+manifest's foot lock moves the root as the page's does. Each clip is cut into 64-frame windows
+([0, 64), [64, 128), ... and the last 64 frames), each re-based to start at the origin facing +Z as
+the training windows do, and scored per window and action: the recognizer's accuracy; the limb
+speed (ankles for locomotion, wrists for the hand actions) and the steps or swings per second over
+real test windows' (umcvae.evaluate.dynamics); the root's speed over the real windows' of that
+action. Per action over the whole clips: the largest one-frame root step against 1.5x the real
+clips' 99th percentile (umcvae.evaluate.root_steps), and the least move along the heading over 4
+frames (a slide back).
 """
 from __future__ import annotations
 
@@ -26,24 +30,26 @@ import numpy as np
 
 from umcvae.cli import command
 
-WINDOW, GAP = 64, 4
+WINDOW = 64
 README_MARKERS = ("<!-- long-clips:start -->", "<!-- long-clips:end -->")
 
 
 def windows_of(frames: int) -> list[tuple[int, int]]:
-    """The 64-frame windows a clip of `frames` frames is scored on, 4 frames apart."""
-    return [(a, a + WINDOW) for a in range(0, frames - WINDOW + 1, WINDOW + GAP)]
+    """The 64-frame windows a clip of `frames` frames is scored on: back to back, and the last 64."""
+    out = [(a, a + WINDOW) for a in range(0, frames - WINDOW + 1, WINDOW)]
+    if out and out[-1][1] < frames:
+        out.append((frames - WINDOW, frames))
+    return out
 
 
-def decode(gen, actions: np.ndarray, frames: int, page_clock: bool, rng: np.random.Generator) -> np.ndarray:
-    """-> [N, frames, 147]: the generator's own draws, on the page's clock or a plain one."""
-    if page_clock:
-        return gen.generate(actions, frames, rng)
-    from umcvae.evaluate.generators import BankGenerator
-    return BankGenerator.generate(gen, actions, frames, rng)  # decode() with its default clock
+def root_speed(poses: np.ndarray, fps: float = 20.0) -> np.ndarray:
+    """[N, T, 147] -> [N]: the root's mean horizontal speed (m/s)."""
+    from umcvae.evaluate.root_steps import steps
+    return steps(poses).mean(axis=1) * fps
 
 
-def score(poses: np.ndarray, actions: np.ndarray, names, joints_fn, recognizer, real_dyn) -> list[dict]:
+def score(poses: np.ndarray, actions: np.ndarray, names, joints_fn, recognizer, real: dict) -> list[dict]:
+    """Per window: accuracy, and per action the ratios to real (limb, steps/swings, root speed)."""
     import torch
 
     from umcvae.evaluate.dynamics import dynamics, ratios_to_real
@@ -54,33 +60,130 @@ def score(poses: np.ndarray, actions: np.ndarray, names, joints_fn, recognizer, 
         w = canonicalize(torch.from_numpy(np.ascontiguousarray(poses[:, a:b]))).numpy()
         joints = joints_fn(w)
         logits, _ = extract(recognizer, joints)
-        ratios = ratios_to_real(dynamics(joints, actions, names), real_dyn)
+        ratios = ratios_to_real(dynamics(joints, actions, names), real["dynamics"])
+        speed = root_speed(w)
+        for i in np.unique(actions):
+            ratios[names[i]]["root_speed"] = float(speed[actions == i].mean() / max(real["root_speed"][names[i]], 1e-9))
         hit = logits.argmax(1) == actions
         out.append({"frames": [a, b], "accuracy": float(hit.mean()), "ratios": ratios,
                     "accuracy_by_action": {names[i]: float(hit[actions == i].mean()) for i in np.unique(actions)}})
     return out
 
 
-def main_table(result: dict) -> str:
-    """A Markdown table: per window and clock, the accuracy and the mean dynamics ratios of the
-    cyclic locomotion (walk, run), the turns, the waves and the raise-ups."""
-    names = result["names"]
-    groups = {"steady": [n for n in names if n in ("walk", "run")], "turns": [n for n in names if "turn" in n],
-              "waves": [n for n in names if n.startswith("wave")], "raises": [n for n in names if n.startswith("raise")]}
-    lines = ["| frames | clock | accuracy | walk, run: ankles | steps/s | turns: ankles | waves: wrists | swings/s "
-             "| raise-ups: wrists |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+def path_checks(poses: np.ndarray, actions: np.ndarray, names, real_steps: dict) -> dict:
+    """Per action over the whole clips: the largest one-frame root step over the real p99 and the
+    least move along the heading over SPAN frames (cm)."""
+    from umcvae.evaluate.root_steps import SPAN, heading_moves, steps
+    out = {}
+    for i in np.unique(actions):
+        m = poses[actions == i]
+        ref = real_steps[names[i]]
+        out[names[i]] = {"largest_step_cm": round(float(steps(m).max()) * 100, 2),
+                         "over_real_p99": round(float(steps(m).max()) * 100 / ref["step_p99_cm"], 2),
+                         "least_heading_move_cm": round(float(heading_moves(m, SPAN).min()) * 100, 2)}
+    return out
 
-    def mean(r: dict, group: str, key: str) -> str:
-        vals = [r[a][key] for a in groups[group] if key in r.get(a, {})]
+
+GROUPS = {"walk, run": ("walk", "run"), "turns": ("walk-turn-left", "walk-turn-right"),
+          "waves": ("wave-both-hands", "wave-left-hand", "wave-right-hand"),
+          "raise-ups": ("raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand")}
+
+
+def groups_of(names) -> dict:
+    """The table's columns: the dataset's actions gathered by kind (each action in one group)."""
+    out = {g: [n for n in members if n in names] for g, members in GROUPS.items()}
+    rest = [n for n in names if not any(n in v for v in out.values())]
+    return {**{g: v for g, v in out.items() if v}, **({"others": rest} if rest else {})}
+
+
+def main_table(result: dict) -> str:
+    """Markdown: per window the accuracy and, per group of actions, limb speed / real, steps or
+    swings per second / real and (locomotion) root speed / real; then the root's path per action."""
+    names, groups = result["names"], groups_of(result["names"])
+
+    def mean(r: dict, members, key: str) -> str:
+        vals = [r[a][key] for a in members if key in r.get(a, {})]
         return f"{np.mean(vals):.2f}" if vals else "-"
-    for k, (a, b) in enumerate(windows_of(result["frames"])):
-        for clock in ("page", "plain"):
-            w = result[clock][k]
-            r = w["ratios"]
-            lines.append(f"| {a}-{b} | {clock} | {100 * w['accuracy']:.0f}% | {mean(r, 'steady', 'ankles')} | "
-                         f"{mean(r, 'steady', 'steps_per_s')} | {mean(r, 'turns', 'ankles')} | {mean(r, 'waves', 'wrists')} | "
-                         f"{mean(r, 'waves', 'swings_per_s')} | {mean(r, 'raises', 'wrists')} |")
+    head = "| frames | accuracy | " + " | ".join(
+        f"{g}: limb / steps or swings / root speed" for g in groups) + " |"
+    lines = [head, "|---" * (2 + len(groups)) + "|"]
+    for w in result["windows"]:
+        r = w["ratios"]
+        cells = [f"{mean(r, m, 'ankles' if m[0] in ('walk', 'run', 'walk-turn-left', 'walk-turn-right') else 'wrists')}"
+                 f" / {mean(r, m, 'steps_per_s') if mean(r, m, 'steps_per_s') != '-' else mean(r, m, 'swings_per_s')}"
+                 f" / {mean(r, m, 'root_speed')}" for m in groups.values()]
+        lines.append(f"| {w['frames'][0]}-{w['frames'][1]} | {100 * w['accuracy']:.0f}% | " + " | ".join(cells) + " |")
+    lines += ["", "| action | largest one-frame root step (cm) | / real p99 | least move along the heading, 4 frames (cm) |",
+              "|---|---|---|---|"]
+    for n in names:
+        p = result["path"][n]
+        lines.append(f"| {n} | {p['largest_step_cm']:.1f} | {p['over_real_p99']:.2f} | {p['least_heading_move_cm']:.1f} |")
+    p = result["protocol"]
+    lines += ["", f"{p['n']} clips of {p['frames']} frames per action (seed {p['seed']}), the page's decoder and foot "
+              f"lock; ratios to real test windows. `python -m umcvae.evaluate.long_clips`."]
     return "\n".join(lines)
+
+
+def plot(result: dict, out_png: str) -> None:
+    """Accuracy and limb speed / real by window, one line per group of actions."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    groups = groups_of(result["names"])
+    mids = [np.mean(w["frames"]) for w in result["windows"]]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=120)
+    for g, members in groups.items():
+        ax1.plot(mids, [100 * np.mean([w["accuracy_by_action"][a] for a in members]) for w in result["windows"]],
+                 marker="o", label=g)
+        limb = [np.mean([w["ratios"][a].get("ankles", w["ratios"][a].get("wrists")) for a in members])
+                for w in result["windows"]]
+        ax2.plot(mids, limb, marker="o", label=g)
+    ax1.set(xlabel="window centre (frame, 20 fps)", ylabel="recognizer accuracy %", ylim=(0, 105))
+    ax2.axhspan(0.8, 1.2, color="0.9", zorder=0)
+    ax2.set(xlabel="window centre (frame, 20 fps)", ylabel="limb speed / real", ylim=(0, 1.6))
+    for ax in (ax1, ax2):
+        ax.axvline(result.get("train_frames_max", 160), color="0.5", ls=":", lw=1)
+        ax.grid(alpha=0.3)
+    ax2.legend(fontsize=8, loc="lower left")
+    fig.suptitle(f"{result['protocol']['n']} clips of {result['protocol']['frames']} frames per action, as the page "
+                 "decodes them (dotted: the longest training window)", fontsize=9)
+    fig.tight_layout()
+    tmp = out_png + ".tmp.png"
+    fig.savefig(tmp)
+    plt.close(fig)
+    os.replace(tmp, out_png)
+
+
+def real_reference(data: str, names, joints_fn, seed: int) -> dict:
+    """Real test windows of 64 frames: their dynamics and each action's root speed."""
+    from umcvae.evaluate.data import load_real
+    from umcvae.evaluate.dynamics import dynamics
+    from umcvae.evaluate.windows import real_windows
+    real, _ = load_real(data)
+    clips = real.test
+    poses = real_windows(real.frames, real.clip_start, real.clip_length, clips, WINDOW, np.random.default_rng(seed))
+    labels = real.action[clips]
+    speed = root_speed(poses)
+    return {"dynamics": dynamics(joints_fn(poses), labels, names),
+            "root_speed": {names[i]: float(speed[labels == i].mean()) for i in np.unique(labels)}}
+
+
+def write_outputs(result: dict, json_path: str | None, figure: str | None, readme: str | None) -> int:
+    table = main_table(result)
+    print(table)
+    if json_path:
+        from umcvae.io_utils import atomic_write_json
+        atomic_write_json(json_path, result)
+    if figure:
+        plot(result, figure)
+    if readme:
+        from umcvae.evaluate.table import fill_between_markers
+        try:
+            fill_between_markers(readme, table, *README_MARKERS)
+        except ValueError as e:
+            print(f"error: {readme}: {e}", file=sys.stderr)
+            return 2
+    return 0
 
 
 @command
@@ -89,24 +192,24 @@ def main(argv=None) -> int:
     p.add_argument("--models", default="public/models")
     p.add_argument("--recognizer", default="export/checkpoints/recognizer_bandai10.pt")
     p.add_argument("--data", default="data/bandai10.npz")
-    p.add_argument("--frames", type=int, default=200)
+    p.add_argument("--frames", type=int, default=300)
     p.add_argument("--n", type=int, default=24, help="clips per action")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--json", default=None, help="write the result here")
-    p.add_argument("--readme", default=None, help="a README with <!-- long-clips:start/end --> markers to fill")
+    p.add_argument("--figure", default=None, help="write the figure (PNG) here")
+    p.add_argument("--readme", default=None, help="a Markdown file with <!-- long-clips:start/end --> markers to fill")
     p.add_argument("--render", default=None, help="a saved result (--json) to write the table from, no decoding")
     a = p.parse_args(argv)
     if a.render:
         try:
             with open(a.render) as f:
                 result = json.load(f)
-            table = main_table(result)
+            main_table(result)
         except (OSError, ValueError, KeyError, TypeError) as e:
             print(f"error: {a.render}: not a long-clips result ({type(e).__name__}: {e})", file=sys.stderr)
             return 2
-        print(table)
-        return fill_readme(a.readme, table) if a.readme else 0
+        return write_outputs(result, None, a.figure, a.readme)
     if a.frames < WINDOW or a.n < 1:
         p.error(f"--frames must be >= {WINDOW} and --n >= 1")
     for path in (a.recognizer, a.data, os.path.join(a.models, "manifest.json")):
@@ -115,45 +218,28 @@ def main(argv=None) -> int:
             return 2
     import torch
 
-    from umcvae.evaluate.data import load_real
-    from umcvae.evaluate.dynamics import dynamics
-    from umcvae.evaluate.generators import OnnxGenerator
+    from umcvae.evaluate.generators import FootLocked, OnnxGenerator
     from umcvae.evaluate.recognizer import load_recognizer
-    from umcvae.evaluate.windows import real_windows
+    from umcvae.evaluate.root_steps import real_root_steps
     from umcvae.motion_joints import JointsFromPoses
     torch.set_num_threads(a.threads)
     gen = OnnxGenerator(a.models, threads=a.threads)
     names = [x["name"] for x in gen.manifest["actions"]]
     recognizer, _ = load_recognizer(a.recognizer)
     joints_fn = JointsFromPoses(os.path.join(a.models, gen.manifest["body"]["file"]))
-    real, _ = load_real(a.data)
-    clips = real.test
-    real_dyn = dynamics(joints_fn(real_windows(real.frames, real.clip_start, real.clip_length, clips, WINDOW,
-                                               np.random.default_rng(a.seed + 1))), real.action[clips], names)
+    lock = gen.manifest.get("foot_lock")
+    page = gen if lock is None else FootLocked(gen, joints_fn, lock["height_m"], lock["max_speed_ms"], lock["smooth_frames"])
+    real = real_reference(a.data, names, joints_fn, a.seed + 1)
     actions = np.repeat(np.arange(len(names)), a.n)
-    result = {"frames": a.frames, "n": a.n, "seed": a.seed, "names": names, "clock": gen.manifest.get("clock")}
-    for clock in ("page", "plain"):
-        poses = decode(gen, actions, a.frames, clock == "page", np.random.default_rng(a.seed))
-        result[clock] = score(poses, actions, names, joints_fn, recognizer, real_dyn)
-    table = main_table(result)
-    print(table)
-    if a.json:
-        tmp = a.json + ".tmp"
-        with open(tmp, "w") as f:
-            json.dump(result, f, indent=1)
-        os.replace(tmp, a.json)
-    return fill_readme(a.readme, table) if a.readme else 0
-
-
-def fill_readme(path: str, table: str) -> int:
-    """Write `table` between the README's long-clips markers; 2 with a message if it has none."""
-    from umcvae.evaluate.table import fill_between_markers
-    try:
-        fill_between_markers(path, table, *README_MARKERS)
-    except ValueError as e:
-        print(f"error: {path}: {e}", file=sys.stderr)
-        return 2
-    return 0
+    poses = page.generate(actions, a.frames, np.random.default_rng(a.seed))
+    result = {"protocol": {"frames": a.frames, "n": a.n, "seed": a.seed, "models": a.models,
+                           "decoder_sha256": gen.manifest["files"][gen.manifest["decoder"]["file"]]["sha256"],
+                           "foot_lock": lock is not None},
+              "names": names, "train_frames_max": gen.manifest["decoder"].get("train_lengths", [WINDOW, WINDOW])[1],
+              "windows": score(poses, actions, names, joints_fn, recognizer, real),
+              "path": path_checks(poses, actions, names, real_root_steps(a.data)),
+              "real_root_speed": real["root_speed"]}
+    return write_outputs(result, a.json, a.figure, a.readme)
 
 
 if __name__ == "__main__":

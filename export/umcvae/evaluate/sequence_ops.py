@@ -63,35 +63,6 @@ def schedule(rows: np.ndarray, frames, transition: int, easing: str) -> np.ndarr
     return ((1 - w)[:, None] * rows[src] + w[:, None] * rows[nxt]).astype(np.float32)
 
 
-def segment_clock(frames, transition: int, easing: str) -> np.ndarray:
-    """The decoder's clock for a sequence, float32 [T, 3] per frame (t, t_next, w), its time
-    encoding being (1 - w) TE(t) + w TE(t_next) (the same placement and easing as the page's
-    web/generator/schedule.ts): t counts from the segment's start, a segment after a seam starting
-    at its transition's first frame; over a transition, t_next is the next segment's time and w the
-    FiLM schedule's weight. One clock over the whole sequence takes the time encoding past the
-    64-frame windows the decoder was trained on and later segments lose their action; restarting it
-    per segment keeps every segment in that range (docs/sequences.md). A clip: (t, t, 0)."""
-    _, seams = layout(frames, transition)
-    origin = np.array([0] + [window(s)[0] for s in seams], dtype=np.float64)
-    src, w = frame_weights(frames, transition, easing)
-    t = np.arange(len(src), dtype=np.float64)
-    nxt = np.minimum(src + 1, len(origin) - 1)
-    t_next = np.where(w > 0, t - origin[nxt], t - origin[src])
-    return np.stack((t - origin[src], t_next, w), axis=1).astype(np.float32)
-
-
-def sequence_clock(frames, transition: int, easing: str, cyclic_segments=None, settings: dict | None = None) -> np.ndarray:
-    """The page's clock of a sequence: segment_clock, restarted inside the segments whose entry of
-    cyclic_segments [S] is true (umcvae.decoder_clock, with settings' restart_every and crossfade);
-    no restarts without both. Mirrors web/generator/schedule.ts planSequence."""
-    from umcvae.decoder_clock import restart_clock
-    clock = segment_clock(frames, transition, easing)
-    if cyclic_segments is None or settings is None:
-        return clock
-    src, _ = frame_weights(frames, transition, easing)
-    return restart_clock(clock, settings["restart_every"], settings["crossfade"], np.asarray(cyclic_segments, bool)[src])
-
-
 def segment_spans(frames, transition: int) -> list[tuple[int, int]]:
     """The frames [a, b) each segment is decoded for in the baseline: its own frames plus the part
     of each neighbouring transition window on the other side of the seam (at least one frame past

@@ -8,17 +8,11 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with linear
-(the page's default) transitions, each segment's time encoding counted from its own first
-frame and blended over the transitions (the decoder's clock input, sequence_ops.segment_clock),
-restarted inside a cyclic action's segment (umcvae.decoder_clock; segments decoded alone: their
-clip clock), the root carried across every blend of the clock (umcvae.root_continuation), the
-GRU state refreshed over each transition (umcvae.state_refresh) and the seams smoothed
-(umcvae.seam_smoothing): what the page does; the same without the smoothing; with the state carried
-as it is (one pass); eased (smoothstep) transitions; the linear schedule with one clock over the
-whole sequence (t = 0..T-1, past the 64-frame training windows after the first segment), state
-carried; and the baseline: segments decoded alone over their frames and the far half of each
-transition, rotations slerped over the transition (eased), the root re-based to continue where the
-motion so far is, heading included (sequence_ops.crossfade).
+(the page's default) transitions decoded in one pass on one clock (t = 0..T-1 over the whole
+sequence) and the seams smoothed (umcvae.seam_smoothing): what the page does; the same without the
+smoothing; eased (smoothstep) transitions; and the baseline: segments decoded alone over their
+frames and the far half of each transition, rotations slerped over the transition (eased), the root
+re-based to continue where the motion so far is, heading included (sequence_ops.crossfade).
 
 Measures (seam_metrics): the seam rotation ratio, FlowMDM's Peak Jerk and Area Under the Jerk
 over 1 s around each seam with real clips' jerk as the reference, TEACH's transition distance;
@@ -37,25 +31,16 @@ import numpy as np
 
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.decoder_clock import clip_clock_for
-from umcvae.root_continuation import continue_root
 from umcvae.seam_smoothing import smooth_seams
-from umcvae.state_refresh import STATE_REFRESH, onnx_step, refreshed_pass, torch_step
-from umcvae.evaluate.sequence_ops import (crossfade, layout, pose_rotations, schedule, segment_clock, segment_spans,
-                                          sequence_clock)
+from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, schedule, segment_spans
 
-CLOCKS = ("segments", "one")
-REFRESH = STATE_REFRESH["fraction"]
-# (kind, easing, clock, state refresh fraction, seams smoothed)
-METHODS = (("schedule", "linear", "segments", REFRESH, True), ("schedule", "linear", "segments", REFRESH, False),
-           ("schedule", "linear", "segments", 0.0, False), ("schedule", "smooth", "segments", REFRESH, True),
-           ("schedule", "linear", "one", 0.0, False), ("crossfade", "smooth", "segments", 0.0, False))
-LABELS = {METHODS[0]: "one pass, linear, state refresh, seams smoothed (the page's)",
-          METHODS[1]: "one pass, linear, state refresh, seams not smoothed",
-          METHODS[2]: "one pass, linear, state carried, not smoothed",
-          METHODS[3]: "one pass, eased, state refresh, seams smoothed",
-          METHODS[4]: "one pass, linear, one clock, state carried, not smoothed",
-          METHODS[5]: "alone + cross-fade (baseline)"}
+# (kind, easing, seams smoothed)
+METHODS = (("schedule", "linear", True), ("schedule", "linear", False), ("schedule", "smooth", True),
+           ("crossfade", "smooth", False))
+LABELS = {METHODS[0]: "one pass, linear, seams smoothed (the page's)",
+          METHODS[1]: "one pass, linear, seams not smoothed",
+          METHODS[2]: "one pass, eased, seams smoothed",
+          METHODS[3]: "alone + cross-fade (baseline)"}
 
 
 class SequenceDecoder:
@@ -69,61 +54,21 @@ class SequenceDecoder:
         self.torch = torch
         self.gen = OnnxGenerator(models, threads=threads) if models else TorchGenerator(checkpoint, bank)
         self.d = self.gen.latent_dim
-        if not models:  # a checkpoint: the page's clock settings (an export carries them in its manifest)
-            from umcvae.bank import load_bank
-            from umcvae.decoder_clock import clock_settings, cyclic_ids
-            names = [str(a) for a in load_bank(bank)["action_names"]]
-            self.gen.clock = clock_settings(names)
-            self.gen.cyclic = cyclic_ids(self.gen.clock, names)
-
-    def restarts(self, action) -> bool:
-        """Whether the page restarts the clock inside a segment of this action (umcvae.decoder_clock)."""
-        return action is not None and int(action) in getattr(self.gen, "cyclic", ())
 
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
-                 clock: str = "segments", actions=None, refresh: float = REFRESH, smooth: bool = True) -> np.ndarray:
-        """clock "segments": each segment's time encoding from its own first frame, restarted inside
-        the segments of cyclic `actions` (what the page does); "one": one clock over the whole
-        sequence (t = 0..T-1). refresh: the share of the GRU state pulled toward the next segment's
-        start state over each transition (umcvae.state_refresh; 0: the state carried as it is).
-        smooth: the seams blended with the motion's low-pass (umcvae.seam_smoothing), as the page does."""
-        from umcvae.model import length_tensor
-        from umcvae.onnx_feeds import decoder_feeds, state_input_shape, takes_schedules
-        if clock not in CLOCKS:
-            raise ValueError(f"clock must be one of {CLOCKS}, got {clock!r}")
+                 smooth: bool = True) -> np.ndarray:
+        """The sequence decoded in one pass from its per-frame FiLM schedule, on one clock; smooth:
+        the seams blended with the motion's low-pass (umcvae.seam_smoothing), as the page does."""
         film = schedule(rows, frames, transition, easing)[None]
-        times = (sequence_clock(frames, transition, easing, None if actions is None else [self.restarts(a) for a in actions],
-                                getattr(self.gen, "clock", None))
-                 if clock == "segments" else segment_clock([film.shape[1]], 0, easing))
-        onnx = hasattr(self.gen, "session")
-        if onnx and not takes_schedules(self.gen.session):
-            raise ValueError("this decoder.onnx takes one (gamma, beta) row per sample: re-export it with python -m umcvae.export")
-        if refresh > 0:
-            decoder = None if onnx else self.gen.model.decoder
-            step = onnx_step(self.gen.session) if onnx else torch_step(decoder)
-            shape = state_input_shape(self.gen.session) if onnx else decoder.state_shape
-            if shape is None:
-                raise ValueError("this decoder.onnx takes no GRU state: re-export it with python -m umcvae.export")
-            out = refreshed_pass(step, z[None], rows[None], film, times, frames, transition, shape, refresh)
-        elif onnx:
-            feeds = decoder_feeds(self.gen.session, z[None], film[..., :self.d], film[..., self.d:], film.shape[1], times)
-            out = self.gen.session.run(["motion"], feeds)[0]
-        else:
-            f = self.torch.from_numpy(film)
-            with self.torch.no_grad():
-                out = self.gen.model.decoder(self.torch.from_numpy(z[None]), f[..., :self.d], f[..., self.d:],
-                                             length_tensor(film.shape[1]), self.torch.from_numpy(times)).numpy()
-        motion = continue_root(out, times)[0]
+        motion = self.gen.decode(z[None], film, film.shape[1])[0]
         return smooth_seams(motion, frames) if smooth else motion
 
-    def alone(self, z: np.ndarray, row: np.ndarray, length: int, action=None) -> np.ndarray:
-        """One segment as a clip of its own, on the page's clip clock for its action."""
-        clock = clip_clock_for(int(length), self.restarts(action), self.gen.clock)
-        return continue_root(self.gen.decode(z[None], row[None], int(length), clock), clock)[0]
+    def alone(self, z: np.ndarray, row: np.ndarray, length: int) -> np.ndarray:
+        """One segment as a clip of its own."""
+        return self.gen.decode(z[None], row[None], int(length))[0]
 
-    def crossfaded(self, z, rows, frames, transition: int, easing: str, actions=None) -> np.ndarray:
-        acts = [None] * len(rows) if actions is None else actions
-        parts = [self.alone(z, r, b - a, act) for r, act, (a, b) in zip(rows, acts, segment_spans(frames, transition))]
+    def crossfaded(self, z, rows, frames, transition: int, easing: str) -> np.ndarray:
+        parts = [self.alone(z, r, b - a) for r, (a, b) in zip(rows, segment_spans(frames, transition))]
         return crossfade(parts, frames, transition, easing)
 
 
@@ -191,13 +136,13 @@ def real_reference(data: str, joints_fn, win: int, rng: np.random.Generator, rec
 
 
 def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, win, recognizer, names, real) -> dict:
-    kind, easing, clock, refresh, smooth = method
+    kind, easing, smooth = method
     ratios, peaks, areas, dists, inside, windows, labels, inside_peaks, peak_joints = [], [], [], [], [], [], [], [], []
     reference = real["jerk_reference"] if real else 0.0
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, clock, s["actions"], refresh, smooth) if kind == "schedule"
-                else dec.crossfaded(s["z"], rows, s["frames"], transition, easing, s["actions"]))
+        pose = (dec.one_pass(s["z"], rows, s["frames"], transition, easing, smooth) if kind == "schedule"
+                else dec.crossfaded(s["z"], rows, s["frames"], transition, easing))
         joints = joints_fn(pose)
         ratios.append(sm.rotation_ratio(pose_rotations(pose), s["frames"], transition))
         for peak, area in sm.seam_jerk(joints, s["frames"], reference):
@@ -210,8 +155,7 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
         inside.append(rest)
         windows += middle_windows(joints_fn, pose, s["frames"], win)
         labels += s["actions"]
-    out = {"method": LABELS[method], "kind": kind, "easing": easing, "clock": clock, "refresh": refresh,
-           "smooth": smooth, "inside_peak_jerk": float(np.mean(inside_peaks)) if inside_peaks else None,
+    out = {"method": LABELS[method], "kind": kind, "easing": easing, "smooth": smooth, "inside_peak_jerk": float(np.mean(inside_peaks)) if inside_peaks else None,
            "seam_peak_at_hands": float(np.isin(peak_joints, sm.HAND_JOINTS).mean()) if peak_joints else None,
            "rotation_ratio": {"mean": float(np.mean(ratios)), "median": float(np.median(ratios)), "max": float(np.max(ratios))},
            "peak_jerk": float(np.mean(peaks)), "auj": float(np.mean(areas)),
@@ -221,18 +165,15 @@ def evaluate_method(dec: SequenceDecoder, seqs, method, transition, joints_fn, w
 
 
 def by_position(dec: SequenceDecoder, seqs, transition, joints_fn, win, recognizer, names, real) -> list[dict]:
-    """Per position in the long sequences: one pass (segment clocks with the state refresh, the state
-    carried, and one clock) vs the same segments alone."""
-    per = {"one_pass": {}, "carried": {}, "one_clock": {}, "alone": {}}
+    """Per position in the long sequences: one pass (as the page decodes) vs the same segments alone."""
+    per = {"one_pass": {}, "alone": {}}
     for s in seqs:
         rows = dec.gen.film[s["rows"]]
-        for key, clock, refresh in (("one_pass", "segments", REFRESH), ("carried", "segments", 0.0), ("one_clock", "one", 0.0)):
-            pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear", clock, s["actions"], refresh, key == "one_pass")
-            for k, w in enumerate(middle_windows(joints_fn, pose, s["frames"], win)):
-                per[key].setdefault(k, []).append((w, s["actions"][k]))
+        pose = dec.one_pass(s["z"], rows, s["frames"], transition, "linear")
+        for k, w in enumerate(middle_windows(joints_fn, pose, s["frames"], win)):
+            per["one_pass"].setdefault(k, []).append((w, s["actions"][k]))
         for k, (row, f) in enumerate(zip(rows, s["frames"])):
-            alone = dec.alone(s["z"], row, f, s["actions"][k])
-            w = middle_windows(joints_fn, alone, [f], win)[0]
+            w = middle_windows(joints_fn, dec.alone(s["z"], row, f), [f], win)[0]
             per["alone"].setdefault(k, []).append((w, s["actions"][k]))
     out = []
     starts, _ = layout(seqs[0]["frames"], 0)
@@ -273,12 +214,11 @@ def markdown(result: dict) -> str:
     line("foot skating / real", lambda r: fmt(r.get("skating_over_real")), "1")
     pos = result.get("positions") or []
     if pos:
-        keys = [k for k in ("one_pass", "carried", "one_clock", "alone") if k in pos[0]]
-        names = {"one_pass": "one pass", "carried": "state carried", "one_clock": "one clock", "alone": "alone"}
+        keys = [k for k in ("one_pass", "alone") if k in pos[0]]
+        names = {"one_pass": "one pass", "alone": "alone"}
         lines += ["", f"Quality by a segment's position in {p['long_sequences']} sequences of {p['long_segments']} x "
-                  f"{p['long_frames']} frames, one pass (each segment's clock from its first frame, the state refreshed "
-                  "over the transitions and the seams smoothed, as the page does; the state carried as it is; one clock "
-                  "over the sequence, state carried), next to the same segments decoded alone:", "",
+                  f"{p['long_frames']} frames, one pass on one clock with the seams smoothed (as the page decodes), next to "
+                  "the same segments decoded alone:", "",
                   "| position (first frame) | " + " | ".join(f"accuracy, {names[k]}" for k in keys) + " | "
                   + " | ".join(f"limb speed / real, {names[k]}" for k in keys) + " |", "|---" * (1 + 2 * len(keys)) + "|"]
         for r in pos:

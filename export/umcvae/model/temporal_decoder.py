@@ -18,12 +18,9 @@ class TemporalDecoder(nn.Module):
     """z [B, D], gamma [B, D], beta [B, D], length (int64 tensor [1] = T) -> motion [B, T, 147].
 
     gamma and beta may also be per-frame schedules [B, T, D] (ours: a sequence of actions decoded in
-    one pass, the modulation changing from frame to frame); a constant schedule is the [B, D] path.
-    `clock` [T, 3] (float) gives each frame's time encoding as (t, t_next, w): (1 - w) TE(t) +
-    w TE(t_next). A sequence passes each segment's own time (restarting per segment, so every
-    segment's encoding stays in the range the decoder was trained on, docs/sequences.md) and, over
-    a transition, the next segment's time and the schedule's weight; a clip is (t, t, 0), t = 0..T-1,
-    the default.
+    one pass, the modulation changing from frame to frame; length None: T = their second axis); a
+    constant schedule is the [B, D] path. Every frame's time is t = 0..T-1, one clock for a clip
+    and for a whole sequence.
 
     z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
     t = 0..T-1, projected by a Linear, and decoded by four separate GRU layers. Latent
@@ -67,26 +64,22 @@ class TemporalDecoder(nn.Module):
         angles = t.to(self.inv_freq.dtype)[:, None] * self.inv_freq[None, :]
         return torch.cat((torch.sin(angles), torch.cos(angles)), dim=1)
 
-    def time_encoding(self, length: torch.Tensor | int | None, clock: torch.Tensor | None = None) -> torch.Tensor:
-        """length int64 [1] or int (t = 0..T-1) or clock [T, 3] (t, t_next, w) -> [T, time_encoding_dim]."""
-        if clock is None:
-            frames = length[0] if torch.is_tensor(length) and length.dim() == 1 else length  # traced: a 0-dim size
-            return self.encode_time(torch.arange(frames, device=self.inv_freq.device))
-        w = clock[:, 2:3].to(self.inv_freq.dtype)
-        return (1 - w) * self.encode_time(clock[:, 0]) + w * self.encode_time(clock[:, 1])
+    def time_encoding(self, length: torch.Tensor | int) -> torch.Tensor:
+        """length int64 [1] or int (a traced graph: a 0-dim size) -> TE(t) for t = 0..T-1, [T, time_encoding_dim]."""
+        frames = length[0] if torch.is_tensor(length) and length.dim() == 1 else length
+        return self.encode_time(torch.arange(frames, device=self.inv_freq.device))
 
     def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
-                length: torch.Tensor | None, clock: torch.Tensor | None = None) -> torch.Tensor:
+                length: torch.Tensor | None) -> torch.Tensor:
         if gamma.dim() == 3:  # per-frame schedules [B, T, D]
-            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length, clock)
-        return self.decode_modulated(film(z, gamma, beta), z, length, clock)
+            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length)
+        return self.decode_modulated(film(z, gamma, beta), z, length)
 
-    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
-                         clock: torch.Tensor | None = None) -> torch.Tensor:
+    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None) -> torch.Tensor:
         """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
         latent reinforcement)."""
         first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
-        return self.decode_from_state(z_mod, z, length, clock, self.start_state(first))[0]
+        return self.decode_from_state(z_mod, z, length, self.start_state(first))[0]
 
     def decode_carried(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor, length: torch.Tensor,
                        carried: torch.Tensor, weight: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -97,7 +90,7 @@ class TemporalDecoder(nn.Module):
         start = self.start_state(z_mod)
         start = torch.zeros_like(carried) if start is None else start
         w = weight[None, :, None]
-        return self.decode_from_state(z_mod, z, length, None, w * carried + (1 - w) * start)
+        return self.decode_from_state(z_mod, z, length, w * carried + (1 - w) * start)
 
     @property
     def state_shape(self) -> tuple[int, int]:
@@ -112,13 +105,11 @@ class TemporalDecoder(nn.Module):
         return torch.tanh(self.initial_state(z_mod)).reshape(z_mod.shape[0], len(self.grus), -1).transpose(0, 1)
 
     def decode_from_state(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
-                          clock: torch.Tensor | None, state: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
+                          state: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
         """As decode_modulated, the GRUs starting from `state` [layers, B, H] (None: zeros) ->
-        (motion [B, T, 147], each GRU's state after the last frame [layers, B, H]): decoding a
-        motion in consecutive pieces, each from the state the previous one left, gives the motion of
-        one pass (a sequence's state refresh steps its transitions this way, umcvae.state_refresh)."""
+        (motion [B, T, 147], each GRU's state after the last frame [layers, B, H])."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
-        te = self.time_encoding(z_mod.shape[1] if length is None and clock is None else length, clock)
+        te = self.time_encoding(z_mod.shape[1] if length is None else length)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         h = per_frame(self.z_to_input(z_mod)) + self.time_to_input(te)[None, :, :]
         if self.input_mlp is not None:

@@ -1,62 +1,70 @@
-"""umcvae.evaluate.long_clips: the windows past the training length, both clocks, the table."""
-import os
+"""umcvae.evaluate.long_clips: the 64-frame windows up to frame 300, the root's path, the table, the figure."""
+import json
 
 import numpy as np
 
-from umcvae.evaluate.long_clips import decode, main_table, windows_of
-
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-MODELS = os.path.join(REPO, "public", "models")
+from umcvae.evaluate.long_clips import main_table, path_checks, windows_of
 
 
-def test_windows_are_64_frames_4_apart_and_inside_the_clip():
-    assert windows_of(200) == [(0, 64), (68, 132), (136, 200)]
+def test_windows_are_back_to_back_and_the_last_ends_with_the_clip():
+    assert windows_of(300) == [(0, 64), (64, 128), (128, 192), (192, 256), (236, 300)]
+    assert windows_of(128) == [(0, 64), (64, 128)]
     assert windows_of(64) == [(0, 64)]
-    assert windows_of(131) == [(0, 64)]
 
 
-def test_the_page_clock_changes_only_the_cyclic_actions_and_only_after_the_first_restart():
-    from umcvae.evaluate.generators import OnnxGenerator
-    gen = OnnxGenerator(MODELS, threads=1)
-    assert gen.clock is not None and gen.cyclic  # the shipped manifest restarts its cyclic actions
-    names = [a["name"] for a in gen.manifest["actions"]]
-    cyclic = sorted(gen.cyclic)[0]
-    other = next(i for i in range(len(names)) if i not in gen.cyclic)
-    actions = np.array([cyclic, other])
-    page = decode(gen, actions, 80, True, np.random.default_rng(0))
-    plain = decode(gen, actions, 80, False, np.random.default_rng(0))
-    every = gen.clock["restart_every"]
-    np.testing.assert_allclose(page[:, :every], plain[:, :every], atol=1e-5)  # the same draws
-    np.testing.assert_allclose(page[1], plain[1], atol=1e-5)  # a non-cyclic action keeps its clock
-    assert np.abs(page[0, every:] - plain[0, every:]).max() > 1e-3
+def walker(frames: int, step: float, back_at: int | None = None) -> np.ndarray:
+    """[frames, 147]: facing +Z (identity root), moving `step` m a frame along +Z; one frame back."""
+    pose = np.zeros((frames, 147), np.float32)
+    pose[:, :144] = np.tile([1, 0, 0, 0, 1, 0], 24)
+    moves = np.full(frames, step)
+    if back_at is not None:
+        moves[back_at] = -0.2
+    pose[:, 146] = np.cumsum(moves) - moves[0]
+    return pose
 
 
-def test_the_table_has_a_row_per_window_and_clock():
+def test_path_checks_find_the_lurch_and_the_slide_back():
+    poses = np.stack([walker(40, 0.05), walker(40, 0.05, back_at=20)])
+    real = {"walk": {"step_p99_cm": 10.0}, "run": {"step_p99_cm": 10.0}}
+    out = path_checks(poses, np.array([0, 1]), ["walk", "run"], real)
+    assert out["walk"] == {"largest_step_cm": 5.0, "over_real_p99": 0.5, "least_heading_move_cm": 20.0}
+    assert out["run"]["largest_step_cm"] == 20.0 and out["run"]["least_heading_move_cm"] < -4
+
+
+def result_of(names, windows) -> dict:
+    return {"protocol": {"frames": 128, "n": 2, "seed": 0}, "names": names, "train_frames_max": 160,
+            "windows": windows, "path": {n: {"largest_step_cm": 5.0, "over_real_p99": 0.5, "least_heading_move_cm": 1.0}
+                                         for n in names}}
+
+
+def test_the_table_has_a_row_per_window_and_a_path_row_per_action():
     names = ["walk", "run", "wave-right-hand", "raise-up-left-hand"]
-    r = {"walk": {"ankles": 0.9, "steps_per_s": 1.0}, "run": {"ankles": 1.1, "steps_per_s": 1.2},
-         "wave-right-hand": {"wrists": 0.5, "swings_per_s": 0.8}, "raise-up-left-hand": {"wrists": 1.0}, "skating": 2.0}
-    result = {"frames": 132, "names": names, "page": [{"accuracy": 0.5, "ratios": r}] * 2,
-              "plain": [{"accuracy": 0.25, "ratios": r}] * 2}
-    table = main_table(result).splitlines()
-    assert len(table) == 2 + 4
-    assert table[2] == "| 0-64 | page | 50% | 1.00 | 1.10 | - | 0.50 | 0.80 | 1.00 |"
-    assert table[5].startswith("| 68-132 | plain | 25% |")
+    r = {"walk": {"ankles": 0.9, "steps_per_s": 1.0, "root_speed": 0.8}, "run": {"ankles": 1.1, "steps_per_s": 1.2, "root_speed": 1.0},
+         "wave-right-hand": {"wrists": 0.5, "swings_per_s": 0.8, "root_speed": 2.0},
+         "raise-up-left-hand": {"wrists": 1.0, "root_speed": 1.0}}
+    acc = {n: 0.5 for n in names}
+    table = main_table(result_of(names, [{"frames": [0, 64], "accuracy": 0.5, "ratios": r, "accuracy_by_action": acc},
+                                         {"frames": [64, 128], "accuracy": 0.25, "ratios": r, "accuracy_by_action": acc}]))
+    lines = table.splitlines()
+    assert lines[0].startswith("| frames | accuracy | walk, run: limb / steps or swings / root speed |")
+    assert lines[2] == "| 0-64 | 50% | 1.00 / 1.10 / 0.90 | 0.50 / 0.80 / 2.00 | 1.00 / - / 1.00 |"
+    assert lines[3].startswith("| 64-128 | 25% |")
+    assert "| walk | 5.0 | 0.50 | 1.0 |" in lines
 
 
-def test_render_fills_the_readme_between_its_markers_and_names_a_bad_file(tmp_path, capsys):
-    import json
-
+def test_render_writes_the_table_and_the_figure_and_names_a_bad_file(tmp_path, capsys):
     from umcvae.evaluate.long_clips import main
-    names = ["walk"]
-    r = {"walk": {"ankles": 0.9, "steps_per_s": 1.0}}
-    result = {"frames": 64, "names": names, "page": [{"accuracy": 1.0, "ratios": r}], "plain": [{"accuracy": 0.5, "ratios": r}]}
+    r = {"walk": {"ankles": 0.9, "steps_per_s": 1.0, "root_speed": 1.0}}
     saved = tmp_path / "long.json"
-    saved.write_text(json.dumps(result))
-    readme = tmp_path / "README.md"
+    saved.write_text(json.dumps(result_of(["walk"], [{"frames": [0, 64], "accuracy": 1.0, "ratios": r,
+                                                      "accuracy_by_action": {"walk": 1.0}}])))
+    readme = tmp_path / "results.md"
     readme.write_text("before\n<!-- long-clips:start -->\nold\n<!-- long-clips:end -->\nafter\n")
-    assert main(["--render", str(saved), "--readme", str(readme)]) == 0
+    figure = tmp_path / "long.png"
+    assert main(["--render", str(saved), "--readme", str(readme), "--figure", str(figure)]) == 0
     text = readme.read_text()
-    assert "old" not in text and "| 0-64 | page | 100% | 0.90 | 1.00 |" in text and text.endswith("after\n")
+    assert "old" not in text and "| 0-64 | 100% | 0.90 / 1.00 / 1.00 |" in text and text.endswith("after\n")
+    assert figure.stat().st_size > 5000
     plain = tmp_path / "plain.md"
     plain.write_text("no markers\n")
     assert main(["--render", str(saved), "--readme", str(plain)]) == 2

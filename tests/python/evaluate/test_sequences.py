@@ -8,8 +8,7 @@ import pytest
 import torch
 
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.evaluate.sequence_ops import (crossfade, frame_weights, heading, layout, schedule, segment_clock, segment_spans,
-                                         to_pose)
+from umcvae.evaluate.sequence_ops import crossfade, frame_weights, heading, layout, schedule, segment_spans, to_pose
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 torch.set_num_threads(1)
@@ -26,21 +25,6 @@ def test_schedule_is_the_pages():
     rows = np.array([[1.0], [5.0], [3.0]])
     s = schedule(rows, [60, 60, 40], 12, "linear")
     assert s[0, 0] == 1 and s[70, 0] == 5 and s[159, 0] == 3 and 1 < s[60, 0] < 5
-
-
-def test_segment_clock_restarts_per_segment_and_blends_over_the_transition():
-    clock = segment_clock([60, 60, 40], 12, "smooth")
-    assert clock.dtype == np.float32 and clock.shape == (160, 3)
-    t, t_next, w = clock.T
-    _, weight = frame_weights([60, 60, 40], 12, "smooth")
-    assert (w == weight.astype(np.float32)).all()  # the FiLM schedule's weight
-    # the first segment runs on until its transition ends; the second starts at its transition's first frame
-    assert t[:66].tolist() == list(range(66)) and t_next[54:66].tolist() == list(range(12))
-    assert t[66] == 12 and t[113] == 59 and t_next[114] == 0 and t[126] == 12 and t[159] == 45
-    assert (t_next[w == 0] == t[w == 0]).all()
-    one = segment_clock([5], 12, "smooth")  # a clip: (t, t, 0)
-    assert one.tolist() == [[i, i, 0] for i in range(5)]
-    assert (segment_clock([30, 20], 0, "smooth")[:, 0] == np.r_[np.arange(30), np.arange(20)]).all()  # no transition
 
 
 def walker(frames, yaw, speed, height=0.0):
@@ -117,14 +101,12 @@ def test_command_on_a_tiny_case(tiny, capsys):
     assert main(argv) == 0
     result = json.loads((d / "sequences.json").read_text())
     from umcvae.evaluate.sequences import LABELS, METHODS
-    from umcvae.state_refresh import STATE_REFRESH
     assert [m["method"] for m in result["methods"]] == [LABELS[m] for m in METHODS]
     assert result["methods"][0]["method"].endswith("(the page's)") and result["methods"][-1]["method"] == "alone + cross-fade (baseline)"
-    assert [(m["kind"], m["easing"], m["clock"], m["refresh"], m["smooth"]) for m in result["methods"]] == [tuple(m) for m in METHODS]
-    page = result["methods"][0]
-    assert page["smooth"] and page["refresh"] == STATE_REFRESH["fraction"] and page["clock"] == "segments"
-    assert any(not m["smooth"] and m["kind"] == "schedule" and m["clock"] == "segments" and m["easing"] == "linear"
-               and m["refresh"] == page["refresh"] for m in result["methods"]), "no row without the smoothing to read it against"
+    assert [(m["kind"], m["easing"], m["smooth"]) for m in result["methods"]] == [tuple(m) for m in METHODS]
+    assert result["methods"][0]["smooth"]
+    assert any(not m["smooth"] and m["kind"] == "schedule" and m["easing"] == "linear"
+               for m in result["methods"]), "no row without the smoothing to read it against"
     for m in result["methods"]:
         assert m["segments"] == 9 and 0 <= m["accuracy"] <= 1
         assert np.isfinite([m["rotation_ratio"]["mean"], m["peak_jerk"], m["auj"], m["transition_distance_cm"], m["limb_over_real"]]).all()
@@ -132,9 +114,7 @@ def test_command_on_a_tiny_case(tiny, capsys):
         assert 0 <= m["seam_peak_at_hands"] <= 1
     assert result["real"]["jerk_reference"] > 0
     assert [p["position"] for p in result["positions"]] == [1, 2, 3]
-    assert all({"one_pass", "carried", "one_clock", "alone"} <= set(p) for p in result["positions"])
-    first = result["positions"][0]  # the first segment's clock and state are the same every way
-    assert first["one_pass"]["accuracy"] == first["one_clock"]["accuracy"] == first["carried"]["accuracy"]
+    assert all({"one_pass", "alone"} <= set(p) for p in result["positions"])
     md = (d / "sequences.md").read_text()
     assert "Peak Jerk" in md and "alone + cross-fade (baseline)" in md and "| 3 (80) |" in md
     assert "Peak Jerk" in capsys.readouterr().out
@@ -158,23 +138,18 @@ def test_render_names_a_file_that_is_not_a_result(tmp_path):
         load_result(str(bad))
 
 
-def test_a_checkpoint_decodes_sequences_on_the_pages_clock():
-    """A torch checkpoint restarts a cyclic segment's clock as the page and the export do."""
+def test_a_checkpoint_decodes_a_sequence_in_one_pass_whose_first_segment_is_its_clip():
+    """Before the first transition the one pass is the first segment decoded alone (one clock, causal)."""
     from umcvae.evaluate.sequences import SequenceDecoder
     repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
     dec = SequenceDecoder(os.path.join(repo, "export/checkpoints/umcvae_bandai10.pt"),
                           os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))
-    names = [str(a) for a in np.load(os.path.join(repo, "export/checkpoints/film_bank_bandai10.npz"))["action_names"]]
-    walk = names.index("walk")
-    from umcvae.decoder_clock import CLOCK
-    assert walk in dec.gen.cyclic and dec.gen.clock == CLOCK
-    every = CLOCK["restart_every"]
-    rows = dec.gen.film[[int(np.flatnonzero(dec.gen.bank_action == walk)[0])] * 2]
+    rows = dec.gen.film[[0, len(dec.gen.film) - 1]]
     z = np.random.default_rng(0).standard_normal(dec.d).astype(np.float32)
-    page = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments", [walk, walk])
-    plain = dec.one_pass(z, rows, [90, 30], 12, "linear", "segments")
-    np.testing.assert_allclose(page[:every], plain[:every], atol=1e-5)  # up to the first restart
-    assert np.abs(page[every:84] - plain[every:84]).max() > 1e-3
+    seq = dec.one_pass(z, rows, [90, 30], 12, "linear", smooth=False)
+    alone = dec.alone(z, rows[0], 84)
+    np.testing.assert_allclose(seq[:84], alone, atol=1e-5)  # the transition starts at frame 84
+    assert np.abs(seq[84:] - dec.alone(z, rows[0], 120)[84:]).max() > 1e-3
 
 
 def test_middle_windows_face_plus_z_wherever_the_path_has_turned():

@@ -75,67 +75,41 @@ def test_decoder_exports_to_onnx_with_dynamic_length(tmp_path):
         assert abs(out - ref).max() < 1e-4
 
 
-class Input:
-    """An onnxruntime session input's name and shape (for decoder_feeds)."""
-
-    def __init__(self, name, shape):
-        self.name, self.shape = name, shape
-
-
-class Session:
-    """The inputs of a decoder graph: z, gamma, beta of the given rank, then a length or a clock."""
-
-    def __init__(self, rank=3, last=None):
-        self.rank, self.last = rank, last or Input("length", [1])
-
-    def get_inputs(self):
-        film = ["B", "T", D] if self.rank == 3 else ["B", D]
-        return [Input("z", ["B", D]), Input("gamma", film), Input("beta", film), self.last]
-
-
-def test_onnx_feeds_repeat_one_row_per_sample_for_a_schedule_graph():
+def test_onnx_feeds_repeat_one_row_per_sample_over_the_frames():
     from umcvae.onnx_feeds import decoder_feeds
     g = torch.randn(2, D).numpy()
-    feeds = decoder_feeds(Session(3), g, g, g, 7)
+    feeds = decoder_feeds(g, g, g, 7)
+    assert set(feeds) == {"z", "gamma", "beta"}
     assert feeds["gamma"].shape == (2, 7, D) and (feeds["gamma"][:, 6] == g).all()
-    assert decoder_feeds(Session(2), g, g, g, 7)["gamma"].shape == (2, D)
-    with pytest.raises(ValueError, match="re-export"):
-        decoder_feeds(Session(2), g, feeds["gamma"], feeds["beta"], 7)
+    assert decoder_feeds(g, feeds["gamma"], feeds["beta"], 7)["beta"].shape == (2, 7, D)
+    with pytest.raises(ValueError, match="schedules"):
+        decoder_feeds(g, feeds["gamma"], feeds["beta"], 8)
 
 
-def test_the_default_clock_is_the_length_path_and_a_restarted_clock_changes_only_what_follows():
+def test_a_schedule_without_length_decodes_its_frames_on_one_clock_as_the_clip_path_does():
     torch.manual_seed(0)
     dec = TemporalDecoder(ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True)).eval()
     z, gamma, beta = torch.randn(2, D), 1 + 0.2 * torch.randn(2, D), 0.2 * torch.randn(2, D)
-    from umcvae.decoder_clock import plain_clock
-    clip_clock = lambda n: torch.from_numpy(plain_clock(n))  # noqa: E731
     with torch.no_grad():
-        plain = dec(z, gamma, beta, length_tensor(50))
-        clocked = dec(z, gamma, beta, None, clip_clock(50))
-        restart = clip_clock(50)
-        restart[30:, :2] -= 30.0  # two segments: 30 + 20 frames, no transition
-        seq = dec(z, gamma, beta, None, restart)
-        blend = clip_clock(50)
-        blend[:, 1], blend[:, 2] = 7.0, 1.0  # all weight on t_next: every frame at t = 7
-        at7 = dec(z, gamma, beta, None, blend)
-    assert torch.equal(plain, clocked)
-    assert torch.equal(seq[:, :30], plain[:, :30])  # the decoder is causal: the past is untouched
-    assert (seq[:, 30:] - plain[:, 30:]).abs().max() > 1e-3
-    te = dec.time_encoding(None, blend)
-    assert torch.allclose(te, dec.encode_time(torch.full((50,), 7.0)), atol=1e-6)
-    assert not torch.equal(at7, plain)
+        clip = dec(z, gamma, beta, length_tensor(50))
+        scheduled = dec(z, gamma[:, None].expand(2, 50, D), beta[:, None].expand(2, 50, D), None)
+        changed = beta[:, None].expand(2, 50, D).clone()
+        changed[:, 30:] += 0.5  # the schedule moves to another row at frame 30
+        moved = dec(z, gamma[:, None].expand(2, 50, D), changed, None)
+    assert torch.allclose(clip, scheduled, atol=1e-5)
+    assert torch.allclose(moved[:, :30], clip[:, :30], atol=1e-5)  # causal: the past is untouched
+    assert (moved[:, 30:] - clip[:, 30:]).abs().max() > 1e-3
 
 
-def test_onnx_feeds_give_the_clock_to_a_clocked_graph_and_length_to_an_older_one():
-    from umcvae.onnx_feeds import decoder_feeds
-    g = torch.randn(1, D).numpy()
-    clocked = Session(last=Input("clock", ["T", 3]))
-    assert decoder_feeds(clocked, g, g, g, 3)["clock"].tolist() == [[0, 0, 0], [1, 1, 0], [2, 2, 0]]
-    seq = np.array([[0, 0, 0], [1, 0, 0.5], [1, 1, 1], [0, 0, 0], [1, 1, 0]], np.float32)
-    assert (decoder_feeds(clocked, g, g, g, 5, seq)["clock"] == seq).all()
-    with pytest.raises(ValueError, match="one .t, t_next, w. row per frame"):
-        decoder_feeds(clocked, g, g, g, 6, seq)
-    older = Session()
-    assert decoder_feeds(older, g, g, g, 5)["length"].tolist() == [5]
-    with pytest.raises(ValueError, match="takes no clock"):
-        decoder_feeds(older, g, g, g, 5, seq)
+def test_velocity_root_sums_its_steps_and_starts_still():
+    torch.manual_seed(0)
+    cfg = ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True, decoder_root="velocity")
+    dec = TemporalDecoder(cfg).eval()
+    z, gamma, beta = torch.randn(2, D), 1 + 0.2 * torch.randn(2, D), 0.2 * torch.randn(2, D)
+    with torch.no_grad():
+        assert dec(z, gamma, beta, length_tensor(40))[..., [144, 146]].abs().max() == 0  # zero-initialised steps
+        dec.to_pose.bias[144] = 0.05  # a constant step of 5 cm along X
+        out = dec(z, gamma, beta, length_tensor(40))
+    assert torch.allclose(out[0, :, 144], 0.05 * torch.arange(1, 41, dtype=torch.float32), atol=1e-5)
+    with pytest.raises(ValueError, match="decoder_root"):
+        ModelConfig(decoder_root="speed")
