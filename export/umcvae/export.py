@@ -1,4 +1,4 @@
-"""Export what the page loads: decoder.onnx, film_bank.bin and manifest.json (issue 5).
+"""Export what the page loads: decoder.onnx, film_bank.bin, bank_map.bin and manifest.json (issue 5).
 
 `python -m umcvae.export [--checkpoint export/checkpoints/umcvae_bandai10.pt]
                          [--bank export/checkpoints/film_bank_bandai10.npz] [--out public/models]`
@@ -19,6 +19,7 @@ import onnx
 import torch
 
 from umcvae import skeleton
+from umcvae.bank_map import with_bank_map, write_bank_map
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.foot_lock import FOOT_LOCK
@@ -118,6 +119,11 @@ def choose_bank_dtype(decoder, film: np.ndarray, joints_fn, latent_dim: int, fra
     return ("float16" if err <= FLOAT16_TOLERANCE_M else "float32"), err
 
 
+def bank_bytes_rows(data: bytes, dtype: str, shape) -> np.ndarray:
+    """film_bank.bin's bytes as the float32 rows the page decodes."""
+    return np.frombuffer(data, dtype="<f2" if dtype == "float16" else "<f4").astype(np.float32).reshape(shape)
+
+
 def load_bank(path: str) -> dict:
     """umcvae.bank.load_bank (keys checked there), plus the finite [N, 2 * latent] check."""
     from umcvae.bank import load_bank as read_bank
@@ -212,6 +218,8 @@ def export(checkpoint: str, bank_path: str, out: str, body_file: str = "body.glb
         p = os.path.join(out, name)
         files[name] = {"bytes": os.path.getsize(p), "sha256": sha256_file(p)}
     manifest = build_manifest(ckpt, cfg, bank, bank_dtype, joints_fn.rest_joints, body_file, metrics, files)
+    # the bank as a map for the page's "see inside" view, of the rows as the page reads them
+    manifest = with_bank_map(manifest, *write_bank_map(out, bank_bytes_rows(bank_bytes, bank_dtype, bank["film"].shape)))
     atomic_write_json(os.path.join(out, MANIFEST_FILE), manifest)
     return {"parity_max_abs": worst, "bank_dtype": bank_dtype, "float16_joint_error_m": f16_err,
             "decoder_bytes": len(onnx_bytes), "bank_bytes": len(bank_bytes), "bank_count": len(bank["film"])}

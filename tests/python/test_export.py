@@ -125,7 +125,7 @@ def test_reexport_gives_identical_files(tmp_path):
     bank = os.path.join(ROOT, "export", "checkpoints", "film_bank_bandai10.npz")
     report = export(ckpt, bank, str(tmp_path))
     assert report["parity_max_abs"] <= 1e-4
-    for name in ("decoder.onnx", "film_bank.bin"):
+    for name in ("decoder.onnx", "film_bank.bin", "bank_map.bin"):
         assert sha256_file(tmp_path / name) == sha256_file(os.path.join(MODELS, name)), name
     fresh = json.load(open(tmp_path / "manifest.json"))
     shipped = json.load(open(os.path.join(MODELS, "manifest.json")))
