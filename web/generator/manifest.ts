@@ -3,6 +3,7 @@
  * validator that turns any malformed JSON into a GenerationError('manifest-invalid') naming the
  * field. Everything the page knows about the model comes from here.
  */
+import { validateBankMap, type BankMapSettings } from './bankMap';
 import { GenerationError } from './errors';
 import { htmlInsteadOf, looksLikeHtml } from './fileCheck';
 import { isPlainFileName } from './modelUrl';
@@ -62,6 +63,8 @@ export interface Manifest {
     readonly entries: readonly BankEntry[];
   };
   readonly body: { readonly file: string; readonly license?: string; readonly credit?: string };
+  /** the bank's entries as points in 2D for the "see inside" view (web/generator/bankMap); absent: no map */
+  readonly bank_map?: BankMapSettings;
   /** the step after decoding that keeps a planted foot in place (web/body/footLock); absent: none */
   readonly foot_lock?: FootLockSettings;
   /** the cyclic actions' restarting clock (web/generator/clock); absent: t = 0..T-1 for every clip */
@@ -239,6 +242,7 @@ export function validateManifest(json: unknown): Manifest {
 
   const body = obj(m.body, 'body');
   relativeFile(body.file, 'body.file');
+  if (m.bank_map !== undefined) relativeFile(obj(m.bank_map, 'bank_map').file, 'bank_map.file');
 
   if (m.foot_lock !== undefined) {
     const lock = obj(m.foot_lock, 'foot_lock');
@@ -287,6 +291,7 @@ export function validateManifest(json: unknown): Manifest {
       fail(`files["${f}"].sha256`, 'must be 64 lowercase hex digits');
     }
   }
+  if (m.bank_map !== undefined) validateBankMap(m.bank_map as Record<string, unknown>, count, files);
   const bankBytes = count * dim * (bank.dtype === 'float16' ? 2 : 4);
   const bankInfo = files[bank.file as string] as Record<string, unknown>;
   if (bankInfo.bytes !== bankBytes) {

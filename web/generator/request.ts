@@ -5,6 +5,7 @@
  * Per sample i of a request (seed s):
  *   z_i    = latentFromSeed(s, i)                       (N(0, I), see prng.ts)
  *            or slerp(latentFromSeed(s, i), latentFromSeed(z.seedB, i), z.t)
+ *            then + u d1 + v d2 on the latent pad (latentPad.ts; `pad.shared`: sample 0's z for every i)
  *   film_i = film.kind 'random': a uniformly drawn bank entry of (action, style) from filmStream(s, i)
  *            film.kind 'blend' : sum_k w_k (gamma, beta)_k / sum_k w_k, where each source k is a fixed
  *                                bank row or "a random entry of action X" drawn from filmStream(s, i)
@@ -13,6 +14,7 @@ import { FilmBank, type WeightedEntry } from './bank';
 import { clipClockFor } from './clock';
 import { GenerationError } from './errors';
 import { displayName, type Manifest } from './manifest';
+import { padDirections, padLatent, validatePad, type PadSpec } from './latentPad';
 import { filmStream, latentFromSeed } from './prng';
 import type { SequenceRecord, SequenceSpec } from './schedule';
 import { slerp } from './slerp';
@@ -47,6 +49,8 @@ export interface GenerateRequest {
   readonly count: number;
   readonly film?: FilmSpec;
   readonly z?: LatentSpec | null;
+  /** z moved on the latent pad (latentPad.ts), after the z blend */
+  readonly pad?: PadSpec | null;
   /** An action sequence (schedule.ts): its segments set the actions and the length, and
    * `action`, `style`, `length`, `film`, `z` are not used. */
   readonly sequence?: SequenceSpec | null;
@@ -133,6 +137,7 @@ export function validateRequest(manifest: Manifest, req: GenerateRequest): void 
       throw new GenerationError('bad-request', `z.t must be a number in [0, 1], got ${String(req.z.t)}`);
     }
   }
+  if (req.pad) validatePad(req.pad);
   const film = req.film ?? { kind: 'random' };
   if (film.kind === 'blend') {
     if (!Array.isArray(film.entries) || film.entries.length === 0) {
@@ -181,6 +186,14 @@ function requireEntries(manifest: Manifest, action: number, style: number | null
   return rows;
 }
 
+/** The latent z of sample i of a request (the formula above), [dim] float32; `dirs`: the pad's, when computed already. */
+export function sampleLatent(req: GenerateRequest, i: number, dim: number, dirs = req.pad ? padDirections(req.seed, dim) : null): Float32Array {
+  const zIndex = req.pad?.shared ? 0 : i;
+  let z = latentFromSeed(req.seed, zIndex, dim);
+  if (req.z) z = slerp(z, latentFromSeed(req.z.seedB, zIndex, dim), req.z.t);
+  return req.pad && dirs ? padLatent(z, dirs, req.pad.u, req.pad.v) : z;
+}
+
 /** Validates the request and builds the decoder inputs for all its samples (one batch). */
 export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateRequest): DecoderBatch {
   validateRequest(manifest, req);
@@ -193,12 +206,11 @@ export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateReque
   const beta = new Float32Array(B * d);
   const samples: SampleInfo[] = [];
   const film = req.film ?? { kind: 'random' as const };
+  const dirs = req.pad ? padDirections(req.seed, d) : null;
 
   for (let i = 0; i < B; i++) {
     const action = actionOf(i);
-    let zi = latentFromSeed(req.seed, i, d);
-    if (req.z) zi = slerp(zi, latentFromSeed(req.z.seedB, i, d), req.z.t);
-    z.set(zi, i * d);
+    z.set(sampleLatent(req, i, d, dirs), i * d);
 
     const rng = filmStream(req.seed, i);
     let weighted: WeightedEntry[];

@@ -90,7 +90,7 @@ export class Generations {
       const labels = sampleLabels(manifest, motions);
       const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
       timing.clipsBuilt = performance.now();
-      viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.sequence ? 'row' : 'grid');
+      viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.view === 'teach' || state.sequence ? 'row' : 'grid');
       timing.setUp = performance.now();
       timing.workerPlanMs = motions.planMs;
       timing.decodeMs = motions.runMs;

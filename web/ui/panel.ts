@@ -219,7 +219,7 @@ export class ControlPanel {
       length.value = String(s.lengthFrames);
       lengthOut.textContent = `${s.lengthFrames} frames · ${seconds(s.lengthFrames)}`;
       samples.set(String(s.samples));
-      for (const b of samples.el.querySelectorAll('button')) b.disabled = s.view !== 'samples';
+      for (const b of samples.el.querySelectorAll('button')) b.disabled = s.view !== 'samples' && s.view !== 'teach';
       if (document.activeElement !== seed) seed.value = String(s.seed);
       view.set(s.view);
       camera.set(s.camera);

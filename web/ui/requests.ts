@@ -8,7 +8,7 @@
  * FiLM: A alone at t = 0 with A = auto is the paper's sampling ({kind: 'random'}); anything else
  * is a blend (1 - t) A + t B. z: slerp(z(seed), z(zSeedB), zBlend) when zBlend > 0.
  * - a sequence (state.sequence): one request of `samples` motions of the whole sequence, in place
- *   of the view's.
+ *   of the view's (not in the 'teach' view, whose samples take the latent pad's z).
  */
 import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
 import type { Manifest } from '../generator/manifest';
@@ -19,7 +19,7 @@ import type { FilmSource, StudioState } from './urlState';
 export const REVIEW_SAMPLES = 9;
 
 /** Keys of the state that change the generated motion (others are display-only). */
-export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view', 'sequence', 'footLock'] as const;
+export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view', 'sequence', 'footLock', 'pad'] as const;
 
 function source(src: FilmSource, state: Readonly<StudioState>): EngineFilmSource {
   const style = state.style === 'any' ? null : state.style;
@@ -44,9 +44,11 @@ export function filmSpec(state: Readonly<StudioState>): FilmSpec {
 }
 
 export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): GenerateRequest[] {
-  if (state.sequence) return [sequenceRequest(state)];
+  // the teach view explains one clip: it shows the samples, never the sequence, and moves z on the pad
+  if (state.sequence && state.view !== 'teach') return [sequenceRequest(state)];
   const z = state.zBlend > 0 ? { seedB: state.zSeedB, t: state.zBlend } : null;
-  const common = { length: state.lengthFrames, seed: state.seed, z };
+  const pad = state.view === 'teach' && (state.pad.u !== 0 || state.pad.v !== 0) ? { u: state.pad.u, v: state.pad.v } : null;
+  const common = { length: state.lengthFrames, seed: state.seed, z, ...(pad ? { pad } : {}) };
   if (state.view === 'review_actions') {
     // Every action once, sampled as in the paper (a random bank entry of that action): this
     // view judges label compliance, so the FiLM blend and the style filter do not apply.

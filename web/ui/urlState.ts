@@ -18,16 +18,18 @@
  *   speed  playback speed                    loop   0/1                  show  overlays, e.g. "mesh.skel"
  *   lock   0/1: the foot lock after decoding (on by default)
  *   shape.<name>  body shape value           m      model id (first 12 hex of the checkpoint sha256)
- *   seq, tr, ease  an action sequence (see sequenceLink.ts)
+ *   seq, tr, ease  an action sequence (see sequenceLink.ts)     pad  the latent pad's u,v (padLink.ts)
  */
 import { MAX_SEQ_CHARS, parseSequence, readableSeparators, writeSequence, type SequenceState } from './sequenceLink';
+import { PAD_CENTRE, parsePad, writePad, type PadPoint } from './padLink';
 
 export const CAMERA_MODES = ['orbit', 'follow'] as const;
 export type CameraMode = (typeof CAMERA_MODES)[number];
 
 /** samples: 1-6 samples of the chosen action side by side; review_actions: one sample of every
- * action in a grid; review_samples: N samples of the chosen action in a grid. */
-export const VIEW_MODES = ['samples', 'review_actions', 'review_samples'] as const;
+ * action in a grid; review_samples: N samples of the chosen action in a grid; teach: the samples
+ * beside the "see inside" panel (web/teach). */
+export const VIEW_MODES = ['samples', 'review_actions', 'review_samples', 'teach'] as const;
 export type ViewMode = (typeof VIEW_MODES)[number];
 
 export const OVERLAYS = ['mesh', 'skel', 'trails'] as const;
@@ -66,6 +68,8 @@ export interface StudioState {
   overlays: Overlay[];
   /** an action sequence, shown instead of the view's samples; null = none */
   sequence: SequenceState | null;
+  /** the latent pad's point (the teach view moves z with it) */
+  pad: PadPoint;
 }
 
 export interface ShapeSpec {
@@ -114,7 +118,7 @@ const MAX_INPUT_CHARS = 8192;
 const MAX_VALUE_CHARS = 200;
 const MAX_NOTICES = 20;
 const UINT32_MAX = 4294967295;
-const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'lock', 'view', 'show', 'm', 'seq', 'tr', 'ease']);
+const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'lock', 'view', 'show', 'm', 'seq', 'tr', 'ease', 'pad']);
 const SHAPE_PREFIX = 'shape.';
 
 /** First 12 hex digits of a sha256: short enough for a URL, long enough to tell models apart. */
@@ -144,6 +148,7 @@ export function defaultState(ctx: UrlStateContext): StudioState {
     view: 'samples',
     overlays: ['mesh'],
     sequence: null,
+    pad: PAD_CENTRE,
   };
   if (!ctx.defaults) return base;
   // Overrides go through the same validation as URL input, so a bad override cannot poison the page.
@@ -208,6 +213,7 @@ export function serializeState(state: StudioState, ctx: UrlStateContext): string
   if (state.view !== 'samples') p.set('view', state.view);
   if (state.overlays.length !== 1 || state.overlays[0] !== 'mesh') p.set('show', state.overlays.join('.') || 'none');
   writeSequence(p, state.sequence);
+  writePad(p, state.pad);
   if (ctx.modelId) p.set('m', ctx.modelId);
   return readableSeparators(p.toString());
 }
@@ -302,6 +308,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   take('view', (v) => oneOf(v, VIEW_MODES, 'not a view mode'), (v) => (s.view = v));
   take('show', readOverlays, (v) => (s.overlays = v));
   s.sequence = parseSequence(values.get('seq'), values.get('tr'), values.get('ease'), ctx, (k, v, reason) => note(k, v, reason, orderOf.get(k)));
+  s.pad = parsePad(values.get('pad'), (k, v, reason) => note(k, v, reason, orderOf.get(k)));
   const m = values.get('m');
   if (m !== undefined && ctx.modelId && m.toLowerCase() !== ctx.modelId) {
     note('m', m, 'the link was made with another model, so the motions may differ', orderOf.get('m'));

@@ -52,4 +52,15 @@ describe('requestsFor', () => {
     expect(rs[0]).toMatchObject({ length: 100, seed: 7, count: 2, sequence: { segments: [{ action: 'walk', frames: 60, style: null, entry: null }, { action: 'run', frames: 40, style: 'active', entry: 3 }], transition: 12, easing: 'smooth' } });
     validateSequenceRequest(manifest, rs[0]!);
   });
+
+  it('moves z on the pad in the teach view only, with the samples and never the sequence', () => {
+    const sequence = { segments: [{ action: 'walk', frames: 60, style: 'any', entry: null }], transition: 12, easing: 'linear' as const };
+    const teach = { ...base, view: 'teach' as const, samples: 2, pad: { u: 1.5, v: -1 }, sequence };
+    const [r] = requestsFor(teach, manifest);
+    expect(r).toMatchObject({ action: 'walk', count: 2, pad: { u: 1.5, v: -1 } });
+    expect(r!.sequence).toBeUndefined();
+    validateRequest(manifest, r!);
+    expect(requestsFor({ ...teach, pad: { u: 0, v: 0 } }, manifest)[0]).not.toHaveProperty('pad');
+    expect(requestsFor({ ...teach, view: 'samples', sequence: null }, manifest)[0]).not.toHaveProperty('pad');
+  });
 });

@@ -53,6 +53,7 @@ function violations(s: StudioState): string[] {
   if (typeof s.footLock !== 'boolean') bad.push(`footLock ${String(s.footLock)}`);
   for (const o of s.overlays) if (!OVERLAYS.includes(o)) bad.push(`overlay ${o}`);
   bad.push(...sequenceViolations(s.sequence, ctx));
+  if (!(Math.abs(s.pad.u) <= 3 && Math.abs(s.pad.v) <= 3)) bad.push(`pad ${JSON.stringify(s.pad)}`);
   if (Object.keys(s).sort().join() !== STATE_KEYS) bad.push(`keys ${Object.keys(s).join()}`);
   return bad;
 }
@@ -90,6 +91,7 @@ function randomState(rand: () => number): StudioState {
     view: pick(VIEW_MODES),
     overlays: OVERLAYS.filter(() => rand() < 0.5),
     sequence: rand() < 0.5 ? null : randomSequence(rand, ctx),
+    pad: rand() < 0.5 ? { u: 0, v: 0 } : { u: Math.round(rand() * 600 - 300) / 100 || 0, v: Math.round(rand() * 600 - 300) / 100 || 0 },
   };
 }
 
