@@ -33,6 +33,8 @@ import { chooseBody } from './io/userBody';
 import { Viewer } from './viewer/viewer';
 import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
+import { TeachPanel } from './teach/teachPanel';
+import './teach/teach.css';
 
 const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
 const MAX_SAMPLES = 6;
@@ -211,6 +213,11 @@ async function start(): Promise<void> {
     copyLink.lastChild!.textContent = done ? 'Copied' : 'Copy failed';
     setTimeout(() => (copyLink.lastChild!.textContent = 'Copy link'), 1600);
   });
+  // the teaching view (view=teach): its own column, opened from the panel's View section
+  const teach = new TeachPanel({ app, store, manifest, generator, baseUrl: base, current: () => generations.current, busy: () => !generations.settled() });
+  app.append(teach.el);
+  panel.el.querySelector('[data-control="view"]')?.after(teach.entry);
+  hook.teach = teach.probe;
   panel.downloads.append(copyLink);
   mountDownloads(panel.downloads, {
     current: () => generations.current,
@@ -284,6 +291,7 @@ async function start(): Promise<void> {
     viewer.update();
     viewer.render();
     playbar.update();
+    teach.frame(viewer.clock.frame);
     hook.framesRendered += 1;
     if (generations.frameDrawn(started)) {
       if (hook.firstFrameMs === null) {

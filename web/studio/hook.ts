@@ -5,6 +5,7 @@
 import type { StudioState } from '../ui/urlState';
 import type { Viewer } from '../viewer/viewer';
 import type { StageBreakdown } from '../perf/stages';
+import type { TeachProbe } from '../teach/teachPanel';
 
 export interface StudioHook {
   ready: boolean;
@@ -32,6 +33,8 @@ export interface StudioHook {
   clock: () => { frame: number; playing: boolean; frames: number };
   /** camera, target, followed point; with groundFrames > 0 each body's lowest surface y per frame */
   probe: (groundFrames?: number) => ReturnType<Viewer['probe']> | null;
+  /** the "see inside" view's map and pad, where the tests point (web/teach) */
+  teach: TeachProbe | null;
 }
 
 /** Creates the hook in its not-ready state and publishes it as window.__studio. */
@@ -56,6 +59,7 @@ export function installHook(): StudioHook {
     actions: () => [],
     clock: () => ({ frame: 0, playing: false, frames: 0 }),
     probe: () => null,
+    teach: null,
   };
   (window as unknown as { __studio: StudioHook }).__studio = hook;
   return hook;
