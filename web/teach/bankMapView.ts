@@ -40,7 +40,7 @@ export class BankMapView {
   readonly el: HTMLElement;
   readonly canvas: HTMLCanvasElement;
   private readonly layer = document.createElement('canvas');
-  private readonly tip = h('div', { class: 'teach-tip', role: 'status' });
+  private readonly tip = h('div', { class: 'teach-tip', role: 'status', hidden: true });
   private screen: Float32Array = new Float32Array(0);
   private style: number | null = null;
   private marks: MapMarks = { samples: [], blend: null };
@@ -258,7 +258,17 @@ export class BankMapView {
       ctx.fill();
       ctx.stroke();
     }
-    this.marks.samples.forEach((rows, k) => rows.forEach((i) => this.ring(ctx, i, SAMPLE_COLORS[k % SAMPLE_COLORS.length] as string, 6 + 2 * (k % 3))));
+    ctx.font = '600 11px system-ui, sans-serif';
+    this.marks.samples.forEach((rows, k) => {
+      const color = SAMPLE_COLORS[k % SAMPLE_COLORS.length] as string;
+      for (const i of rows) {
+        const r = 7 + 2 * (k % 3);
+        this.ring(ctx, i, 'rgba(15, 17, 21, 0.85)', r, 5);
+        this.ring(ctx, i, color, r, 2.5);
+        ctx.fillStyle = color;
+        ctx.fillText(String(k + 1), (s[2 * i] as number) + r + 2, (s[2 * i + 1] as number) - r + 2);
+      }
+    });
     const d = this.drag;
     if (d?.kind === 'link' && d.moved) {
       ctx.strokeStyle = '#f2a65a';

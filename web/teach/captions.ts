@@ -68,8 +68,7 @@ export function captions(f: TeachFacts): Captions {
   const gru = f.gruLayers > 0 ? `${count(f.gruLayers, 'GRU layer')} of ${f.gruHidden} units` : 'GRU layers';
   return {
     intro:
-      `This model makes motions of ${actions}${styles}. It keeps two things apart: how a body moves (the latent z) ` +
-      'and which action it performs (FiLM\u2019s \u03b3 and \u03b2). Follow one sample through the model, then move its z or pick another bank entry.',
+      `This model makes ${actions}${styles}. It keeps apart how a body moves (the latent z) and which action it performs (FiLM\u2019s \u03b3 and \u03b2).`,
     latent:
       `A latent is a list of ${f.latent} numbers that holds how a motion moves (its pace, rhythm and posture) but not which action it is. ` +
       'Here it is drawn at random from the seed: a new seed, a new latent.',

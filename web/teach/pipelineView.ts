@@ -149,7 +149,6 @@ export class PipelineView {
   private draw(): void {
     const m = this.motions;
     const d = this.manifest.decoder.latent_dim;
-    const layers = this.manifest.decoder.inputs.state?.shape[0];
     if (!m) return;
     const [B, T, C] = m.dims;
     const info = m.samples[this.sample];
@@ -159,10 +158,10 @@ export class PipelineView {
     this.shapes.z!.textContent = `z [${B}, ${d}]`;
     this.shapes.film!.textContent = `\u03b3, \u03b2 [${B}, ${T}, ${d}]`;
     this.shapes.zp!.textContent = `z\u2032 [${B}, ${T}, ${d}]`;
-    this.shapes.motion!.textContent = `GRU \u00d7 ${String(layers)} \u2192 motion [${B}, ${T}, ${C}]`;
+    this.shapes.motion!.textContent = `motion [${B}, ${T}, ${C}]`;
     this.shapes.body!.textContent = `${T} frames \u00d7 ${this.manifest.skeleton.joints.length} joints`;
     drawStrip(this.strips.z, z, 0, 3);
-    drawStrip(this.strips.gamma, film?.gamma ?? null, 1);
+    drawStrip(this.strips.gamma, film?.gamma ?? null, 0);
     drawStrip(this.strips.beta, film?.beta ?? null, 0);
     drawStrip(this.strips.zp, zp, 0);
     this.source.textContent = info ? this.describeFilm(info.film) : '';

@@ -9,7 +9,7 @@ describe('the teaching captions', () => {
     const f = teachFacts(makeManifest());
     expect(f).toMatchObject({ actions: ['Walk', 'Run', 'Wave left hand'], latent: 4, gruLayers: 2, gruHidden: 4, bankCount: 5, joints: 3, channels: 21, fps: 20, mapVariance: null });
     const c = captions(f);
-    expect(c.intro).toContain('3 actions (walk, run and wave left hand) in 2 styles');
+    expect(c.intro).toContain('makes 3 actions (walk, run and wave left hand) in 2 styles');
     expect(c.latent).toContain('a list of 4 numbers');
     expect(c.decoder).toContain('2 GRU layers of 4 units');
     expect(c.decoder).toContain('Each frame is 21 numbers: 3 joint rotations');
