@@ -25,7 +25,9 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
 
 const { server, origin: ORIGIN } = await serveDist(DIST);
 const results = [];
+const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY, 'i') : null; // a subset while developing
 async function check(name, fn) {
+  if (ONLY && results.length > 0 && !ONLY.test(name)) return; // the first check opens the view
   const t0 = Date.now();
   try {
     await fn();
@@ -67,8 +69,9 @@ const motion = (page) => page.evaluate(() => window.__studio.lastMotion());
 const same = (a, b) => a.dims.join() === b.dims.join() && a.data.every((x, i) => x === b.data[i]);
 const mapReady = (page) => page.waitForFunction(() => window.__studio.teach?.mapReady(), null, { timeout: STEP_MS });
 
-/** Entries whose map point has no other point within `px` (a click there means that entry), of actions other than `not`. */
+/** Entries whose map point has no other point within `px` (a click there means that entry), but not those in `not`; the map scrolled into view. */
 async function isolatedEntries(page, px, not) {
+  await page.locator('[data-control="bank-map"]').scrollIntoViewIfNeeded();
   return page.evaluate(([radius, skip]) => {
     const t = window.__studio.teach;
     const pts = [];
@@ -79,7 +82,7 @@ async function isolatedEntries(page, px, not) {
     }
     const out = [];
     pts.forEach((p, i) => {
-      if (out.length >= 4 || skip.includes(i)) return;
+      if (out.length >= 40 || skip.includes(i)) return;
       if (pts.every((q, j) => j === i || Math.hypot(p.x - q.x, p.y - q.y) > radius)) out.push(i);
     });
     return out;
@@ -129,7 +132,7 @@ await check('a click on the bank map plays that entry', async () => {
   await mapReady(page);
   const before = await motion(page);
   const s0 = await state(page);
-  const [i] = await isolatedEntries(page, 16, []);
+  const [i] = await isolatedEntries(page, 4, []);
   assert(i !== undefined, 'no isolated map point');
   const p = await page.evaluate((k) => window.__studio.teach.mapPoint(k), i);
   await page.mouse.click(p.x, p.y);
@@ -144,9 +147,15 @@ await check('a click on the bank map plays that entry', async () => {
 });
 
 await check('a drag from one point to another sets the blend\u2019s two sources and its value; the handle moves the value', async () => {
-  const [a, b] = await isolatedEntries(page, 16, []);
-  const pa = await page.evaluate((k) => window.__studio.teach.mapPoint(k), a);
-  const pb = await page.evaluate((k) => window.__studio.teach.mapPoint(k), b);
+  // two points a click tells apart from their neighbours, far enough apart for the handle
+  const candidates = await isolatedEntries(page, 4, []);
+  const at = await page.evaluate((ks) => ks.map((k) => window.__studio.teach.mapPoint(k)), candidates);
+  const a = candidates[0];
+  const pa = at[0];
+  const j = at.findIndex((p) => Math.hypot(p.x - pa.x, p.y - pa.y) > 120);
+  assert(a !== undefined && j > 0, 'no two separate map points');
+  const b = candidates[j];
+  const pb = at[j];
   await page.mouse.move(pa.x, pa.y);
   await page.mouse.down();
   for (let k = 1; k <= 12; k++) await page.mouse.move(pa.x + ((pb.x - pa.x) * k) / 12, pa.y + ((pb.y - pa.y) * k) / 12);
@@ -168,6 +177,7 @@ await check('a drag from one point to another sets the blend\u2019s two sources 
 
 await check('the latent pad moves z and the motion; the link keeps the point; arrows move it', async () => {
   const centre = await motion(page);
+  await page.locator('[data-control="latent-pad"]').scrollIntoViewIfNeeded();
   const from = await page.evaluate(() => window.__studio.teach.padPoint(0, 0));
   const to = await page.evaluate(() => window.__studio.teach.padPoint(2, 1));
   await page.mouse.move(from.x, from.y);

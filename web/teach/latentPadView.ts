@@ -113,6 +113,7 @@ export class LatentPadView {
     const cy = height / 2;
     const half = (Math.min(w, height) - 2 * MARGIN) / 2;
     ctx.clearRect(0, 0, w, height);
+    if (half <= 0) return; // not laid out yet
     ctx.strokeStyle = '#272c37';
     ctx.lineWidth = 1;
     for (let s = 1; s <= E; s++) {
