@@ -2,14 +2,15 @@
 // Page benchmark: where the studio's click-to-motion time and start-up go, in headless Chromium
 // (/usr/bin/chromium, SwiftShader) on the built site served by `vite preview`.
 //
-//   npm run bench:page [-- --runs 10] [--rounds 2] [--baseline <git ref>] [--target <git ref>] [--no-build] [--out docs/page-bench.md]
+//   npm run bench:page [-- --runs 10] [--rounds 2] [--drags] [--baseline <git ref>] [--target <git ref>] [--no-build] [--out docs/page-bench.md]
 //
 // Per site and round: a first visit and a reload in a fresh profile with a disk cache (start-up
 // phases from __studio.timings, bytes downloaded); then, in a fresh browser context, a Chrome performance trace (Playwright's CDP
 // tracing) of `runs` seed changes with 1 and with 4 samples, split into the page's stages
 // (web/perf/stages.ts measures, read back from the trace by scripts/page-bench/trace.mjs), then
-// a 2-second scripted mouse drag of each live slider (frames and motions per second, frame gaps,
-// main-thread tasks). With --baseline, that ref is built from a git worktree and measured in the
+// a 2-second scripted mouse drag of each live slider and, where the site has the "see inside" view,
+// of its latent pad and bank map (scripts/page-bench/teachDrags.mjs) (frames and motions per second,
+// frame gaps, main-thread tasks); --drags measures the drags alone. With --baseline, that ref is built from a git worktree and measured in the
 // same run (with --target, a ref instead of the working tree), site after site in every round, so both see the same machine load. Prints the tables
 // and writes them to --out (Markdown); the raw numbers go to test-results/page-bench/.
 import { chromium } from 'playwright-core';
@@ -19,6 +20,7 @@ import { cpus, loadavg, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { generationRows, percentile, threadEvents, unionMs } from './page-bench/trace.mjs';
 import { dragTable, latencyTable, startupTable } from './page-bench/report.mjs';
+import { hasTeach, TEACH_DRAGS } from './page-bench/teachDrags.mjs';
 
 const ROOT = resolve(new URL('..', import.meta.url).pathname);
 const OUT = join(ROOT, 'test-results', 'page-bench');
@@ -33,6 +35,7 @@ const BASELINE = opt('baseline', null);
 const TARGET = opt('target', null);
 const REPORT = resolve(ROOT, opt('out', 'docs/page-bench.md'));
 const BUILD = !argv.includes('--no-build');
+const DRAGS_ONLY = argv.includes('--drags'); // the drags alone: no start-up visits, no seed-change traces
 const COUNTS = [1, 4];
 const SLIDERS = [['FiLM blend', 'film-t'], ['z blend', 'z-t'], ['length', 'length']];
 const DRAG_MS = 2000;
@@ -178,23 +181,29 @@ async function latency(page, count, round) {
   return rows.map((r, i) => ({ ...r, hook: hook[i] }));
 }
 
-/** A 2-second mouse drag over a slider, thumb swept back and forth. */
-async function drag(page, slider, control) {
+/** A slider's drag path: the thumb swept back and forth over its track. */
+async function sliderPath(page, control) {
   await page.evaluate(() => window.__studio.set({ samples: 1, view: 'samples', lengthFrames: 60 }));
   await settle(page);
   const input = page.locator(`[data-control="${control}"]`);
   await input.scrollIntoViewIfNeeded();
   const box = await input.boundingBox();
   const y = box.y + box.height / 2;
-  const x = (phase) => box.x + 6 + (box.width - 12) * (phase < 0.5 ? 2 * phase : 2 - 2 * phase);
-  await page.mouse.move(x(0), y);
+  return (phase) => ({ x: box.x + 6 + (box.width - 12) * (phase < 0.5 ? 2 * phase : 2 - 2 * phase), y });
+}
+
+/** A 2-second mouse drag along `at(phase)` (phase: seconds into the drag, mod 1), pressed at at(0). */
+async function drag(page, slider, at) {
+  const start = at(0);
+  await page.mouse.move(start.x, start.y);
   await page.mouse.down();
   await browser.startTracing(page, { categories: CATEGORIES });
   const before = await page.evaluate(() => ({ frames: window.__studio.framesRendered, motions: window.__studio.generation, t: performance.now(), n: window.__benchFrames.length }));
   const t0 = Date.now();
   let moves = 0;
   while (Date.now() - t0 < DRAG_MS) {
-    await page.mouse.move(x(((Date.now() - t0) / 1000) % 1), y);
+    const p = at(((Date.now() - t0) / 1000) % 1);
+    await page.mouse.move(p.x, p.y);
     moves += 1;
     await page.waitForTimeout(16);
   }
@@ -233,21 +242,23 @@ async function ensureServer(site) {
 
 async function measureSite(site, round) {
   await ensureServer(site);
-  await visits(site);
+  if (!DRAGS_ONLY) await visits(site);
   const { context, page, net, errors } = await openSite(site.url);
   await page.goto(site.url);
   await waitReady(page);
-  for (const count of COUNTS) {
+  for (const count of DRAGS_ONLY ? [] : COUNTS) {
     const rows = await latency(page, count, round);
     (site.latency[count] ??= []).push(...rows);
     const med = (k) => percentile(rows.map((r) => r[k]), 50).toFixed(0);
     console.log(`  ${site.label}, ${count} sample(s): change to first frame ${med('total')} ms, to screen ${med('screen')} ms (decode ${med('decode')} ms)`);
   }
-  for (const [slider, control] of SLIDERS) {
-    const d = await drag(page, slider, control);
+  const paths = [...SLIDERS.map(([slider, control]) => [slider, () => sliderPath(page, control)]), ...(await hasTeach(page) ? TEACH_DRAGS.map(([name, path]) => [name, () => path(page, settle)]) : [])];
+  for (const [slider, path] of paths) {
+    const d = await drag(page, slider, await path());
     site.drags.push(d);
     console.log(`  ${site.label}, drag ${slider}: ${d.fps.toFixed(1)} frames/s, ${d.motionsPerS.toFixed(1)} motions/s, longest gap ${d.maxGapMs.toFixed(0)} ms`);
   }
+  await page.evaluate(() => window.__studio.set({ view: 'samples' }));
   site.external += net.external;
   site.errors.push(...errors);
   await context.close();

@@ -225,8 +225,14 @@ await check('the small multiples decode the same z under every action and one en
     }, control);
     assert(inked > 0.01, `${control} is blank (${inked})`);
   }
+  // the picture in the README: two samples, the pipeline from FiLM to the decoder's curves in view
+  await page.evaluate(() => window.__studio.set({ samples: 2, pad: { u: 0, v: 0 } }));
   await settled(page);
-  await page.waitForTimeout(500);
+  await page.evaluate(() => {
+    const body = document.querySelector('.teach-body');
+    body.scrollTop += document.querySelector('[data-stage="film"]').getBoundingClientRect().top - body.getBoundingClientRect().top - 12;
+  });
+  await page.waitForTimeout(800);
   await page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
   await page.screenshot({ path: join(OUT, 'teach-desktop.png') });
   if (process.env.UPDATE_SCREENSHOT === '1' || !existsSync('docs/teach.png')) copyFileSync(join(OUT, 'teach-desktop.png'), 'docs/teach.png');
