@@ -8,6 +8,7 @@
 // Headless Chromium from /usr/bin/chromium through playwright-core; prints one line per check.
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
+import { assert, check, finish } from './checks.mjs';
 import { keepToOrigin, serveDist } from './distServer.mjs';
 import { chromium } from 'playwright-core';
 
@@ -26,22 +27,6 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
 }
 
 const { server, origin: ORIGIN } = await serveDist(DIST);
-
-const results = [];
-async function check(name, fn) {
-  const t0 = Date.now();
-  try {
-    await fn();
-    results.push(true);
-    console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (err) {
-    results.push(false);
-    console.log(`  FAIL ${name}: ${err?.message ?? err}`);
-  }
-}
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
-}
 
 const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'] });
 const context = await browser.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
@@ -214,6 +199,4 @@ await check('no request left the origin, no page or console error', async () => 
 
 await browser.close();
 server.close();
-const failed = results.filter((ok) => !ok).length;
-console.log(`sequence.e2e: ${results.length - failed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish('sequence.e2e');

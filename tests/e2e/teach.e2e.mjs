@@ -10,6 +10,7 @@
 // Headless Chromium from /usr/bin/chromium through playwright-core; prints one line per check.
 import { copyFileSync, existsSync, mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
+import { assert, check, finish } from './checks.mjs';
 import { keepToOrigin, serveDist } from './distServer.mjs';
 import { chromium } from 'playwright-core';
 
@@ -24,24 +25,6 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
 }
 
 const { server, origin: ORIGIN } = await serveDist(DIST);
-const results = [];
-const ONLY = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY, 'i') : null; // a subset while developing
-async function check(name, fn) {
-  if (ONLY && results.length > 0 && !ONLY.test(name)) return; // the first check opens the view
-  const t0 = Date.now();
-  try {
-    await fn();
-    results.push(true);
-    console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (err) {
-    results.push(false);
-    console.log(`  FAIL ${name}: ${err?.message ?? err}`);
-  }
-}
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
-}
-
 const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'] });
 const offOrigin = [];
 const problems = [];
@@ -267,6 +250,4 @@ await check('no request left the origin, no page or console error', async () => 
 
 await browser.close();
 server.close();
-const failed = results.filter((ok) => !ok).length;
-console.log(`teach.e2e: ${results.length - failed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish('teach.e2e');
