@@ -46,7 +46,7 @@ export class BankMapSection {
       entries,
       colors: this.colors,
       describe: (i) => this.describe(i),
-      onPlay: (i) => this.store.set({ filmA: { kind: 'entry', index: i }, filmBlend: 0, action: this.manifest.actions[entries[i]?.action ?? 0]?.name ?? this.store.get().action }),
+      onPlay: (i) => this.play(i),
       onBlend: (a, b, t) => this.store.set({ filmA: { kind: 'entry', index: a }, filmB: { kind: 'entry', index: b }, filmBlend: t }),
       onBlendT: (t) => this.store.set({ filmBlend: t }),
       onSettle: this.onSettle,
@@ -68,6 +68,14 @@ export class BankMapSection {
       this.blendLine.replaceChildren(h('b', {}, 'Blend '), `A ${this.describe(blend.a)} → B ${this.describe(blend.b)}`);
       if (document.activeElement !== this.blendT) this.blendT.value = String(blend.t);
     }
+  }
+
+  /** Plays entry i: source A, no blend, and the panel's action and style set to the entry's. */
+  private play(i: number): void {
+    const e = this.manifest.film_bank.entries[i];
+    const action = this.manifest.actions[e?.action ?? -1]?.name ?? this.store.get().action;
+    const style = this.manifest.styles[e?.style ?? -1]?.name ?? 'any';
+    this.store.set({ filmA: { kind: 'entry', index: i }, filmBlend: 0, action, style });
   }
 
   private describe(i: number): string {

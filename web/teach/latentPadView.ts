@@ -30,7 +30,7 @@ export class LatentPadView {
   dragging = false;
 
   constructor(private readonly o: LatentPadOptions) {
-    this.canvas = h('canvas', { class: 'teach-pad', tabindex: 0, role: 'slider', 'data-control': 'latent-pad', 'aria-label': 'Latent pad: move z along two directions (arrow keys; Home: back to the seed\u2019s z)' });
+    this.canvas = h('canvas', { class: 'teach-pad', tabindex: 0, role: 'application', 'aria-roledescription': 'latent pad', 'data-control': 'latent-pad', 'aria-label': 'Latent pad: move z along two directions (arrow keys; Home: back to the seed\u2019s z)' });
     const centre = h('button', { type: 'button', class: 'button', 'data-control': 'pad-centre' }, 'Back to the seed\u2019s z');
     centre.addEventListener('click', () => this.move({ u: 0, v: 0 }, true));
     this.el = h('div', { class: 'teach-pad-box' }, this.canvas, h('div', { class: 'teach-pad-foot' }, this.readout, centre));
@@ -158,7 +158,6 @@ export class LatentPadView {
     ctx.fill();
     ctx.stroke();
     const text = `z + ${this.point.u.toFixed(2)}\u03c3 d\u2081 + ${this.point.v.toFixed(2)}\u03c3 d\u2082`;
-    this.readout.textContent = text;
-    this.canvas.setAttribute('aria-valuetext', text);
+    this.readout.textContent = text; // an <output>: read out as it changes
   }
 }
