@@ -209,7 +209,7 @@ await check('the small multiples decode the same z under every action and one en
     assert(inked > 0.01, `${control} is blank (${inked})`);
   }
   // the picture in the README: two samples, the pipeline from FiLM to the decoder's curves in view
-  await page.evaluate(() => window.__studio.set({ samples: 2, pad: { u: 0, v: 0 } }));
+  await page.evaluate(() => window.__studio.set({ samples: 2, pad: { u: 0, v: 0 }, action: 'walk', style: 'any', filmA: { kind: 'auto' }, filmBlend: 0 }));
   await settled(page);
   await page.evaluate(() => {
     const body = document.querySelector('.teach-body');
