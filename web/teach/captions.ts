@@ -24,14 +24,17 @@ export interface TeachFacts {
 }
 
 export function teachFacts(m: Manifest): TeachFacts {
+  // the GRUs' size: the state input's shape [layers, B, hidden] where the graph has one, else the model's config
   const state = m.decoder.inputs.state?.shape ?? [];
+  const cfg = (m.model?.config ?? {}) as Record<string, unknown>;
+  const size = (shape: unknown, key: string) => (typeof shape === 'number' ? shape : typeof cfg[key] === 'number' ? (cfg[key] as number) : 0);
   const v = m.bank_map?.variance;
   return {
     actions: m.actions.map(displayName),
     styles: m.styles.map(displayName),
     latent: m.decoder.latent_dim,
-    gruLayers: typeof state[0] === 'number' ? state[0] : 0,
-    gruHidden: typeof state[2] === 'number' ? state[2] : 0,
+    gruLayers: size(state[0], 'decoder_gru_layers'),
+    gruHidden: size(state[2], 'decoder_hidden'),
     bankCount: m.film_bank.count,
     joints: m.skeleton.joints.length,
     channels: m.pose.channels,

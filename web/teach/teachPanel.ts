@@ -68,7 +68,7 @@ export class TeachPanel {
     const chips = [
       `${facts.actions.length} actions`,
       `z: ${facts.latent} numbers`,
-      `${facts.gruLayers} GRU layers`,
+      facts.gruLayers > 0 ? `${facts.gruLayers} GRU layers` : 'a GRU decoder',
       `${facts.bankCount.toLocaleString('en-US')} bank entries`,
     ];
     this.el = h(

@@ -32,7 +32,6 @@ describe('the manifest bank_map', () => {
 
   const breakers: [string, (m: Record<string, any>) => void, string][] = [
     ['not an object', (m) => (m.bank_map = [1]), 'manifest.json: bank_map must be an object'],
-    ['a path outside the folder', (m) => (m.bank_map.file = '../map.bin'), `manifest.json: bank_map.file must be a path relative to the manifest's folder, got "../map.bin"`],
     ['another dtype', (m) => (m.bank_map.dtype = 'float16'), 'manifest.json: bank_map.dtype must be "float32"'],
     ['a count other than the bank', (m) => (m.bank_map.count = 4), 'manifest.json: bank_map.count is 4, the bank has 5 entries'],
     ['three dimensions', (m) => (m.bank_map.dims = 3), 'manifest.json: bank_map.dims must be 2'],
@@ -41,6 +40,12 @@ describe('the manifest bank_map', () => {
     ['a wrong size', (m) => (m.files['bank_map.bin'].bytes = 41), 'manifest.json: files["bank_map.bin"].bytes is 41, count x 2 x float32 gives 40'],
     ['a bad hash', (m) => (m.files['bank_map.bin'].sha256 = 'x'), 'manifest.json: files["bank_map.bin"].sha256 must be 64 lowercase hex digits'],
   ];
+  it('rejects a path outside the models folder (the manifest\u2019s own path check)', () => {
+    const m = withMap();
+    m.bank_map.file = '../map.bin';
+    expect(message(() => validateManifest(m))).toMatch(/^manifest-invalid: manifest\.json: bank_map\.file must be .*"\.\.\/map\.bin"$/);
+  });
+
   for (const [name, mutate, want] of breakers) {
     it(`rejects ${name}`, () => {
       const m = withMap();
