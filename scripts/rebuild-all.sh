@@ -18,12 +18,12 @@ step $py -m umcvae.export
 step $py -m umcvae.parity
 step $py -m umcvae.evaluate.train_recognizer
 step bash scripts/train-ablations.sh                              # the equal-budget rows
-step $py -m umcvae.evaluate                                      # metrics.json, README table, docs/*.png
+step $py -m umcvae.evaluate --workers 2                          # metrics.json, the results' tables, docs/*.png
 step $py -m umcvae.export                                        # embeds the metrics in the manifest
 for action in $($py -c "import json; print(' '.join(a['name'] for a in json.load(open('public/models/manifest.json'))['actions']))"); do
   step $py -m umcvae.sample --action "$action" --n 4 --out "docs/samples/$action.png"
 done
 step $py -m umcvae.sample --sequence walk:60,wave-right-hand:60,run:40 --n 2 --out docs/samples/sequence.png
-step $py -m umcvae.evaluate.sequences --readme README.md           # docs/sequences.md and the README's sequence table
-step $py -m umcvae.evaluate.long_clips --json docs/long_clips.json --readme README.md  # clips past the training windows, both clocks
+step $py -m umcvae.evaluate.sequences --readme docs/results.md     # docs/sequences.md and the results table
+step $py -m umcvae.evaluate.long_clips --json docs/long_clips.json --figure docs/long_clips.png --readme docs/results.md  # 300-frame clips, window by window
 step $py -m umcvae.bench

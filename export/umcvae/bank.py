@@ -32,7 +32,7 @@ from umcvae.cli import command
 from umcvae.errors import InputError, first_line
 from umcvae.io_utils import atomic_write_bytes
 from umcvae.model import UMCVAE, model_from_checkpoint
-from umcvae.train import repo_path
+from umcvae.train_utils.config import repo_path
 from umcvae.train_utils.data import load_clips
 from umcvae.train_utils.windows import Clips, canonicalize
 

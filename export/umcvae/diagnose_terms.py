@@ -35,8 +35,9 @@ def recipe_with(tc, terms) -> object:
 
 def run_terms(checkpoint: str, config: str, terms, steps: int, data: str, body: str) -> list[dict]:
     import torch
-    from umcvae.diagnose import generate_rung
-    from umcvae.train import Trainer, load_config
+    from umcvae.diagnose_generate import generate_rung
+    from umcvae.train import Trainer
+    from umcvae.train_utils.config import load_config
     torch.set_num_threads(1)
     cfg = load_config(config)
     cfg = dataclasses.replace(cfg, train=recipe_with(cfg.train, terms))

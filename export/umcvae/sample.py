@@ -28,7 +28,7 @@ from umcvae.cli import command
 from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
-from umcvae.train import repo_path
+from umcvae.train_utils.config import repo_path
 
 
 def joint_positions(poses: np.ndarray, body_path: str) -> np.ndarray:

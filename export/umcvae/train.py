@@ -30,12 +30,11 @@ from umcvae.cli import command
 from umcvae.errors import InputError
 from umcvae.io_utils import atomic_torch_save, atomic_write_json, load_checkpoint, sha256_file
 from umcvae.model import UMCVAE, count_parameters, model_config_of
-from umcvae.train_utils.config import REPO_ROOT, Config, TrainConfig, load_config, repo_path  # noqa: F401
-from umcvae.train_utils.losses import compute_losses, kl_divergence  # noqa: F401
+from umcvae.train_utils.config import REPO_ROOT, Config, TrainConfig, load_config, repo_path
+from umcvae.train_utils.losses import compute_losses
 from umcvae.train_utils.run_dir import check_resume, prepare_run_dir, truncate_log
-from umcvae.train_utils.run_state import (release_dict, rng_state, seed_everything, set_rng_state,  # noqa: F401
-                                          write_release)
-from umcvae.train_utils.schedule import learning_rate, plan_steps  # noqa: F401
+from umcvae.train_utils.run_state import release_dict, rng_state, seed_everything, set_rng_state, write_release
+from umcvae.train_utils.schedule import learning_rate, plan_steps
 
 # --------------------------------------------------------------------------------------------
 # Training loop

@@ -13,7 +13,7 @@ import torch
 from umcvae.evaluate.recognizer import load_recognizer
 from umcvae.io_utils import CheckpointError, checkpoint_globals, load_checkpoint
 from umcvae.model import model_from_checkpoint
-from umcvae.train import rng_state, set_rng_state
+from umcvae.train_utils.run_state import rng_state, set_rng_state
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 COMMITTED = sorted(glob.glob(os.path.join(ROOT, "export", "checkpoints", "**", "*.pt"), recursive=True))

@@ -4,7 +4,8 @@ import json
 import pytest
 
 from umcvae.diagnose_terms import TERMS, recipe_with, run_terms
-from umcvae.train import Config, Trainer
+from umcvae.train import Trainer
+from umcvae.train_utils.config import Config
 from umcvae.train_utils.config import TrainConfig
 from umcvae.train_utils.synthetic import make_synthetic_dataset
 

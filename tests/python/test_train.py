@@ -12,7 +12,9 @@ import pytest
 import torch
 
 from umcvae.model.config import ModelConfig
-from umcvae.train import Config, Trainer, learning_rate, load_config, main
+from umcvae.train import Trainer, main
+from umcvae.train_utils.config import Config, load_config
+from umcvae.train_utils.schedule import learning_rate
 from umcvae.train_utils.data import VertexLossBody, identity_pose, load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
 from umcvae.data.mirror import mirror_frames
@@ -308,7 +310,7 @@ def test_agnostic_adversary_trains_and_resumes_exactly(dataset, tmp_path):
         assert torch.allclose(p, resumed.model.state_dict()[name], atol=1e-5), name
     rel = torch.load(str(tmp_path / "full" / "checkpoint.pt"), weights_only=True)
     assert "adversary" in rel  # in the run checkpoint, for --resume; not in the release
-    from umcvae.train import release_dict
+    from umcvae.train_utils.run_state import release_dict
     assert "adversary" not in release_dict(rel)
 
 

@@ -1,7 +1,7 @@
 """`python -m umcvae.evaluate [--quick]`: every number of the README's metrics table.
 
 Writes public/models/metrics.json (read by the page; the manifest embeds it on the next export),
-fills the README table between its markers, and (without --quick) draws the three figures under
+fills the table of docs/results.md between its markers, and (without --quick) draws the three figures under
 docs/. --quick: 2 repetitions on a subset of clips, for CI; its output goes to a temporary folder
 unless --out is given, so it never overwrites the published numbers.
 """
@@ -60,7 +60,7 @@ def main(argv=None) -> int:
     p.add_argument("--recognizer", default="export/checkpoints/recognizer_bandai10.pt")
     p.add_argument("--ablations", default="export/checkpoints/ablations")
     p.add_argument("--out", default=None, help="metrics.json path (default: <models>/metrics.json; temp with --quick)")
-    p.add_argument("--readme", default="README.md")
+    p.add_argument("--readme", default="docs/results.md", help="a Markdown file with the metrics markers to fill")
     p.add_argument("--reps", type=int, default=20)
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--quick", action="store_true")

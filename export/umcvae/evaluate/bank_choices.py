@@ -24,7 +24,7 @@ from umcvae.evaluate.data import load_real
 from umcvae.evaluate.generators import TorchGenerator
 from umcvae.evaluate.protocol import evaluate_row
 from umcvae.evaluate.recognizer import load_recognizer
-from umcvae.train import repo_path
+from umcvae.train_utils.config import repo_path
 from umcvae.train_utils.data import load_clips
 
 CHOICES = ("window-fps", "window-kmeans", "window-all", "sequence")

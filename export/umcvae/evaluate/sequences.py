@@ -2,8 +2,8 @@
 and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 
     python -m umcvae.evaluate.sequences [--n 100] [--seed 0] [--md docs/sequences.md] [--json docs/sequences.json]
-                                        [--readme README.md]   (also fills its sequences table)
-    python -m umcvae.evaluate.sequences --render docs/sequences.json --readme README.md
+                                        [--readme docs/results.md]   (also fills its sequences table)
+    python -m umcvae.evaluate.sequences --render docs/sequences.json --readme docs/results.md
                                         (the documents again from a saved result, nothing decoded)
 
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank

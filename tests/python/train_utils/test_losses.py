@@ -4,7 +4,8 @@ import math
 import pytest
 import torch
 
-from umcvae.train import TrainConfig, compute_losses
+from umcvae.train_utils.config import TrainConfig
+from umcvae.train_utils.losses import compute_losses
 
 
 def swing(amplitude: float, frames: int = 64, cycles: float = 8.0) -> torch.Tensor:

@@ -4,7 +4,8 @@ import math
 import pytest
 import torch
 
-from umcvae.train import TrainConfig, compute_losses
+from umcvae.train_utils.config import TrainConfig
+from umcvae.train_utils.losses import compute_losses
 from umcvae.train_utils.prior_loss import shift_invariant_loss
 
 
