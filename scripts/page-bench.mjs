@@ -264,6 +264,20 @@ async function measureSite(site, round) {
   await context.close();
 }
 
+/** What docs/page-bench.md says above the tables: what is measured and how to regenerate it. */
+const REPORT_HEADER = `# Page benchmark
+
+\`npm run bench:page\` builds the site, serves it with \`vite preview\` and measures it in headless
+Chromium (SwiftShader, 1280 x 800): the stages from a control change to the first frame on screen
+(1 and 4 samples, 10 seed changes each per round), the frames per second while a slider, the latent
+pad or the bank map is dragged for 2 s, and the start-up of a first visit and of a reload.
+\`-- --baseline REF\` measures another commit's site in the same run, alternating the two;
+\`-- --rounds N\`, \`-- --drags\` (the drags only), \`-- --out FILE\` (default: this file). Measure on
+an idle CPU: a training run or the browser tests beside it move every figure by 1.5-3x. The runs
+before this one are in this file's history (\`git log -p docs/page-bench.md\`).
+
+`;
+
 /** Writes the tables (to --out) and the raw numbers; after every round, so a cut-short run leaves them. */
 function writeReport(roundsDone) {
   const load1 = loadavg();
@@ -279,7 +293,7 @@ function writeReport(roundsDone) {
     '',
   ].join('\n');
   writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, server, ...s }) => s), load: [load0, load1] }, null, 1));
-  writeFileSync(REPORT, `${md}\n`);
+  writeFileSync(REPORT, `${REPORT_HEADER}${md}\n`);
   return md;
 }
 
