@@ -2,12 +2,14 @@
  * Hostile inputs to the page, as a broken deploy or an edited link produces them: one row per
  * case, with the error code and the message the visitor reads, or the notice the link gives.
  * A new case is one row. (The browser's side of the same cases: tests/e2e/studio.e2e.mjs, "error
- * card" rows, and tests/e2e/share.e2e.mjs, the hostile and edited links.)
+ * card" rows, and tests/e2e/share.e2e.mjs, the hostile and edited links.) A decoder graph from another
+ * export is one row of GRAPHS.
  */
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { createHash } from 'node:crypto';
 import { downloadFile, type Expected } from '../../web/generator/download';
 import { GenerationError } from '../../web/generator/errors';
+import { checkGraph, type GraphInfo } from '../../web/generator/graphCheck';
 import { fetchManifest, parseManifestText } from '../../web/generator/manifest';
 import { formatNotice, parseLocation, parseState, type UrlStateContext } from '../../web/ui/urlState';
 import { makeManifest, mutable } from './generator/helpers';
@@ -72,6 +74,23 @@ const MANIFESTS: [string, string, string, RegExp][] = [
     /^manifest\.json: seam_smoothing\.half must be a whole number from 1 to 60, got 1e\+300$/],
   ['a length range the page does not offer', edited((m) => (m.decoder.length_range = [300, 400])), 'manifest-invalid',
     /^manifest\.json: decoder\.length_range \[300, 400\] must overlap the clip lengths the page offers, 40 to 120 frames$/],
+  ['an older export: the clock restarts', edited((m) => (m.clock = { restart_every: 48, crossfade: 8, cyclic_actions: ['walk'] })), 'manifest-invalid',
+    /^manifest\.json: clock \(the clock restarts\) comes from a model exported by an older version, whose decoder this page no longer runs: re-export it with `python -m umcvae\.export`$/],
+  ['an older export: a clock input', edited((m) => (m.decoder.inputs.clock = { dtype: 'float32', shape: ['T', 3] })), 'manifest-invalid',
+    /^manifest\.json: decoder\.inputs\.clock \(a decoder input besides z, gamma and beta\) comes from a model exported by an older version/],
+];
+
+const graph = (inputs: string[], outputs = ['motion']): GraphInfo => ({ inputNames: inputs, outputNames: outputs });
+// [case, the decoder graph's names, expected message] (the manifest: z, gamma, beta -> motion)
+const GRAPHS: [string, GraphInfo, RegExp][] = [
+  ['a decoder that still takes a clock', graph(['z', 'gamma', 'beta', 'clock']),
+    /^decoder\.onnx does not fit manifest\.json: its inputs \[z, gamma, beta, clock\] \(clock besides z, gamma, beta\) comes from a model exported by an older version, whose decoder this page no longer runs: re-export it with `python -m umcvae\.export`$/],
+  ['a decoder with the GRU state inputs and output', graph(['z', 'gamma', 'beta', 'clock', 'state', 'state_z', 'pull'], ['motion', 'state_out']),
+    /^decoder\.onnx does not fit manifest\.json: its inputs \[.*\] \(clock, state, state_z, pull besides z, gamma, beta\) comes from a model exported by an older version/],
+  ['a decoder with a second output', graph(['z', 'gamma', 'beta'], ['motion', 'state_out']),
+    /^decoder\.onnx does not fit manifest\.json: it has the outputs \[motion, state_out\], the manifest's \[motion\] only$/],
+  ['a decoder with other inputs', graph(['z', 'film']),
+    /^decoder\.onnx does not fit manifest\.json: its inputs are \[z, film\], the manifest's \[z, gamma, beta\] \(missing gamma, beta\) \(not in the manifest: film\)$/],
 ];
 
 const ctx: UrlStateContext = { actions: ['walk', 'run'], styles: ['normal'], bankCount: 4 };
@@ -140,6 +159,19 @@ describe('hostile manifests', () => {
     expect((await failure(fetchManifest('/models/manifest.json'))).code).toBe('manifest-missing');
     serve({ body: INDEX_HTML, type: 'text/html' });
     expect((await failure(fetchManifest('/models/manifest.json'))).code).toBe('manifest-missing');
+  });
+});
+
+describe('hostile decoder graphs', () => {
+  for (const [name, info, message] of GRAPHS) {
+    it(name, async () => {
+      const err = await failure(() => checkGraph(info, makeManifest()));
+      expect([err.code, err.message]).toEqual(['model-mismatch', expect.stringMatching(message)]);
+    });
+  }
+
+  it('the graph the manifest describes passes', () => {
+    expect(() => checkGraph(graph(['z', 'gamma', 'beta']), makeManifest())).not.toThrow();
   });
 });
 

@@ -48,8 +48,6 @@ export interface Manifest {
     readonly opset?: number;
     readonly inputs: Readonly<Record<string, { readonly dtype: string; readonly shape: readonly (string | number)[] }>>;
     readonly output: { readonly name: string; readonly dtype: string; readonly shape: readonly (string | number)[] };
-    /** each GRU's state after the last frame [L, B, H] (the next piece's `state` input) */
-    readonly state_output: { readonly name: string; readonly dtype: string; readonly shape: readonly (string | number)[] };
     readonly latent_dim: number;
     readonly length_range: readonly [number, number];
     readonly train_length?: number;
@@ -67,25 +65,12 @@ export interface Manifest {
   readonly bank_map?: BankMapSettings;
   /** the step after decoding that keeps a planted foot in place (web/body/footLock); absent: none */
   readonly foot_lock?: FootLockSettings;
-  /** the cyclic actions' restarting clock (web/generator/clock); absent: t = 0..T-1 for every clip */
-  readonly clock?: ClockSettings;
-  /** a sequence's transitions stepped frame by frame, the GRU state pulled toward the next segment (web/generator/stateRefresh); absent: the state carried as it is */
-  readonly state_refresh?: { readonly fraction: number };
   /** a sequence's seams blended with a Gaussian low-pass of the motion (web/generator/seamSmoothing); absent: none */
   readonly seam_smoothing?: { readonly sigma: number; readonly half: number };
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
   readonly files: Readonly<Record<string, FileInfo>>;
-}
-
-export interface ClockSettings {
-  /** a cyclic action's clip restarts its time every this many frames ... */
-  readonly restart_every: number;
-  /** ... blending the time encoding to the restarted time over this many frames */
-  readonly crossfade: number;
-  /** the actions (by name) whose clips restart their clock */
-  readonly cyclic_actions: readonly string[];
 }
 
 export interface FootLockSettings {
@@ -99,8 +84,21 @@ export interface FootLockSettings {
   readonly smooth_frames: number;
 }
 
-/** Input names the decoder graph must take (docs/architecture.md). */
-export const DECODER_INPUTS = ['z', 'gamma', 'beta', 'clock', 'state', 'state_z', 'pull'] as const;
+/** Input names the decoder graph must take (docs/architecture.md): z [B, D], gamma and beta [B, T, D]. */
+export const DECODER_INPUTS = ['z', 'gamma', 'beta'] as const;
+/** The per-frame FiLM schedules: [B, T, latent_dim] each. */
+const SCHEDULES = ['gamma', 'beta'] as const;
+/** What a manifest exported before every clip and sequence decoded on one clock in one pass has. */
+const OLD_BLOCKS = { clock: 'the clock restarts', state_refresh: 'the GRU state refresh' } as const;
+/** Decoder inputs of such an export (the clock, the pre-clock length, the GRU state refresh's). */
+export const OLD_DECODER_INPUTS: readonly string[] = ['clock', 'length', 'state', 'state_z', 'pull'];
+/** What a card about an older export says after naming what it found. */
+export const OLDER_EXPORT = 'comes from a model exported by an older version, whose decoder this page no longer runs: re-export it with `python -m umcvae.export`';
+
+/** The card of a manifest from an older export: what it has, and the command that makes a current one. */
+function olderExport(field: string, what: string): never {
+  fail(field, `(${what}) ${OLDER_EXPORT}`);
+}
 
 function fail(field: string, why: string): never {
   throw new GenerationError('manifest-invalid', `manifest.json: ${field} ${why}`);
@@ -152,7 +150,7 @@ function bounded(v: unknown, field: string, min: number, max: number, whole = fa
 export const PAGE_LENGTHS: readonly [number, number] = [40, 120];
 /** Ranges of the manifest's numbers: beyond them a value is a damaged or hostile manifest. */
 export const LIMITS = {
-  fps: [1, 240], restJointM: 10, latentDim: [1, 4096], gruLayers: [1, 16], gruHidden: [1, 4096],
+  fps: [1, 240], restJointM: 10, latentDim: [1, 4096],
   frames: [1, 1200], bankCount: [1, 100_000], fileBytes: [1, 2 ** 31],
   footHeightM: [0.001, 1], footSpeedMs: [0.01, 100], smoothFrames: [1, 61], seamSigma: [0.1, 10], seamHalf: [1, 60],
 } as const;
@@ -172,6 +170,7 @@ export function validateManifest(json: unknown): Manifest {
   const m = obj(json, '(root)');
   str(m.schema, 'schema');
   if (!String(m.schema).startsWith('umcvae-manifest/')) fail('schema', `is "${String(m.schema)}", expected umcvae-manifest/<n>`);
+  for (const [block, what] of Object.entries(OLD_BLOCKS)) if (m[block] !== undefined) olderExport(block, what);
   bounded(m.fps, 'fps', ...LIMITS.fps);
   const actions = labelled(m.actions, 'actions');
   if (actions.length === 0) fail('actions', 'must not be empty');
@@ -204,14 +203,19 @@ export function validateManifest(json: unknown): Manifest {
   const dec = obj(m.decoder, 'decoder');
   relativeFile(dec.file, 'decoder.file');
   const inputs = obj(dec.inputs, 'decoder.inputs');
+  const old = OLD_DECODER_INPUTS.find((name) => inputs[name] !== undefined);
+  if (old !== undefined) olderExport(`decoder.inputs.${old}`, 'a decoder input besides z, gamma and beta');
+  if (dec.state_output !== undefined) olderExport('decoder.state_output', "the GRUs' state after the last frame");
   for (const name of DECODER_INPUTS) obj(inputs[name], `decoder.inputs.${name}`);
+  const extra = Object.keys(inputs).filter((name) => !(DECODER_INPUTS as readonly string[]).includes(name));
+  if (extra.length > 0) fail('decoder.inputs', `must be ${DECODER_INPUTS.join(', ')} only, got also ${extra.join(', ')}`);
+  for (const name of SCHEDULES) {
+    const shape = arr(obj(inputs[name], `decoder.inputs.${name}`).shape, `decoder.inputs.${name}.shape`);
+    if (shape.length === 2) olderExport(`decoder.inputs.${name}.shape`, 'one row per sample, not a per-frame schedule');
+    if (shape.length !== 3) fail(`decoder.inputs.${name}.shape`, `must be ["B", "T", latent_dim] (a per-frame schedule), got ${JSON.stringify(shape)}`);
+  }
   const output = obj(dec.output, 'decoder.output');
   str(output.name, 'decoder.output.name');
-  str(obj(dec.state_output, 'decoder.state_output').name, 'decoder.state_output.name');
-  const stateShape = arr(obj(inputs.state, 'decoder.inputs.state').shape, 'decoder.inputs.state.shape');
-  if (stateShape.length !== 3) fail('decoder.inputs.state.shape', 'must be [layers, "B", hidden]');
-  bounded(stateShape[0], 'decoder.inputs.state.shape[0]', ...LIMITS.gruLayers, true);
-  bounded(stateShape[2], 'decoder.inputs.state.shape[2]', ...LIMITS.gruHidden, true);
   const latentDim = bounded(dec.latent_dim, 'decoder.latent_dim', ...LIMITS.latentDim, true);
   const range = arr(dec.length_range, 'decoder.length_range');
   if (range.length !== 2) fail('decoder.length_range', 'must be [min, max]');
@@ -259,21 +263,6 @@ export function validateManifest(json: unknown): Manifest {
     if (bounded(lock.smooth_frames, 'foot_lock.smooth_frames', ...LIMITS.smoothFrames, true) % 2 !== 1) {
       fail('foot_lock.smooth_frames', `must be odd, got ${String(lock.smooth_frames)}`);
     }
-  }
-
-  if (m.clock !== undefined) {
-    const c = obj(m.clock, 'clock');
-    int(c.restart_every, 'clock.restart_every', 1);
-    int(c.crossfade, 'clock.crossfade', 1);
-    const names = actions.map((x) => x.name);
-    arr(c.cyclic_actions, 'clock.cyclic_actions').forEach((a, i) => {
-      if (!names.includes(str(a, `clock.cyclic_actions[${i}]`))) fail(`clock.cyclic_actions[${i}]`, `"${String(a)}" is not an action of this model`);
-    });
-  }
-
-  if (m.state_refresh !== undefined) {
-    const f = obj(m.state_refresh, 'state_refresh').fraction;
-    if (typeof f !== 'number' || !(f >= 0 && f <= 1)) fail('state_refresh.fraction', 'must be a number in [0, 1]');
   }
 
   if (m.seam_smoothing !== undefined) {

@@ -11,7 +11,6 @@
  *                                bank row or "a random entry of action X" drawn from filmStream(s, i)
  */
 import { FilmBank, type WeightedEntry } from './bank';
-import { clipClockFor } from './clock';
 import { GenerationError } from './errors';
 import { displayName, type Manifest } from './manifest';
 import { padDirections, padLatent, validatePad, type PadSpec } from './latentPad';
@@ -68,15 +67,16 @@ export interface SampleInfo {
   readonly sequence?: SequenceRecord;
 }
 
-/** Inputs of one decoder call: z [B, latentDim]; gamma, beta [B, latentDim] (one row per sample) or per-frame schedules [B, length, latentDim]; row-major. */
+/**
+ * Inputs of one decoder call, decoded on one clock t = 0..length-1: z [B, latentDim]; gamma, beta
+ * [B, latentDim] (one row per sample, repeated over the frames) or per-frame schedules [B, length, latentDim]; row-major.
+ */
 export interface DecoderBatch {
   readonly batch: number;
   readonly length: number;
   readonly z: Float32Array;
   readonly gamma: Float32Array;
   readonly beta: Float32Array;
-  /** each frame's time encoding [T, 3] as (t, t_next, w) (clock.ts; schedule.ts's segmentClock); (t, t, 0) for one clip when absent */
-  readonly clock?: Float32Array;
   readonly samples: readonly SampleInfo[];
 }
 
@@ -231,7 +231,5 @@ export function planBatch(manifest: Manifest, bank: FilmBank, req: GenerateReque
     beta.set(f.beta, i * d);
     samples.push({ action, style, seed: req.seed, sampleIndex: i, film: weighted });
   }
-  // the clock: restarted for a clip of cyclic actions (web/generator/clock); a batch of mixed ones keeps t = 0..T-1
-  const clock = clipClockFor(manifest, req.length, samples.map((s) => s.action));
-  return { batch: B, length: req.length, z, gamma, beta, clock, samples };
+  return { batch: B, length: req.length, z, gamma, beta, samples };
 }

@@ -1,7 +1,8 @@
 /**
  * Action sequences: segments (action, style, frames, optional bank entry) joined by transitions,
  * planned as ONE decoder batch whose gamma and beta are per-frame schedules [B, T, D] and whose z
- * is one latent per sample, so the recurrent decoder carries its state across the seams.
+ * is one latent per sample, decoded in one run on one clock t = 0..T-1, so the recurrent decoder
+ * carries its state across the seams.
  *
  * Each segment's (gamma, beta) row comes from the bank as a single clip's does (request.ts): the
  * given entry, or a random entry of (action, style) drawn from filmStream(seed, i), the segments
@@ -11,13 +12,8 @@
  * frames t in [S - W/2, S + W/2) the row is (1 - w) row_k + w row_{k+1},
  * w = ease((t - (S - W/2) + 0.5) / W). W is the requested length clipped to both neighbours'
  * lengths, so two transitions never overlap inside a segment.
- *
- * The decoder's clock (the t of its time encoding) restarts per segment (segmentClock): one clock
- * over the whole sequence takes the encoding past the 64-frame windows the decoder was trained on,
- * and later segments lose their action (docs/sequences.md).
  */
 import type { FilmBank } from './bank';
-import { isCyclic, restartClock } from './clock';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import { filmStream, latentFromSeed } from './prng';
@@ -124,28 +120,6 @@ export function frameWeights(frames: readonly number[], transition: number, easi
   return { from, weight };
 }
 
-/**
- * The decoder's clock [T, 3]: per frame (t, t_next, w), its time encoding being
- * (1 - w) TE(t) + w TE(t_next). t counts from the segment's start, a segment after a seam
- * starting at its transition's first frame; over a transition t_next is the next segment's time
- * and w the schedule's weight, so the encoding moves between segments as gamma and beta do.
- * One segment: (t, t, 0). Mirrors export/umcvae/evaluate/sequence_ops.segment_clock.
- */
-export function segmentClock(frames: readonly number[], transition: number, easing: Easing): Float32Array {
-  const { seams } = layout(frames, transition);
-  const origin = [0, ...seams.map(transitionStart)];
-  const { from, weight } = frameWeights(frames, transition, easing);
-  const clock = new Float32Array(from.length * 3);
-  for (let t = 0; t < from.length; t++) {
-    const k = from[t] as number;
-    const w = weight[t] as number;
-    clock[3 * t] = t - (origin[k] as number);
-    clock[3 * t + 1] = w > 0 ? t - (origin[k + 1] as number) : t - (origin[k] as number);
-    clock[3 * t + 2] = w;
-  }
-  return clock;
-}
-
 function whole(v: unknown, lo: number, hi: number): boolean {
   return typeof v === 'number' && Number.isInteger(v) && v >= lo && v <= hi;
 }
@@ -195,7 +169,7 @@ export function segmentEntries(manifest: Manifest, req: GenerateRequest, seq: Se
   return out;
 }
 
-/** The record of a planned sequence (also used when segments are decoded one by one). */
+/** The record of a planned sequence: its segments, seams and schedule. */
 export function sequenceRecord(manifest: Manifest, seq: SequenceSpec, entries: readonly (readonly number[])[]): SequenceRecord {
   const frames = seq.segments.map((s) => s.frames);
   const { starts, seams, total } = layout(frames, seq.transition);
@@ -209,7 +183,7 @@ export function sequenceRecord(manifest: Manifest, seq: SequenceSpec, entries: r
   return { segments, seams, transition: seq.transition, easing: seq.easing ?? DEFAULT_EASING, frames: total };
 }
 
-/** The sequence as one batch: per-frame gamma, beta [B * T * D], one z per sample, the segments' clock. */
+/** The sequence as one batch: per-frame gamma, beta [B * T * D], one z per sample. */
 export function planSequence(manifest: Manifest, bank: FilmBank, req: GenerateRequest): DecoderBatch & { readonly sequence: SequenceRecord } {
   const seq = validateSequenceRequest(manifest, req);
   const d = manifest.decoder.latent_dim;
@@ -243,10 +217,5 @@ export function planSequence(manifest: Manifest, bank: FilmBank, req: GenerateRe
     const first = record.segments[0] as PlannedSegment;
     samples.push({ action: first.action, style: first.style, seed: req.seed, sampleIndex: i, film: [{ index: first.entries[i] as number, weight: 1 }], sequence: record });
   }
-  let clock = segmentClock(seq.segments.map((s) => s.frames), seq.transition, record.easing);
-  if (manifest.clock) { // restarted inside the segments of cyclic actions (web/generator/clock)
-    const cyclic = Array.from(from, (k) => isCyclic(manifest, (record.segments[k] as PlannedSegment).action));
-    clock = restartClock(clock, manifest.clock.restart_every, manifest.clock.crossfade, cyclic);
-  }
-  return { batch: B, length: T, z, gamma, beta, clock, samples, sequence: record };
+  return { batch: B, length: T, z, gamma, beta, samples, sequence: record };
 }

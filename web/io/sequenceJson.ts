@@ -1,9 +1,8 @@
 /**
  * The `sequence` part of the raw JSON export of an action sequence: its segments (action, style,
  * frame range [start, end), the bank row of each sample with its source clip) and the schedule
- * (requested transition length, easing, and each seam's frame and actual transition width), and
- * the share of the decoder's state refreshed over each transition (web/generator/stateRefresh; 0:
- * carried as it is).
+ * (requested transition length, easing, each seam's frame and actual transition width, and the
+ * seam smoothing's settings); the whole sequence is decoded in one pass on one clock.
  */
 import type { Manifest } from '../generator/manifest';
 import type { SequenceRecord } from '../generator/schedule';
@@ -26,7 +25,6 @@ export function sequenceSection(record: SequenceRecord, manifest: Manifest): Rec
       easing: record.easing,
       placement: 'centred on each seam, clipped to both neighbouring segments',
       seams: record.seams.map((s) => ({ frame: s.frame, transition: s.width })),
-      state_refresh: manifest.state_refresh?.fraction ?? 0,
       seam_smoothing: manifest.seam_smoothing ? { sigma: manifest.seam_smoothing.sigma, half: manifest.seam_smoothing.half } : null,
     },
   };

@@ -12,7 +12,6 @@
  */
 import type { FilmSource as EngineFilmSource, FilmSpec, GenerateRequest } from '../generator/request';
 import type { Manifest } from '../generator/manifest';
-import { isCyclic } from '../generator/clock';
 import { MAX_COUNT } from '../generator/request';
 import type { FilmSource, StudioState } from './urlState';
 
@@ -52,14 +51,11 @@ export function requestsFor(state: Readonly<StudioState>, manifest: Manifest): G
   if (state.view === 'review_actions') {
     // Every action once, sampled as in the paper (a random bank entry of that action): this
     // view judges label compliance, so the FiLM blend and the style filter do not apply.
-    // One batch shares one clock (web/generator/clock): consecutive actions go together while they
-    // are all cyclic or all not, so the grid keeps the manifest's order.
+    // In the manifest's order, MAX_COUNT actions a batch.
     const runs: string[][] = [];
     manifest.actions.forEach((a, i) => {
-      const last = runs[runs.length - 1];
-      const prev = manifest.actions[i - 1];
-      if (last && prev && isCyclic(manifest, prev.id) === isCyclic(manifest, a.id) && last.length < MAX_COUNT) last.push(a.name);
-      else runs.push([a.name]);
+      if (i % MAX_COUNT === 0) runs.push([]);
+      runs[runs.length - 1]!.push(a.name);
     });
     return runs.map((chunk) => ({ ...common, action: chunk[0] as string, actions: chunk, style: null, count: chunk.length, film: { kind: 'random' } }));
   }

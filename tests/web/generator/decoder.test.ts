@@ -8,7 +8,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
 import { FilmBank } from '../../../web/generator/bank';
-import { Decoder } from '../../../web/generator/decoder';
+import { Decoder, repeatOverFrames } from '../../../web/generator/decoder';
 import { GenerationError } from '../../../web/generator/errors';
 import { validateManifest } from '../../../web/generator/manifest';
 import { planBatch } from '../../../web/generator/request';
@@ -55,6 +55,15 @@ describe.skipIf(!present)('decoder (onnxruntime-web in Node)', async () => {
       const m = await decoder.run(planBatch(manifest, bank, { ...req, count: 1, length: T }));
       expect(m.dims).toEqual([1, T, C]);
     }
+    // a per-frame schedule [B, T, D] of the clip's rows is the clip
+    const plan = planBatch(manifest, bank, req);
+    const d = manifest.decoder.latent_dim;
+    const schedules = await decoder.run({ ...plan, gamma: repeatOverFrames(plan.gamma, 3, 60, d), beta: repeatOverFrames(plan.beta, 3, 60, d) });
+    expect(schedules.data).toEqual(a.data);
+    // FiLM of neither shape is refused before the runtime sees it
+    await expect(decoder.run({ ...plan, gamma: plan.gamma.subarray(d) })).rejects.toMatchObject({
+      code: 'bad-request', message: `gamma has ${2 * d} values: one row per sample [3, ${d}] or one per frame [3, 60, ${d}] gives ${3 * d} or ${3 * 60 * d}`,
+    });
     await decoder.release();
   });
 
@@ -65,14 +74,14 @@ describe.skipIf(!present)('decoder (onnxruntime-web in Node)', async () => {
       code: 'model-mismatch',
       message: `${manifest.decoder.file} does not fit manifest.json: it takes z of 256 channels, the manifest's latent_dim and the FiLM bank (dim 512 = 2 x 256) give 128`,
     });
-    const output = { ...manifest, decoder: { ...manifest.decoder, state_output: { ...manifest.decoder.state_output, name: 'state_after' } } };
+    const output = { ...manifest, decoder: { ...manifest.decoder, output: { ...manifest.decoder.output, name: 'poses' } } };
     await expect(Decoder.create(ort, bytes, output)).rejects.toMatchObject({
-      code: 'model-mismatch', message: expect.stringMatching(/does not fit manifest\.json: it has no output "state_after" \(its outputs are \[motion, state_out\]\)$/),
+      code: 'model-mismatch', message: expect.stringMatching(/does not fit manifest\.json: it has no output "poses" \(its outputs are \[motion\]\)$/),
     });
     const { z, ...others } = manifest.decoder.inputs;
     const renamed = { ...manifest, decoder: { ...manifest.decoder, inputs: { ...others, latent: z! } } };
     await expect(Decoder.create(ort, bytes, renamed)).rejects.toMatchObject({
-      code: 'model-mismatch', message: expect.stringMatching(/its inputs are \[z, .*\], the manifest's \[.*latent\] \(missing latent\) \(not in the manifest: z\)$/),
+      code: 'model-mismatch', message: expect.stringMatching(/its inputs are \[z, gamma, beta\], the manifest's \[gamma, beta, latent\] \(missing latent\) \(not in the manifest: z\)$/),
     });
   });
 

@@ -35,11 +35,10 @@ describe('validateManifest', () => {
     ['channels mismatch', (m) => (m.pose.channels = 147), /pose\.channels/],
     ['bad rot6d', (m) => (m.pose.rot6d = 'diag'), /rot6d/],
     ['parent after child', (m) => (m.skeleton.parents = [-1, 2, 0]), /parents\[1\]/],
-    ['missing decoder input', (m) => delete m.decoder.inputs.clock, /decoder\.inputs\.clock/],
-    ['missing GRU state input', (m) => delete m.decoder.inputs.state, /decoder\.inputs\.state/],
-    ['GRU state without its layers', (m) => (m.decoder.inputs.state.shape = ['B', 4]), /decoder\.inputs\.state\.shape must be \[layers, "B", hidden\]/],
-    ['no GRU state output', (m) => delete m.decoder.state_output, /decoder\.state_output/],
-    ['state refresh out of range', (m) => (m.state_refresh = { fraction: 2 }), /state_refresh\.fraction must be a number in \[0, 1\]/],
+    ['missing decoder input', (m) => delete m.decoder.inputs.beta, /decoder\.inputs\.beta must be an object/],
+    ['an input the page does not feed', (m) => (m.decoder.inputs.speed = { dtype: 'float32', shape: [1] }), /decoder\.inputs must be z, gamma, beta only, got also speed$/],
+    ['FiLM rows, not schedules', (m) => (m.decoder.inputs.gamma.shape = ['B', 4]), /decoder\.inputs\.gamma\.shape \(one row per sample, not a per-frame schedule\) comes from a model exported by an older version/],
+    ['a schedule of another rank', (m) => (m.decoder.inputs.beta.shape = ['B', 'T', 4, 1]), /decoder\.inputs\.beta\.shape must be \["B", "T", latent_dim\] \(a per-frame schedule\), got \["B","T",4,1\]/],
     ['seam smoothing without a sigma', (m) => (m.seam_smoothing = { half: 12 }), /seam_smoothing\.sigma must be a number of frames in \(0, 10\]/],
     ['seam smoothing half not whole', (m) => (m.seam_smoothing = { sigma: 2, half: 1.5 }), /seam_smoothing\.half/],
     ['entry count', (m) => m.film_bank.entries.pop(), /film_bank\.entries/],
@@ -73,6 +72,25 @@ describe('validateManifest', () => {
       const msg = codeOf(() => validateManifest(m));
       expect(msg).toMatch(/^manifest-invalid: manifest\.json: /);
       expect(msg).toMatch(re);
+    });
+  }
+
+  // a manifest exported before every clip and sequence decoded on one clock in one pass
+  const OLDER = / comes from a model exported by an older version, whose decoder this page no longer runs: re-export it with `python -m umcvae\.export`$/;
+  const older: [string, (m: Record<string, any>) => void, string][] = [
+    ['the clock restarts', (m) => (m.clock = { restart_every: 48, crossfade: 8, cyclic_actions: ['walk'] }), 'clock (the clock restarts)'],
+    ['the state refresh', (m) => (m.state_refresh = { fraction: 0.5 }), 'state_refresh (the GRU state refresh)'],
+    ['a clock input', (m) => (m.decoder.inputs.clock = { dtype: 'float32', shape: ['T', 3] }), 'decoder.inputs.clock (a decoder input besides z, gamma and beta)'],
+    ['a GRU state input', (m) => (m.decoder.inputs.state = { dtype: 'float32', shape: [2, 'B', 4] }), 'decoder.inputs.state (a decoder input besides z, gamma and beta)'],
+    ['a GRU state output', (m) => (m.decoder.state_output = { name: 'state_out', dtype: 'float32', shape: [2, 'B', 4] }), "decoder.state_output (the GRUs' state after the last frame)"],
+  ];
+  for (const [name, mutate, field] of older) {
+    it(`rejects an older export: ${name}`, () => {
+      const m = mutable(makeManifest());
+      mutate(m);
+      const msg = codeOf(() => validateManifest(m));
+      expect(msg.startsWith(`manifest-invalid: manifest.json: ${field} comes from`)).toBe(true);
+      expect(msg).toMatch(OLDER);
     });
   }
 

@@ -1,9 +1,10 @@
 /**
  * Parity: the page's decoder (web/generator/decoder.ts on onnxruntime-web in Node) against the
- * torch goldens of tests/fixtures/parity/ (index.json = [{name, B, T, z, gamma, beta, motion,
- * clock?}], raw little-endian float32 files, written by the Python export's parity command; a case
- * without a clock decodes t = 0..T-1), and the state refresh (web/generator/stateRefresh.ts) against
- * sequence.json's three-segment golden. max |web - torch| <= 1e-4.
+ * torch goldens of tests/fixtures/parity/ (index.json = [{name, B, T, z, gamma, beta, motion}],
+ * gamma and beta one [B, D] row per sample, raw little-endian float32 files, written by the Python
+ * export's parity command), every clip on one clock t = 0..T-1; and the page's sequence decode
+ * (web/generator/sequenceDecode.ts: one run of the per-frame schedule, then the seam smoothing)
+ * against sequence.json's three-segment golden. max |web - torch| <= 1e-4.
  */
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
@@ -13,8 +14,8 @@ import type { FilmBank } from '../../../web/generator/bank';
 import { Decoder } from '../../../web/generator/decoder';
 import { decodeFloat32LE } from '../../../web/generator/float16';
 import { validateManifest } from '../../../web/generator/manifest';
-import { frameWeights, segmentClock, type SequenceRecord } from '../../../web/generator/schedule';
-import { decodeRefreshed } from '../../../web/generator/stateRefresh';
+import type { DecoderBatch } from '../../../web/generator/request';
+import { decodeSequence } from '../../../web/generator/sequenceDecode';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
 const dir = process.env.UMCVAE_MODELS_DIR ?? 'public/models';
@@ -31,7 +32,6 @@ interface Case {
   gamma: string;
   beta: string;
   motion: string;
-  clock?: string;
 }
 
 interface SequenceCase {
@@ -40,11 +40,12 @@ interface SequenceCase {
   easing: 'linear' | 'smooth';
   B: number;
   T: number;
-  fraction: number;
+  seam_smoothing: { sigma: number; half: number };
   z: string;
+  /** [B, segments, 2D]: each segment's gamma then beta */
   rows: string;
-  clock: string;
   motion: string;
+  smoothed: string;
 }
 
 function f32(file: string, count: number): Float32Array {
@@ -60,40 +61,6 @@ function maxDiff(got: Float32Array, want: Float32Array): number {
   return max;
 }
 
-/** The golden's segments as a planned sequence: rows -> per-frame schedules (schedule.ts's weights), entries k. */
-function sequencePlan(c: SequenceCase, d: number) {
-  const rows = f32(c.rows, c.B * c.frames.length * 2 * d);
-  const { from, weight } = frameWeights(c.frames, c.transition, c.easing);
-  const gamma = new Float32Array(c.B * c.T * d);
-  const beta = new Float32Array(c.B * c.T * d);
-  const row = (b: number, k: number) => rows.subarray((b * c.frames.length + k) * 2 * d, (b * c.frames.length + k + 1) * 2 * d);
-  for (let b = 0; b < c.B; b++) {
-    for (let t = 0; t < c.T; t++) {
-      const w = weight[t]!;
-      const r0 = row(b, from[t]!);
-      const r1 = row(b, Math.min(from[t]! + 1, c.frames.length - 1));
-      for (let j = 0; j < d; j++) {
-        gamma[(b * c.T + t) * d + j] = (1 - w) * r0[j]! + w * r1[j]!;
-        beta[(b * c.T + t) * d + j] = (1 - w) * r0[d + j]! + w * r1[d + j]!;
-      }
-    }
-  }
-  // bank entry b * S + k is sample b's row of segment k
-  const bank = { film: (e: number) => ({ gamma: rows.subarray(e * 2 * d, e * 2 * d + d), beta: rows.subarray(e * 2 * d + d, (e + 1) * 2 * d) }) };
-  let start = 0;
-  const sequence: SequenceRecord = {
-    segments: c.frames.map((f, k) => {
-      const s = { action: 0, style: null, start, frames: f, entries: Array.from({ length: c.B }, (_, b) => b * c.frames.length + k) };
-      start += f;
-      return s;
-    }),
-    seams: [], transition: c.transition, easing: c.easing, frames: c.T,
-  };
-  const clock = segmentClock(c.frames, c.transition, c.easing);
-  expect(maxDiff(clock, f32(c.clock, c.T * 3))).toBe(0);
-  return { plan: { batch: c.B, length: c.T, z: f32(c.z, c.B * d), gamma, beta, clock, samples: [], sequence }, bank: bank as unknown as FilmBank };
-}
-
 ort.env.wasm.numThreads = 1;
 
 describe.skipIf(!present)('parity with torch', async () => {
@@ -102,18 +69,15 @@ describe.skipIf(!present)('parity with torch', async () => {
   const decoder = present ? await Decoder.create(ort, new Uint8Array(readFileSync(model)), manifest!) : null;
   const d = manifest?.decoder.latent_dim ?? 0;
 
-  it('has cases, one of them with a clock that restarts (a sequence)', () => {
-    expect(cases.length).toBeGreaterThan(0);
-    expect(cases.some((c) => c.clock)).toBe(true);
+  it('has clip cases of the lengths the page offers, each with one row per sample', () => {
+    expect(cases.map((c) => c.T)).toEqual(expect.arrayContaining([40, 60, 120]));
+    for (const c of cases) expect(Object.keys(c)).not.toContain('clock');
   });
 
   for (const c of cases) {
     it(`${c.name}: B=${c.B} T=${c.T} max abs diff <= 1e-4`, async () => {
-      const batch = {
-        batch: c.B, length: c.T, z: f32(c.z, c.B * d), gamma: f32(c.gamma, c.B * d), beta: f32(c.beta, c.B * d),
-        samples: [], ...(c.clock ? { clock: f32(c.clock, c.T * 3) } : {}),
-      };
-      const { motion } = await decoder!.runPiece(batch); // a clip's start state, no root continuation
+      const batch = { batch: c.B, length: c.T, z: f32(c.z, c.B * d), gamma: f32(c.gamma, c.B * d), beta: f32(c.beta, c.B * d), samples: [] };
+      const motion = await decoder!.run(batch);
       expect(motion.dims).toEqual([c.B, c.T, 147]);
       const max = maxDiff(motion.data, f32(c.motion, c.B * c.T * 147));
       console.log(`parity ${c.name}: max abs diff ${max.toExponential(2)}`);
@@ -121,17 +85,31 @@ describe.skipIf(!present)('parity with torch', async () => {
     });
   }
 
-  it('the state refresh of a three-segment sequence (sequence.json) matches umcvae.state_refresh', async () => {
+  it('a three-segment sequence (sequence.json) through the page\'s decodeSequence: one run, then the seam smoothing', async () => {
     const c = JSON.parse(readFileSync(join(fixtures, 'sequence.json'), 'utf8')) as SequenceCase;
-    expect(c.fraction).toBe(manifest!.state_refresh?.fraction);
-    const { plan, bank } = sequencePlan(c, d);
-    const motion = await decodeRefreshed(decoder!, manifest!, bank, plan, c.fraction);
-    const want = f32(c.motion, c.B * c.T * 147);
-    const max = maxDiff(motion.data, want);
-    console.log(`parity sequence (state refresh): max abs diff ${max.toExponential(2)}`);
-    expect(max).toBeLessThanOrEqual(1e-4);
-    // and it is not the one pass: the refresh changes the frames after the first transition
-    const onePass = await decoder!.run(plan);
-    expect(maxDiff(onePass.data, want)).toBeGreaterThan(1e-3);
+    expect(manifest!.seam_smoothing).toMatchObject(c.seam_smoothing);
+    const S = c.frames.length;
+    const rows = f32(c.rows, c.B * S * 2 * d);
+    const z = f32(c.z, c.B * d);
+    // bank entry b * S + k is sample b's row of segment k
+    const bank = { film: (e: number) => ({ gamma: rows.subarray(e * 2 * d, e * 2 * d + d), beta: rows.subarray(e * 2 * d + d, (e + 1) * 2 * d) }) } as unknown as FilmBank;
+    const C = manifest!.pose.channels;
+    const want = { motion: f32(c.motion, c.B * c.T * C), smoothed: f32(c.smoothed, c.B * c.T * C) };
+    for (let b = 0; b < c.B; b++) {
+      const runs: DecoderBatch[] = [];
+      // the golden's z in place of the seed's latent, sample by sample (each segment's row is a fixed entry)
+      const golden = { run: (batch: DecoderBatch) => (runs.push(batch), decoder!.run({ ...batch, z: z.subarray(b * d, (b + 1) * d) })) };
+      const segments = c.frames.map((frames, k) => ({ action: manifest!.actions[0]!.name, frames, entry: b * S + k }));
+      const req = { action: segments[0]!.action, length: c.T, seed: 1, count: 1, sequence: { segments, transition: c.transition, easing: c.easing } };
+      const one = (v: Float32Array) => v.subarray(b * c.T * C, (b + 1) * c.T * C);
+      const plain = await decodeSequence(golden, { ...manifest!, seam_smoothing: undefined }, bank, req);
+      const smoothed = await decodeSequence(golden, manifest!, bank, req);
+      expect(runs.map((r) => r.length)).toEqual([c.T, c.T]); // one decoder run each
+      const max = [maxDiff(plain.motion.data, one(want.motion)), maxDiff(smoothed.motion.data, one(want.smoothed))];
+      console.log(`parity sequence sample ${b}: max abs diff ${max.map((x) => x.toExponential(2)).join(' (one pass), ')} (seams smoothed)`);
+      expect(Math.max(...max)).toBeLessThanOrEqual(1e-4);
+      // the smoothing changed the seams: the comparison after it is not the one before
+      expect(maxDiff(smoothed.motion.data, one(want.motion))).toBeGreaterThan(1e-3);
+    }
   });
 });

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { GenerationError, type GenerationErrorCode } from '../../../web/generator/errors';
 import { latentFromSeed } from '../../../web/generator/prng';
 import { planBatch, type GenerateRequest } from '../../../web/generator/request';
-import { ease, frameWeights, layout, planSequence, segmentClock, validateSequenceRequest, type SequenceSpec } from '../../../web/generator/schedule';
+import { ease, frameWeights, layout, planSequence, validateSequenceRequest, type SequenceSpec } from '../../../web/generator/schedule';
 import { LATENT, makeBank, makeManifest } from './helpers';
 
 const manifest = makeManifest();
@@ -108,26 +108,7 @@ describe('planSequence', () => {
     expect(b.sequence.seams).toEqual([{ frame: 60, width: 12 }, { frame: 120, width: 12 }]);
     expect(b.sequence.easing).toBe('linear'); // the default
     expect(b.samples[1]!.sequence).toBe(b.sequence);
-    expect(Array.from(b.clock!)).toEqual(Array.from(segmentClock([60, 60, 40], 12, 'linear')));
-  });
-
-  it('segmentClock: each segment\'s own time, blended over the transitions with the schedule\'s weight', () => {
-    const c = segmentClock([60, 60, 40], 12, 'smooth');
-    const row = (t: number) => Array.from(c.subarray(3 * t, 3 * t + 3));
-    const { weight } = frameWeights([60, 60, 40], 12, 'smooth');
-    expect(c.length).toBe(160 * 3);
-    expect(row(0)).toEqual([0, 0, 0]);
-    expect(row(53)).toEqual([53, 53, 0]);
-    // the transition [54, 66): the first segment runs on, the second starts at 0
-    expect(row(54).slice(0, 2)).toEqual([54, 0]);
-    expect(row(65).slice(0, 2)).toEqual([65, 11]);
-    expect(row(60)[2]).toBe(weight[60]);
-    expect(row(66)).toEqual([12, 12, 0]);
-    expect(row(114).slice(0, 2)).toEqual([60, 0]);
-    expect(row(159)).toEqual([45, 45, 0]);
-    // one segment is the clip's clock (t, t, 0); no transition restarts at the seam
-    expect(Array.from(segmentClock([3], 12, 'smooth'))).toEqual([0, 0, 0, 1, 1, 0, 2, 2, 0]);
-    expect(Array.from(segmentClock([2, 2], 0, 'linear'))).toEqual([0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0]);
+    expect(Object.keys(b).sort()).toEqual(['batch', 'beta', 'gamma', 'length', 'samples', 'sequence', 'z']); // no clock: t = 0..T-1
   });
 
   it('a one-segment sequence is the single clip (same z, same bank draw)', () => {

@@ -29,7 +29,6 @@ export const manifest: Manifest = {
     opset: 17,
     inputs: {},
     output: { name: 'motion', dtype: 'float32', shape: ['B', 'T', 147] },
-    state_output: { name: 'state_out', dtype: 'float32', shape: [2, 'B', 4] },
     latent_dim: 4,
     length_range: [16, 200],
   },

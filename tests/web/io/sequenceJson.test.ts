@@ -27,9 +27,8 @@ describe('sequence exports', () => {
     expect(doc.sequence.frames).toBe(7);
     expect(doc.sequence.segments.map((s: any) => [s.action, s.style, s.start, s.end])).toEqual([[manifest.actions[0]!.name, null, 0, 3], [manifest.actions[1]!.name, manifest.styles[0]!.name, 3, 7]]);
     expect(doc.sequence.segments[1].entries[0]).toEqual({ index: 2, clip: manifest.film_bank.entries[2]!.clip });
-    expect(doc.sequence.schedule).toMatchObject({ transition: 12, easing: 'smooth', seams: [{ frame: 3, transition: 3 }], state_refresh: 0 });
-    const refreshed = motionDocument(sequenceMotions(), { ...manifest, state_refresh: { fraction: 0.5 } }) as Record<string, any>;
-    expect(refreshed.sequence.schedule.state_refresh).toBe(0.5);
+    expect(doc.sequence.schedule).toMatchObject({ transition: 12, easing: 'smooth', seams: [{ frame: 3, transition: 3 }] });
+    expect(doc.sequence.schedule).not.toHaveProperty('state_refresh');
     expect(doc.sequence.schedule.seam_smoothing).toBeNull();
     const smoothed = motionDocument(sequenceMotions(), { ...manifest, seam_smoothing: { sigma: 2, half: 12 } }) as Record<string, any>;
     expect(smoothed.sequence.schedule.seam_smoothing).toEqual({ sigma: 2, half: 12 });

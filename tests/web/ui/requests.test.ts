@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { defaultState } from '../../../web/ui/urlState';
 import { filmSpec, REVIEW_SAMPLES, requestsFor } from '../../../web/ui/requests';
-import { validateRequest } from '../../../web/generator/request';
+import { MAX_COUNT, validateRequest } from '../../../web/generator/request';
 import { validateSequenceRequest } from '../../../web/generator/schedule';
 import { makeManifest } from '../generator/helpers';
 
@@ -43,6 +43,11 @@ describe('requestsFor', () => {
     expect(all[0]).toMatchObject({ actions: ['walk', 'run', 'wave_left_hand'], count: 3, film: { kind: 'random' }, style: null });
     validateRequest(manifest, all[0]!);
     expect(requestsFor({ ...base, view: 'review_samples' }, manifest)[0]!.count).toBe(REVIEW_SAMPLES);
+    // more actions than one batch holds: batches of MAX_COUNT in the manifest's order, whatever the actions
+    const many = { ...manifest, actions: Array.from({ length: MAX_COUNT + 3 }, (_, id) => ({ id, name: `a${id}` })) };
+    const batches = requestsFor({ ...base, view: 'review_actions' }, many);
+    expect(batches.map((r) => r.count)).toEqual([MAX_COUNT, 3]);
+    expect(batches.flatMap((r) => r.actions)).toEqual(many.actions.map((a) => a.name));
   });
 
   it('asks for the whole sequence in one request when the state has one', () => {
