@@ -133,7 +133,7 @@ await check('every export holds the whole sequence as one clip and reads back', 
   const ranges = doc.sequence.segments.map((s) => `${s.action}:${s.start}-${s.end}`).join(',');
   assert(ranges === 'walk:0-60,wave-right-hand:60-120,run:120-160', `json segments ${ranges}`);
   assert(doc.sequence.schedule.transition === 12 && typeof doc.sequence.schedule.easing === 'string', 'json schedule');
-  assert(doc.sequence.schedule.state_refresh === 0.5, `json state refresh ${doc.sequence.schedule.state_refresh}`);
+  assert(!('state_refresh' in doc.sequence.schedule), `json state refresh ${doc.sequence.schedule.state_refresh} (one pass on one clock has none)`);
   for (let t = 0; t < T; t++) for (let c = 0; c < C; c++) assert(Math.fround(doc.samples[0].motion[t][c]) === Math.fround(motion.data[t * C + c]), `json value ${t},${c}`);
   const npy = await download('npy');
   const headerLen = npy.bytes.readUInt16LE(8);

@@ -282,6 +282,12 @@ const ERROR_CARDS = [
   ['a missing manifest', 'manifest.json', (r) => r.fulfill({ status: 404, body: 'not found' }), [/missing/i], []],
   ['a manifest that is not JSON', 'manifest.json', (r) => r.fulfill({ status: 200, contentType: 'application/json', body: '{"schema": "umcvae-manifest/1",}' }),
     [/manifest\.json is not valid JSON: .*position \d+/], []],
+  ['a manifest from an older export (a clock block)', 'manifest.json', async (r) => {
+    const res = await r.fetch();
+    const m = JSON.parse(await res.text());
+    m.clock = { restart_every: 48, crossfade: 8, cyclic_actions: ['walk'] };
+    await r.fulfill({ response: res, body: JSON.stringify(m) });
+  }, [/manifest\.json: clock \(the clock restarts\) comes from a model exported by an older version/, /python -m umcvae\.export/], []],
 ];
 for (const [name, file, serve, must, mustNot, screenshot] of ERROR_CARDS) {
   test(`error card: ${name}`, async () => {

@@ -34,6 +34,9 @@ export const EXPLANATION: readonly string[] = [
   'At inference there is no motion to show the teacher, so the (gamma, beta) pairs it produced for the training ' +
     'motions are stored in a FiLM bank. Generating means: pick a bank entry of the action, modulate a random z, ' +
     'decode. Blending two entries (slider A\u2013B) morphs one action or style into another.',
+  'Every clip, and every sequence of actions, is decoded in one pass on one clock, from its first frame to its last: ' +
+    'in a sequence, gamma and beta move frame by frame from one segment\u2019s bank entry to the next over each transition, ' +
+    'the GRU carrying the motion across the seams, which a light low-pass then smooths.',
   'Latent reinforcement adds the unmodulated z once more to the inputs of the last three GRU layers, so the ' +
     'decoder keeps listening to z: different seeds give visibly different motions of the same action.',
 ];
