@@ -24,17 +24,16 @@ export interface TeachFacts {
 }
 
 export function teachFacts(m: Manifest): TeachFacts {
-  // the GRUs' size: the state input's shape [layers, B, hidden] where the graph has one, else the model's config
-  const state = m.decoder.inputs.state?.shape ?? [];
+  // the GRUs' size from the model's config (the graph takes z, gamma and beta only)
   const cfg = (m.model?.config ?? {}) as Record<string, unknown>;
-  const size = (shape: unknown, key: string) => (typeof shape === 'number' ? shape : typeof cfg[key] === 'number' ? (cfg[key] as number) : 0);
+  const size = (key: string) => (typeof cfg[key] === 'number' ? (cfg[key] as number) : 0);
   const v = m.bank_map?.variance;
   return {
     actions: m.actions.map(displayName),
     styles: m.styles.map(displayName),
     latent: m.decoder.latent_dim,
-    gruLayers: size(state[0], 'decoder_gru_layers'),
-    gruHidden: size(state[2], 'decoder_hidden'),
+    gruLayers: size('decoder_gru_layers'),
+    gruHidden: size('decoder_hidden'),
     bankCount: m.film_bank.count,
     joints: m.skeleton.joints.length,
     channels: m.pose.channels,

@@ -53,6 +53,7 @@ export function makeManifest(): Manifest {
     },
     film_bank: { file: 'film_bank.bin', dtype: 'float32', count: entries.length, dim: 2 * LATENT, entries },
     body: { file: 'body.glb' },
+    model: { config: { decoder_gru_layers: 2, decoder_hidden: LATENT } },
     files: {
       'decoder.onnx': { bytes: 10, sha256: sha },
       'film_bank.bin': { bytes: entries.length * 2 * LATENT * 4, sha256: sha },

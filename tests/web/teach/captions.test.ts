@@ -21,7 +21,6 @@ describe('the teaching captions', () => {
     const m = mutable(makeManifest());
     m.actions = m.actions.slice(0, 1);
     m.decoder.latent_dim = 8;
-    delete m.decoder.inputs.state; // a graph without the state input: the sizes come from the config
     m.model = { config: { decoder_gru_layers: 3, decoder_hidden: 16 } };
     m.bank_map = { variance: [0.3, 0.12] };
     const c = captions(teachFacts(m as never));
