@@ -22,10 +22,9 @@ from umcvae import skeleton
 from umcvae.bank_map import with_bank_map, write_bank_map
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
-from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.onnx_feeds import decoder_feeds
-from umcvae.seam_smoothing import SEAM_SMOOTHING
+from umcvae.motion import MOTION_STEPS
 
 DECODER_FILE = "decoder.onnx"
 BANK_FILE = "film_bank.bin"
@@ -176,14 +175,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "entries": [{"action": int(a), "style": int(s), "clip": str(c), "start": int(w)}
                         for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], bank["window_start"])],
         },
-        "foot_lock": {**FOOT_LOCK, "detail": "after decoding, the root moves horizontally so that a planted "
-                      "foot stays put: in each frame pair where a listed joint is below height_m in both frames (and "
-                      "slower than max_speed_ms, null: any speed), the root's step is the one that keeps the slower "
-                      "such foot in place, that correction averaged over smooth_frames frames (umcvae.foot_lock, "
-                      "web/body/footLock.ts)"},
-        "seam_smoothing": {**SEAM_SMOOTHING, "detail": "a sequence's motion, within half frames of each seam, blended "
-                           "with its Gaussian low-pass of sigma frames by a raised cosine, 1 at the seam frame "
-                           "(umcvae.seam_smoothing, web/generator/seamSmoothing.ts)"},
+        "motion_steps": [dict(step) for step in MOTION_STEPS],  # what runs after the decoder (umcvae.motion)
         "body": {"file": body_file, "license": "CC0-1.0", "credit": BODY_CREDIT},
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),

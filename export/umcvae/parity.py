@@ -5,12 +5,15 @@
 Writes little-endian float32 files `<name>.{z,gamma,beta,motion}.f32` for T in {40, 60, 120} and
 B in {1, 8} (z ~ N(0, I), gamma and beta [B, D] from random locomotion entries of the FiLM bank, so
 that the foot lock engages; the graph takes them as per-frame schedules, the row on every frame),
-`<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after umcvae.foot_lock
-with the manifest's settings), and `index.json` listing them; `sequence.json` describes one more
-golden, a three-segment sequence (B = 2) decoded in one pass from its per-frame FiLM schedule and
-smoothed at the seams (umcvae.seam_smoothing): `sequence.{z,rows,motion,smoothed}.f32`. pytest
-checks onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm),
-web/body/footLock.ts and the sequence decode against the same files; rerun after every re-export.
+`<name>.foot_lock_root.f32` (the root translation [B, T, 3] of that motion after the foot lock
+step alone, umcvae.motion.foot_lock, with the manifest's settings), and `index.json` listing them;
+`sequence.json` describes one more golden, a three-segment sequence (B = 2) decoded in one pass from
+its per-frame FiLM schedule and smoothed at the seams (the seam smoothing step alone,
+umcvae.motion.seam_smoothing): `sequence.{z,rows,motion,smoothed}.f32`. `motion_run.json` is the
+end-to-end golden of the motion unit: umcvae.motion.run with every step of the manifest on, applied
+to one clip case's motion and to the sequence's: `motion_run.{clip,sequence}.f32`. pytest checks
+onnxruntime (Python) against them and Vitest checks onnxruntime-web (Node, wasm), each step of
+web/motion/ and its `run` against the same files; rerun after every re-export.
 """
 import argparse
 import json
@@ -23,12 +26,11 @@ from umcvae.cli import command
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.evaluate.dynamics import LOCOMOTION
-from umcvae.evaluate.sequence_ops import schedule
-from umcvae.foot_lock import lock_feet
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.motion import MOTION_STEPS, MotionRequest, run, step_settings
 from umcvae.motion_joints import JointsFromPoses
+from umcvae.schedule import schedule
 from umcvae.skeleton import TRANSLATION_SLICE
-from umcvae.seam_smoothing import SEAM_SMOOTHING, smooth_seams
 
 
 def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: str = "public/models/body.glb",
@@ -60,14 +62,20 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
     joints_fn = JointsFromPoses(body)
     for entry in index:
         entry["decoder_sha256"] = sha256_file(decoder_onnx)
-        # the foot lock's golden (web/body/footLock.ts against umcvae.foot_lock): the locked root
+        # the foot lock's golden (web/motion/footLock.ts against umcvae.motion.foot_lock): the locked root
         motion = np.fromfile(os.path.join(out, entry["motion"]), dtype="<f4").reshape(entry["B"], entry["T"], -1)
-        locked, _ = lock_feet(motion, joints_fn(motion))
+        locked, _ = run(motion, MotionRequest(), only("foot_lock"), joints_fn)
         entry["foot_lock_root"] = file = f"{entry['name']}.foot_lock_root.f32"
         atomic_write_bytes(os.path.join(out, file), locked[..., TRANSLATION_SLICE].astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "index.json"), index)
-    write_sequence_fixture(model.decoder, film[steps].numpy(), out, decoder_onnx, gen)
+    sequence = write_sequence_fixture(model.decoder, film[steps].numpy(), out, decoder_onnx, gen)
+    write_motion_run_fixture(out, index, sequence, joints_fn)
     return index
+
+
+def only(name: str) -> list:
+    """The manifest's motion steps with only the step called `name`: a per-step golden."""
+    return [step_settings(MOTION_STEPS, name)]
 
 
 SEQUENCE = {"frames": [30, 30, 20], "transition": 8, "easing": "linear"}
@@ -76,8 +84,7 @@ SEQUENCE = {"frames": [30, 30, 20], "transition": 8, "easing": "linear"}
 def write_sequence_fixture(decoder, rows_pool: np.ndarray, out: str, decoder_onnx: str, gen: torch.Generator) -> dict:
     """The sequence's golden: z [2, D], each segment's FiLM row [2, 3, 2D] (bank rows), the motion
     [2, T, 147] decoded in one pass from their per-frame schedule (as the page's decoder returns it),
-    and that motion smoothed at the seams (umcvae.seam_smoothing, as the page's decodeSequence
-    returns it)."""
+    and that motion smoothed at the seams (the seam smoothing step alone)."""
     frames, transition, easing = SEQUENCE["frames"], SEQUENCE["transition"], SEQUENCE["easing"]
     dim = rows_pool.shape[1] // 2
     z = torch.randn(2, dim, generator=gen).numpy()
@@ -85,13 +92,32 @@ def write_sequence_fixture(decoder, rows_pool: np.ndarray, out: str, decoder_onn
     film = torch.from_numpy(np.stack([schedule(r, frames, transition, easing) for r in rows]))
     with torch.no_grad():
         motion = decoder(torch.from_numpy(z), film[..., :dim], film[..., dim:], None).numpy()
-    smoothed = smooth_seams(motion, frames)
-    entry = {**SEQUENCE, "B": 2, "T": int(sum(frames)), "seam_smoothing": SEAM_SMOOTHING,
+    smoothed, _ = run(motion, MotionRequest(segments=tuple(frames)), only("seam_smoothing"), None)
+    entry = {**SEQUENCE, "B": 2, "T": int(sum(frames)), "seam_smoothing": only("seam_smoothing")[0],
              "decoder_sha256": sha256_file(decoder_onnx)}
     for key, tensor in (("z", z), ("rows", rows), ("motion", motion), ("smoothed", smoothed)):
         entry[key] = file = f"sequence.{key}.f32"
         atomic_write_bytes(os.path.join(out, file), np.ascontiguousarray(tensor).astype("<f4").tobytes())
     atomic_write_json(os.path.join(out, "sequence.json"), entry)
+    return entry
+
+
+MOTION_RUN_CLIP = "b8_t60"
+
+
+def write_motion_run_fixture(out: str, index: list, sequence: dict, joints_fn) -> dict:
+    """The motion unit's end-to-end golden: umcvae.motion.run with every step the export writes, on
+    the decoded motion of the clip case MOTION_RUN_CLIP and of the sequence (foot lock on)."""
+    load = lambda e: np.fromfile(os.path.join(out, e["motion"]), dtype="<f4").reshape(e["B"], e["T"], -1)  # noqa: E731
+    clip = next(e for e in index if e["name"] == MOTION_RUN_CLIP)
+    entry = {"motion_steps": [dict(step) for step in MOTION_STEPS], "fps": MotionRequest().fps,
+             "decoder_sha256": clip["decoder_sha256"]}
+    for key, case, segments in (("clip", clip, None), ("sequence", sequence, tuple(sequence["frames"]))):
+        motion, _ = run(load(case), MotionRequest(segments=segments), MOTION_STEPS, joints_fn)
+        entry[key] = {"motion": case["motion"], "B": case["B"], "T": case["T"], "segments": segments,
+                      "out": (file := f"motion_run.{key}.f32")}
+        atomic_write_bytes(os.path.join(out, file), motion.astype("<f4").tobytes())
+    atomic_write_json(os.path.join(out, "motion_run.json"), entry)
     return entry
 
 

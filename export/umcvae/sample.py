@@ -11,8 +11,9 @@ distance the root travelled, for the hand actions the swings per second). Left l
 limbs red. The hand actions (waves, raise-ups)
 get a last panel per row with both wrists over every frame (swings per second:
 umcvae.evaluate.dynamics.wrist_swings): a filmstrip's spaced frames alias a 2 Hz wave. The motions
-are decoded as the page decodes them (one pass on one clock t = 0..T-1) and go through its foot
-lock (umcvae.foot_lock) unless --no-foot-lock is given.
+are decoded as the page decodes them (one pass on one clock t = 0..T-1) and go through its motion
+steps (umcvae.motion.run: seam smoothing, foot lock), the foot lock off with
+--no-foot-lock.
 """
 from __future__ import annotations
 
@@ -29,16 +30,6 @@ from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
 from umcvae.train_utils.config import repo_path
-
-
-def joint_positions(poses: np.ndarray, body_path: str) -> np.ndarray:
-    """[..., 147] poses -> [..., 24, 3] joint positions (metres) by the body's forward kinematics."""
-    from umcvae.body import BodyModel
-    body = BodyModel(repo_path(body_path))
-    flat = torch.as_tensor(poses.reshape(-1, poses.shape[-1]), dtype=torch.float32)
-    with torch.no_grad():
-        joints, _ = body(flat, vertex_subset=torch.zeros(1, dtype=torch.int64))
-    return joints.numpy().reshape(poses.shape[:-1] + (24, 3))
 
 
 def generate(model, bank: dict, action: int, n: int, frames: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -136,13 +127,13 @@ def draw_filmstrip(joints: np.ndarray, out: str, title: str, row_labels: list, c
     os.replace(tmp, out)
 
 
-def locked(motion: np.ndarray, body: str, foot_lock: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(motion, joints) with the page's foot lock applied (umcvae.foot_lock), or as decoded."""
-    joints = joint_positions(motion, body)
-    if not foot_lock:
-        return motion, joints
-    from umcvae.foot_lock import lock_feet
-    return lock_feet(motion, joints)
+def page_motion(motion: np.ndarray, body: str, foot_lock: bool, segments=None) -> tuple[np.ndarray, np.ndarray]:
+    """(motion, joints) after the page's motion steps (umcvae.motion.run, the steps the export
+    writes), the foot lock off when foot_lock is False; segments: a sequence's segment lengths."""
+    from umcvae.motion import MOTION_STEPS, MotionRequest, run
+    from umcvae.motion_joints import JointsFromPoses
+    request = MotionRequest(segments=None if segments is None else tuple(segments), foot_lock=foot_lock)
+    return run(motion, request, MOTION_STEPS, JointsFromPoses(repo_path(body)))
 
 
 def render_action(model, bank, action_name: str, n: int, frames: int, seed: int, out: str, body: str,
@@ -152,7 +143,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
         raise ValueError(f"unknown action {action_name!r}; actions: {names}")
     a = names.index(action_name)
     motion, rows = generate(model, bank, a, n, frames, seed)
-    _, joints = locked(motion, body, foot_lock)
+    _, joints = page_motion(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
     hands = "wave" in action_name or "raise" in action_name  # the actions scored by their wrists
     swings = wrist_swings(joints) if hands else None
@@ -182,11 +173,10 @@ def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
 def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, out: str, body: str,
                     foot_lock: bool = True) -> None:
     """n samples of one sequence, each decoded in one pass with the per-frame FiLM schedule
-    (umcvae.evaluate.sequence_ops.schedule: linear transitions of `transition` frames, as the page's
-    default) on one clock, the seams smoothed (umcvae.seam_smoothing), one random bank entry per
-    segment and one z per sample: what the page decodes."""
-    from umcvae.evaluate.sequence_ops import schedule
-    from umcvae.seam_smoothing import smooth_seams
+    (umcvae.schedule: linear transitions of `transition` frames, as the page's default) on one
+    clock, then the page's motion steps (umcvae.motion.run), one random bank entry per segment and
+    one z per sample: what the page decodes."""
+    from umcvae.schedule import schedule
     names = [str(a) for a in bank["action_names"]]
     segments = parse_segments(text, names)
     frames = [f for _, f in segments]
@@ -201,8 +191,7 @@ def render_sequence(model, bank, text: str, n: int, transition: int, seed: int, 
     film = torch.from_numpy(np.stack([schedule(r, frames, transition, "linear") for r in rows]))
     with torch.no_grad():
         motion = model.decoder(z, film[..., :d], film[..., d:], None).numpy()
-    motion = smooth_seams(motion, frames)
-    _, joints = locked(motion, body, foot_lock)
+    _, joints = page_motion(motion, body, foot_lock, frames)
     starts = np.cumsum([0] + frames)
     segment_of = lambda f: segments[int(np.searchsorted(starts, f, side="right")) - 1][0]  # noqa: E731
     labels = [f"sample {i + 1}\nroot moved {np.linalg.norm(joints[i, -1, 0, [0, 2]] - joints[i, 0, 0, [0, 2]]):.2f} m"
@@ -227,7 +216,7 @@ def main(argv=None) -> int:
     p.add_argument("--frames", type=int, default=64)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-foot-lock", dest="foot_lock", action="store_false",
-                   help="the decoder's motion as it is, without the page's foot lock (umcvae.foot_lock)")
+                   help="the page's motion with its foot lock off (umcvae.motion.foot_lock)")
     args = p.parse_args(argv)
     if not (16 <= args.frames <= 200) or args.n < 1:
         p.error("--frames must be in [16, 200] and --n >= 1")

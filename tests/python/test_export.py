@@ -79,9 +79,9 @@ def test_sequence_golden_matches_onnxruntime_and_torch():
     import torch
 
     from umcvae.model import model_from_checkpoint
-    from umcvae.evaluate.sequence_ops import schedule
+    from umcvae.motion.seam_smoothing import smooth_seams
     from umcvae.onnx_feeds import decoder_feeds
-    from umcvae.seam_smoothing import smooth_seams
+    from umcvae.schedule import schedule
     with open(os.path.join(PARITY, "sequence.json")) as f:
         c = json.load(f)
     decoder = os.path.join(MODELS, "decoder.onnx")

@@ -90,7 +90,7 @@ def main(argv=None) -> int:
     present = [n for n in ABLATIONS if os.path.exists(ablation_files(args.ablations, n)[0])]
     missing = [n for n in ABLATIONS if n not in present]
     with open(os.path.join(args.models, "manifest.json")) as f:
-        locked = json.load(f).get("foot_lock") is not None
+        locked = any(step["name"] == "foot_lock" for step in json.load(f).get("motion_steps", []))
     row_names = ("real", "umcvae", *(("umcvae_no_lock",) if locked else ()), *present)
     tasks = [("rep", s, row_names) for s in range(reps)]
     compliance_ckpts = [] if args.quick else [c for c in args.compliance if os.path.exists(c)]

@@ -107,18 +107,19 @@ class TorchGenerator(BankGenerator):
         return out
 
 
-class FootLocked:
-    """A generator whose motions go through the foot lock (umcvae.foot_lock), as the page's do."""
+class PageMotion:
+    """A generator whose motions go through the manifest's motion steps (umcvae.motion.run), as the
+    page's do; foot_lock False: the page with its foot-lock toggle off."""
 
-    def __init__(self, inner, joints_fn, height: float, max_speed: float | None, smooth: int):
-        self.inner, self.joints_fn = inner, joints_fn
-        self.height, self.max_speed, self.smooth = height, max_speed, smooth
+    def __init__(self, inner, joints_fn, steps, fps: float, foot_lock: bool = True):
+        from umcvae.motion import MotionRequest
+        self.inner, self.joints_fn, self.steps = inner, joints_fn, list(steps)
+        self.request = MotionRequest(foot_lock=foot_lock, fps=fps)
 
     def generate(self, actions: np.ndarray, length: int, rng: np.random.Generator) -> np.ndarray:
         return self.generate_joints(actions, length, rng)[0]
 
     def generate_joints(self, actions: np.ndarray, length: int, rng: np.random.Generator):
-        """-> (motion, its joints): the lock runs forward kinematics once; the protocol takes both."""
-        from umcvae.foot_lock import lock_feet
-        motion = self.inner.generate(actions, length, rng)
-        return lock_feet(motion, self.joints_fn(motion), self.height, self.max_speed, self.smooth)
+        """-> (motion, its joints): the steps run forward kinematics once; the protocol takes both."""
+        from umcvae.motion import run
+        return run(self.inner.generate(actions, length, rng), self.request, self.steps, self.joints_fn)

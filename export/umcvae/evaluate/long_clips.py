@@ -10,7 +10,7 @@ writes the table and the figure from a saved result without decoding.
 
 The exported decoder and bank (public/models, what the page runs) decode `n` clips of `frames`
 frames per action (z ~ N(0, I), a random bank entry of the action), one pass on one clock, and the
-manifest's foot lock moves the root as the page's does. Each clip is cut into 64-frame windows
+manifest's motion steps (umcvae.motion.run) make it the page's. Each clip is cut into 64-frame windows
 ([0, 64), [64, 128), ... and the last 64 frames), each re-based to start at the origin facing +Z as
 the training windows do, and scored per window and action: the recognizer's accuracy; the limb
 speed (ankles for locomotion, wrists for the hand actions) and the steps or swings per second over
@@ -218,7 +218,7 @@ def main(argv=None) -> int:
             return 2
     import torch
 
-    from umcvae.evaluate.generators import FootLocked, OnnxGenerator
+    from umcvae.evaluate.generators import OnnxGenerator, PageMotion
     from umcvae.evaluate.recognizer import load_recognizer
     from umcvae.evaluate.root_steps import real_root_steps
     from umcvae.motion_joints import JointsFromPoses
@@ -227,14 +227,14 @@ def main(argv=None) -> int:
     names = [x["name"] for x in gen.manifest["actions"]]
     recognizer, _ = load_recognizer(a.recognizer)
     joints_fn = JointsFromPoses(os.path.join(a.models, gen.manifest["body"]["file"]))
-    lock = gen.manifest.get("foot_lock")
-    page = gen if lock is None else FootLocked(gen, joints_fn, lock["height_m"], lock["max_speed_ms"], lock["smooth_frames"])
+    steps = gen.manifest.get("motion_steps", [])
+    page = PageMotion(gen, joints_fn, steps, gen.manifest["fps"])
     real = real_reference(a.data, names, joints_fn, a.seed + 1)
     actions = np.repeat(np.arange(len(names)), a.n)
     poses = page.generate(actions, a.frames, np.random.default_rng(a.seed))
     result = {"protocol": {"frames": a.frames, "n": a.n, "seed": a.seed, "models": a.models,
                            "decoder_sha256": gen.manifest["files"][gen.manifest["decoder"]["file"]]["sha256"],
-                           "foot_lock": lock is not None},
+                           "motion_steps": [step["name"] for step in steps]},
               "names": names, "train_frames_max": gen.manifest["decoder"].get("train_lengths", [WINDOW, WINDOW])[1],
               "windows": score(poses, actions, names, joints_fn, recognizer, real),
               "path": path_checks(poses, actions, names, real_root_steps(a.data)),

@@ -92,7 +92,7 @@ def evaluate_rep(generator, real: RealData, recognizer, joints_fn, rep: int, len
         dyn = feats_real["test2_dynamics"]
     else:
         labels = real.action[real.train if labels_from == "train" else real.test]
-        if hasattr(generator, "generate_joints"):  # the foot lock has the joints already
+        if hasattr(generator, "generate_joints"):  # the motion steps have the joints already
             joints = generator.generate_joints(labels, length, rng)[1]
         else:
             joints = joints_fn(generator.generate(labels, length, rng))

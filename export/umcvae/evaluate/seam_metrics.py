@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from umcvae.evaluate.sequence_ops import layout, window
+from umcvae.schedule import layout, window
 
 FPS = 20.0
 HAND_JOINTS = (20, 21, 22, 23)  # SMPL's wrists and hands (umcvae.skeleton.SMPL_JOINTS)

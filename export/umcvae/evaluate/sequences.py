@@ -9,7 +9,7 @@ and cross-faded (TEACH's baseline), on the same random 3-segment sequences.
 Every sequence draws its actions (each differing from the previous), segment lengths, one bank
 entry per segment (of its action) and one z, shared by all methods. Rows: the schedule with linear
 (the page's default) transitions decoded in one pass on one clock (t = 0..T-1 over the whole
-sequence) and the seams smoothed (umcvae.seam_smoothing): what the page does; the same without the
+sequence) and the seams smoothed (umcvae.motion.run with the seam smoothing): what the page does; the same without the
 smoothing; eased (smoothstep) transitions; and the baseline: segments decoded alone over their
 frames and the far half of each transition, rotations slerped over the transition (eased), the root
 re-based to continue where the motion so far is, heading included (sequence_ops.crossfade).
@@ -31,8 +31,13 @@ import numpy as np
 
 from umcvae.cli import command
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.seam_smoothing import smooth_seams
-from umcvae.evaluate.sequence_ops import crossfade, layout, pose_rotations, schedule, segment_spans
+from umcvae.evaluate.sequence_ops import crossfade, pose_rotations, segment_spans
+from umcvae.motion import MOTION_STEPS, MotionRequest, run
+from umcvae.schedule import layout, schedule
+
+# the seam smoothing of the manifest's motion steps: the seam measures are of the decoder's and that
+# step's motion (the foot lock moves the root alone)
+SEAM_STEPS = [step for step in MOTION_STEPS if step["name"] == "seam_smoothing"]
 
 # (kind, easing, seams smoothed)
 METHODS = (("schedule", "linear", True), ("schedule", "linear", False), ("schedule", "smooth", True),
@@ -58,10 +63,11 @@ class SequenceDecoder:
     def one_pass(self, z: np.ndarray, rows: np.ndarray, frames, transition: int, easing: str,
                  smooth: bool = True) -> np.ndarray:
         """The sequence decoded in one pass from its per-frame FiLM schedule, on one clock; smooth:
-        the seams blended with the motion's low-pass (umcvae.seam_smoothing), as the page does."""
+        the seams blended with the motion's low-pass (umcvae.motion.run's seam smoothing), as the page does."""
         film = schedule(rows, frames, transition, easing)[None]
-        motion = self.gen.decode(z[None], film, film.shape[1])[0]
-        return smooth_seams(motion, frames) if smooth else motion
+        motion = self.gen.decode(z[None], film, film.shape[1])
+        steps = SEAM_STEPS if smooth else []
+        return run(motion, MotionRequest(segments=tuple(int(f) for f in frames)), steps, None)[0][0]
 
     def alone(self, z: np.ndarray, row: np.ndarray, length: int) -> np.ndarray:
         """One segment as a clip of its own."""

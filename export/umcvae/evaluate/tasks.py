@@ -70,23 +70,28 @@ class Context:
         self._generators = {}
 
     def generator(self, name: str):
-        """"real" -> None; "umcvae" -> the ONNX decoder + bank the page loads, with the manifest's foot
-        lock as the page applies it; "umcvae_no_lock" -> the same decoder alone; else an ablation checkpoint."""
+        """"real" -> None; "umcvae" -> the ONNX decoder + bank the page loads, its motion through the
+        manifest's motion steps as the page's; "umcvae_no_lock" -> the same with the page's foot lock
+        off; else an ablation checkpoint."""
         if name == "real":
             return None
         if name not in self._generators:
-            from umcvae.evaluate.generators import FootLocked, OnnxGenerator, TorchGenerator
-            if name == "umcvae_no_lock":
-                self._generators[name] = OnnxGenerator(self.settings.models, threads=self.settings.threads)
-            elif name == "umcvae":
-                decoder = self.generator("umcvae_no_lock")
-                lock = decoder.manifest.get("foot_lock")
-                self._generators[name] = decoder if lock is None else FootLocked(
-                    decoder, self.joints_fn, lock["height_m"], lock["max_speed_ms"], lock["smooth_frames"])
+            from umcvae.evaluate.generators import PageMotion, TorchGenerator
+            if name in ("umcvae", "umcvae_no_lock"):
+                decoder = self._decoder()
+                self._generators[name] = PageMotion(decoder, self.joints_fn, decoder.manifest.get("motion_steps", []),
+                                                    decoder.manifest["fps"], foot_lock=name == "umcvae")
             else:
                 ckpt, bank = ablation_files(self.settings.ablations, name)
                 self._generators[name] = TorchGenerator(ckpt, bank if os.path.exists(bank) else None)
         return self._generators[name]
+
+    def _decoder(self):
+        """The exported decoder the page runs (one session for both of its rows)."""
+        if "decoder" not in self._generators:
+            from umcvae.evaluate.generators import OnnxGenerator
+            self._generators["decoder"] = OnnxGenerator(self.settings.models, threads=self.settings.threads)
+        return self._generators["decoder"]
 
 
 def ablation_files(folder: str, name: str) -> tuple[str, str]:

@@ -1,5 +1,5 @@
-"""umcvae.evaluate.sequences and its parts: the schedule's placement (the page's), the cross-fade
-baseline's root continuation, the seam measures, and the command end to end on a tiny model."""
+"""umcvae.evaluate.sequences and its parts: the cross-fade baseline's root continuation, the seam
+measures, and the command end to end on a tiny model."""
 import json
 import os
 
@@ -8,23 +8,10 @@ import pytest
 import torch
 
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.evaluate.sequence_ops import crossfade, frame_weights, heading, layout, schedule, segment_spans, to_pose
+from umcvae.evaluate.sequence_ops import crossfade, heading, segment_spans, to_pose
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 torch.set_num_threads(1)
-
-
-def test_schedule_is_the_pages():
-    """The placement web/generator/schedule.ts tests: centred on the seam, clipped to neighbours."""
-    src, w = frame_weights([60, 60, 40], 12, "smooth")
-    assert len(src) == 160
-    assert [src[i] for i in (0, 53, 54, 65, 66, 159)] == [0, 0, 0, 0, 1, 2]
-    assert w[53] == 0 and w[66] == 0 and 0 < w[54] < w[60] < w[65] < 1
-    assert w[54] + w[65] == pytest.approx(1)
-    assert layout([60, 20, 40], 30)[1] == [(60, 20), (80, 20)]
-    rows = np.array([[1.0], [5.0], [3.0]])
-    s = schedule(rows, [60, 60, 40], 12, "linear")
-    assert s[0, 0] == 1 and s[70, 0] == 5 and s[159, 0] == 3 and 1 < s[60, 0] < 5
 
 
 def walker(frames, yaw, speed, height=0.0):

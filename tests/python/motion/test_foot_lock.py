@@ -1,9 +1,9 @@
-"""umcvae.foot_lock: the root follows the planted foot; nothing else of the motion changes."""
+"""umcvae.motion.foot_lock: the root follows the planted foot; nothing else of the motion changes."""
 import numpy as np
 import pytest
 
 from umcvae.evaluate.dynamics import skating_ratio
-from umcvae.foot_lock import FEET, FOOT_LOCK, apply_offsets, foot_lock_offsets, lock_feet
+from umcvae.motion.foot_lock import FEET, FOOT_LOCK, apply_offsets, foot_lock_offsets, lock_feet
 from umcvae.skeleton import POSE_CHANNELS, SMPL_JOINTS, TRANSLATION_SLICE
 
 
@@ -92,10 +92,10 @@ def test_the_manifest_settings_and_bad_shapes():
 
 
 def test_the_committed_golden_is_what_the_lock_gives_now():
-    """tests/fixtures/parity/*.foot_lock_root.f32 (Vitest checks web/body/footLock.ts against them)."""
+    """tests/fixtures/parity/*.foot_lock_root.f32 (Vitest checks web/motion/footLock.ts against them)."""
     import json
     import os
-    repo = os.path.join(os.path.dirname(__file__), "..", "..")
+    repo = os.path.join(os.path.dirname(__file__), "..", "..", "..")
     index = os.path.join(repo, "tests", "fixtures", "parity", "index.json")
     body = os.path.join(repo, "public", "models", "body.glb")
     if not (os.path.exists(index) and os.path.exists(body)):

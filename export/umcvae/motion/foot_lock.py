@@ -1,4 +1,4 @@
-"""Foot lock: the root follows the planted foot (an inference-time step after the decoder).
+"""Foot lock: the root follows the planted foot (a motion step after the decoder).
 
 The decoder's legs step, but nothing ties the root's travel to the foot on the ground, so the stance
 foot slides (docs/experiments.md, "Skating feet and still hands"). This step moves the root
@@ -7,7 +7,7 @@ foot joint is below `height` in both frames and moves slower than `speed` (horiz
 root's horizontal step becomes the one that keeps the slower such foot in place; otherwise the
 decoder's own step is kept. Joint rotations, the root's height and heading are untouched, so the
 limbs move as decoded and the change is a per-frame horizontal offset of the whole body. The page
-runs the same step (web/body/footLock.ts).
+runs the same step (web/motion/footLock.ts).
 """
 from __future__ import annotations
 
@@ -17,26 +17,28 @@ from umcvae.skeleton import SMPL_JOINTS, TRANSLATION_SLICE
 
 FEET = (SMPL_JOINTS.index("left_foot"), SMPL_JOINTS.index("right_foot"))
 FPS = 20.0
-# What the export writes into the manifest and the page applies. A foot below the skating measure's
-# 5 cm counts as planted while it moves slower than 2 m/s: on 480 generations of an earlier model
-# that cost little skating against no speed limit (18.2% against 17.4%; 1 m/s: 21.8%), and without
-# the limit a run's low swing foot, skimming forward in the flight phase, was "planted" and pulled
-# the body back 9-13 cm every stride (python -m umcvae.evaluate.root_steps measures slides back).
-# The root's correction is averaged over 3 frames: exact pinning doubled the root's 99th-percentile
-# acceleration on locomotion (27.7 -> 54 m/s^2, real 10.8); averaged, 29.5, for skating 75% -> 51%
-# of the frames there (exact: 44%, real clips: 23%).
+# What the export writes into the manifest and the page applies: a foot below the skating measure's
+# 5 cm counts as planted while it moves slower than 2 m/s (without a limit a run's low swing foot,
+# skimming forward in the flight phase, counts as planted and pulls the body back every stride;
+# python -m umcvae.evaluate.root_steps measures slides back); the root's correction is averaged over
+# 3 frames (exact pinning jerks the root when the lock switches feet).
 FOOT_LOCK = {"joints": ["left_foot", "right_foot"], "height_m": 0.05, "max_speed_ms": 2.0, "smooth_frames": 3}
+# the manifest's words for it
+DETAIL = ("the root moves horizontally so that a planted foot stays put: in each frame pair where a listed joint is "
+          "below height_m in both frames (and slower than max_speed_ms, null: any speed), the root's step is the one "
+          "that keeps the slower such foot in place, that correction averaged over smooth_frames frames "
+          "(umcvae.motion.foot_lock, web/motion/footLock.ts); the page's toggle turns it off")
 
 
 def foot_lock_offsets(joints: np.ndarray, height: float = 0.05, speed: float = np.inf,
-                      fps: float = FPS, smooth: int = 3) -> np.ndarray:
+                      fps: float = FPS, smooth: int = 3, feet=FEET) -> np.ndarray:
     """joints [N, T, 24, 3] (metres, Y up) -> offsets [N, T, 2]: the X/Z shift of each frame
     (0 at frame 0) that pins the slower planted foot of each frame pair, its per-frame steps
-    averaged over `smooth` frames (odd; 1: exact)."""
+    averaged over `smooth` frames (odd; 1: exact); `feet`: the joints tested for contact."""
     joints = np.asarray(joints, dtype=np.float64)
     if joints.ndim != 4 or joints.shape[2] != len(SMPL_JOINTS) or joints.shape[3] != 3:
         raise ValueError(f"expected joints [N, T, {len(SMPL_JOINTS)}, 3], got {joints.shape}")
-    feet = joints[:, :, FEET]  # [N, T, 2, 3]
+    feet = joints[:, :, list(feet)]  # [N, T, feet, 3]
     step = np.diff(feet[..., [0, 2]], axis=1)  # [N, T-1, 2 feet, 2]
     low = feet[..., 1] < height
     planted = low[:, :-1] & low[:, 1:] & (np.linalg.norm(step, axis=-1) * fps < speed)  # [N, T-1, 2]
@@ -57,9 +59,9 @@ def foot_lock_offsets(joints: np.ndarray, height: float = 0.05, speed: float = n
 
 def lock_feet(motion: np.ndarray, joints: np.ndarray, height: float = FOOT_LOCK["height_m"],
               max_speed: float | None = FOOT_LOCK["max_speed_ms"], smooth: int = FOOT_LOCK["smooth_frames"],
-              fps: float = FPS) -> tuple[np.ndarray, np.ndarray]:
+              fps: float = FPS, feet=FEET) -> tuple[np.ndarray, np.ndarray]:
     """motion [N, T, 147] and its joints [N, T, 24, 3] -> both with the feet locked."""
-    offsets = foot_lock_offsets(joints, height, np.inf if max_speed is None else max_speed, fps, smooth)
+    offsets = foot_lock_offsets(joints, height, np.inf if max_speed is None else max_speed, fps, smooth, feet)
     locked = np.array(joints, dtype=np.float32, copy=True)
     locked[..., 0] += offsets[:, :, None, 0]
     locked[..., 2] += offsets[:, :, None, 1]
@@ -74,3 +76,15 @@ def apply_offsets(motion: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     trans[..., 2] += offsets[..., 1]
     out[..., TRANSLATION_SLICE] = trans
     return out
+
+
+def step(motion: np.ndarray, joints, request, settings: dict, joints_fn):
+    """The motion step (umcvae.motion.run): the root follows the planted foot, unless the request
+    turns the lock off."""
+    if not request.foot_lock:
+        return motion, joints
+    if joints is None:
+        joints = joints_fn(motion)
+    feet = tuple(SMPL_JOINTS.index(name) for name in settings["joints"])
+    return lock_feet(motion, joints, settings["height_m"], settings["max_speed_ms"], settings["smooth_frames"],
+                     request.fps, feet)

@@ -1,27 +1,28 @@
-"""The seam smoothing of a sequence (ours, issue 17): around each seam of a sequence decoded in one
-pass, the pose channels are blended with a Gaussian low-pass of themselves.
+"""The seam smoothing of a sequence (a motion step, ours): around each seam of a sequence decoded in
+one pass, the pose channels are blended with a Gaussian low-pass of themselves.
 
 Decoded in one pass, the decoder moves from one segment's pose to the next's within the transition,
-and the hands whip: the Peak Jerk in the 1-second window of a seam was 2.4x the largest in windows
-inside the segments (2,151 vs 902 m/s^3, the hands' joints holding the peak at 50 of 60 seams, 85%
-of the peaks within 6 frames of the seam; docs/experiments.md "Where the seams' jerk comes from").
+and the hands whip (docs/experiments.md "Where the seams' jerk comes from" measures it).
 Here every channel of the motion (the 24 joints' 6D rotations and the root) is low-passed over time
 by a Gaussian of `sigma` frames, and within `half` frames of a seam the output is
 (1 - w) motion + w low-pass, w = (1 + cos(pi d / half)) / 2 at d frames from the seam frame (1 at
 the seam, 0 at `half`; where two seams' windows overlap the larger w). Frames past the sequence's
 ends are its end frames repeated. The 6D rotations stay rotations where they are read: every reader
 orthonormalises the two columns (umcvae.body.rotation, web/body/rot6d.ts). A transition of 0 frames (a cut) is
-smoothed like any other seam. The page does the same (web/generator/seamSmoothing.ts).
+smoothed like any other seam. The page does the same (web/motion/seamSmoothing.ts).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from umcvae.evaluate.sequence_ops import layout
+from umcvae.schedule import layout
 
-# sigma 2 frames over +-12 frames: the seams' Peak Jerk came down to the segments' own
-# (docs/experiments.md "Where the seams' jerk comes from").
+# the settings the export writes (docs/experiments.md "Where the seams' jerk comes from" chose them)
 SEAM_SMOOTHING = {"sigma": 2.0, "half": 12}
+# the manifest's words for it
+DETAIL = ("a sequence's motion, within half frames of each seam, blended with its Gaussian low-pass of sigma frames "
+          "by a raised cosine, 1 at the seam frame (umcvae.motion.seam_smoothing, web/motion/seamSmoothing.ts); "
+          "a clip is left as it is")
 
 
 def gaussian_kernel(sigma: float) -> np.ndarray:
@@ -66,3 +67,10 @@ def smooth_seams(motion: np.ndarray, frames, sigma: float = SEAM_SMOOTHING["sigm
     low = np.einsum("...tkc,k->...tc", out[..., idx, :], k)
     out[..., at, :] = (1 - w[at])[:, None] * out[..., at, :] + w[at][:, None] * low
     return out.astype(np.float32)
+
+
+def step(motion: np.ndarray, joints, request, settings: dict, joints_fn):
+    """The motion step (umcvae.motion.run): a sequence's seams smoothed; a clip as it is."""
+    if request.segments is None or len(request.segments) < 2:
+        return motion, joints
+    return smooth_seams(motion, request.segments, settings["sigma"], settings["half"]), None

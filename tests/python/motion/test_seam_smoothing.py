@@ -1,4 +1,4 @@
-"""umcvae.seam_smoothing: the low-pass blended in around a sequence's seams only."""
+"""umcvae.motion.seam_smoothing: the low-pass blended in around a sequence's seams only."""
 import json
 import os
 
@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from umcvae.evaluate import seam_metrics as sm
-from umcvae.seam_smoothing import SEAM_SMOOTHING, gaussian_kernel, seam_weights, smooth_seams
+from umcvae.motion.seam_smoothing import SEAM_SMOOTHING, gaussian_kernel, seam_weights, smooth_seams
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 PARITY = os.path.join(ROOT, "tests", "fixtures", "parity")
 
 
@@ -53,12 +53,12 @@ def test_the_frames_must_add_up():
         smooth_seams(np.zeros((1, 60, 3)), [30, 20])
 
 
-def test_the_golden_is_this_function_of_the_refreshed_motion():
-    """sequence.smoothed.f32 (what Vitest checks web/generator/seamSmoothing.ts against) is the
-    committed refreshed motion smoothed with the shipped settings."""
+def test_the_golden_is_this_function_of_the_decoded_motion():
+    """sequence.smoothed.f32 (what Vitest checks web/motion/seamSmoothing.ts against) is the
+    committed motion smoothed with the shipped settings."""
     with open(os.path.join(PARITY, "sequence.json")) as f:
         c = json.load(f)
-    assert c["seam_smoothing"] == SEAM_SMOOTHING
+    assert {k: c["seam_smoothing"][k] for k in SEAM_SMOOTHING} == SEAM_SMOOTHING
     load = lambda name: np.fromfile(os.path.join(PARITY, name), dtype="<f4").reshape(c["B"], c["T"], 147)
     motion, want = load(c["motion"]), load(c["smoothed"])
     assert np.abs(smooth_seams(motion, c["frames"]) - want).max() <= 1e-6
