@@ -5,7 +5,8 @@
  * rejects with a GenerationError.
  */
 import { GenerationError, type GenerationErrorJSON } from './errors';
-import type { FootLockSettings, Manifest } from './manifest';
+import type { Manifest } from './manifest';
+import type { MotionStep } from '../motion/run';
 import type { FromWorker, LoadTimings, ToWorker } from './protocol';
 import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
 import { validateSequenceRequest } from './schedule';
@@ -23,8 +24,8 @@ export interface GeneratedMotions {
   readonly planMs: number;
   /** of which: the decoder's session run */
   readonly runMs: number;
-  /** the foot lock the page applied to the root after decoding (web/body/footLock); absent: none */
-  readonly footLock?: FootLockSettings;
+  /** the motion steps that acted on it after decoding (web/motion/run), in order; absent: none (the decoder's own) */
+  readonly steps?: readonly MotionStep[];
 }
 
 export interface LoadOptions {

@@ -5,8 +5,10 @@
  */
 import { validateBankMap, type BankMapSettings } from './bankMap';
 import { GenerationError } from './errors';
+import { arr, bounded, fail, int, isObject, obj, str } from './manifestFields';
 import { htmlInsteadOf, looksLikeHtml } from './fileCheck';
 import { isPlainFileName } from './modelUrl';
+import { validateMotionSteps, type MotionStep } from '../motion/run';
 
 export interface Labelled {
   readonly id: number;
@@ -63,25 +65,12 @@ export interface Manifest {
   readonly body: { readonly file: string; readonly license?: string; readonly credit?: string };
   /** the bank's entries as points in 2D for the "see inside" view (web/generator/bankMap); absent: no map */
   readonly bank_map?: BankMapSettings;
-  /** the step after decoding that keeps a planted foot in place (web/body/footLock); absent: none */
-  readonly foot_lock?: FootLockSettings;
-  /** a sequence's seams blended with a Gaussian low-pass of the motion (web/generator/seamSmoothing); absent: none */
-  readonly seam_smoothing?: { readonly sigma: number; readonly half: number };
+  /** what runs after the decoder, in order, with its settings (web/motion/run) */
+  readonly motion_steps: readonly MotionStep[];
   readonly model?: { readonly trained?: boolean; readonly [key: string]: unknown };
   readonly data?: { readonly [key: string]: unknown };
   readonly metrics?: unknown;
   readonly files: Readonly<Record<string, FileInfo>>;
-}
-
-export interface FootLockSettings {
-  /** the foot joints tested for contact, by name */
-  readonly joints: readonly string[];
-  /** a joint below this height (m) in both frames of a pair is on the ground */
-  readonly height_m: number;
-  /** ... if it moves slower than this (m/s); null: at any speed */
-  readonly max_speed_ms: number | null;
-  /** the root's correction is averaged over this many frames (odd; 1: exact) */
-  readonly smooth_frames: number;
 }
 
 /** Input names the decoder graph must take (docs/architecture.md): z [B, D], gamma and beta [B, T, D]. */
@@ -89,7 +78,10 @@ export const DECODER_INPUTS = ['z', 'gamma', 'beta'] as const;
 /** The per-frame FiLM schedules: [B, T, latent_dim] each. */
 const SCHEDULES = ['gamma', 'beta'] as const;
 /** What a manifest exported before every clip and sequence decoded on one clock in one pass has. */
-const OLD_BLOCKS = { clock: 'the clock restarts', state_refresh: 'the GRU state refresh' } as const;
+const OLD_BLOCKS = {
+  clock: 'the clock restarts', state_refresh: 'the GRU state refresh',
+  foot_lock: 'a foot lock block, not motion_steps', seam_smoothing: 'a seam smoothing block, not motion_steps',
+} as const;
 /** Decoder inputs of such an export (the clock, the pre-clock length, the GRU state refresh's). */
 export const OLD_DECODER_INPUTS: readonly string[] = ['clock', 'length', 'state', 'state_z', 'pull'];
 /** What a card about an older export says after naming what it found. */
@@ -98,34 +90,6 @@ export const OLDER_EXPORT = 'comes from a model exported by an older version, wh
 /** The card of a manifest from an older export: what it has, and the command that makes a current one. */
 function olderExport(field: string, what: string): never {
   fail(field, `(${what}) ${OLDER_EXPORT}`);
-}
-
-function fail(field: string, why: string): never {
-  throw new GenerationError('manifest-invalid', `manifest.json: ${field} ${why}`);
-}
-
-function isObject(v: unknown): v is Record<string, unknown> {
-  return typeof v === 'object' && v !== null && !Array.isArray(v);
-}
-
-function int(v: unknown, field: string, min = 0): number {
-  if (typeof v !== 'number' || !Number.isInteger(v) || v < min) fail(field, `must be an integer >= ${min}`);
-  return v;
-}
-
-function str(v: unknown, field: string): string {
-  if (typeof v !== 'string' || v.length === 0) fail(field, 'must be a non-empty string');
-  return v;
-}
-
-function arr(v: unknown, field: string): unknown[] {
-  if (!Array.isArray(v)) fail(field, 'must be a list');
-  return v;
-}
-
-function obj(v: unknown, field: string): Record<string, unknown> {
-  if (!isObject(v)) fail(field, 'must be an object');
-  return v;
 }
 
 function labelled(v: unknown, field: string): Labelled[] {
@@ -138,21 +102,12 @@ function labelled(v: unknown, field: string): Labelled[] {
   });
 }
 
-/** A number in [min, max] (a whole one with `whole`); the card names the field, the range and the value. */
-function bounded(v: unknown, field: string, min: number, max: number, whole = false): number {
-  if (typeof v !== 'number' || !Number.isFinite(v) || v < min || v > max || (whole && !Number.isInteger(v))) {
-    fail(field, `must be ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}, got ${JSON.stringify(v) ?? String(v)}`);
-  }
-  return v;
-}
-
 /** The clip lengths the page offers (frames): a decoder's length_range must reach into them. */
 export const PAGE_LENGTHS: readonly [number, number] = [40, 120];
 /** Ranges of the manifest's numbers: beyond them a value is a damaged or hostile manifest. */
 export const LIMITS = {
   fps: [1, 240], restJointM: 10, latentDim: [1, 4096],
   frames: [1, 1200], bankCount: [1, 100_000], fileBytes: [1, 2 ** 31],
-  footHeightM: [0.001, 1], footSpeedMs: [0.01, 100], smoothFrames: [1, 61], seamSigma: [0.1, 10], seamHalf: [1, 60],
 } as const;
 
 /** A manifest file must be a plain file name in the models folder: letters, digits, ".", "_", "-"
@@ -248,29 +203,7 @@ export function validateManifest(json: unknown): Manifest {
   relativeFile(body.file, 'body.file');
   if (m.bank_map !== undefined) relativeFile(obj(m.bank_map, 'bank_map').file, 'bank_map.file');
 
-  if (m.foot_lock !== undefined) {
-    const lock = obj(m.foot_lock, 'foot_lock');
-    const feet = arr(lock.joints, 'foot_lock.joints');
-    if (feet.length === 0) fail('foot_lock.joints', 'must name at least one joint');
-    feet.forEach((j, i) => {
-      if (!joints.includes(str(j, `foot_lock.joints[${i}]`))) fail(`foot_lock.joints[${i}]`, `"${String(j)}" is not a skeleton joint`);
-    });
-    bounded(lock.height_m, 'foot_lock.height_m', ...LIMITS.footHeightM);
-    if (lock.max_speed_ms !== null && (typeof lock.max_speed_ms !== 'number' || !(lock.max_speed_ms > 0))) {
-      fail('foot_lock.max_speed_ms', 'must be a positive number or null');
-    }
-    if (lock.max_speed_ms !== null) bounded(lock.max_speed_ms, 'foot_lock.max_speed_ms', ...LIMITS.footSpeedMs);
-    if (bounded(lock.smooth_frames, 'foot_lock.smooth_frames', ...LIMITS.smoothFrames, true) % 2 !== 1) {
-      fail('foot_lock.smooth_frames', `must be odd, got ${String(lock.smooth_frames)}`);
-    }
-  }
-
-  if (m.seam_smoothing !== undefined) {
-    const s = obj(m.seam_smoothing, 'seam_smoothing');
-    if (typeof s.sigma !== 'number' || !(s.sigma > 0 && s.sigma <= 10)) fail('seam_smoothing.sigma', 'must be a number of frames in (0, 10]');
-    bounded(s.sigma, 'seam_smoothing.sigma', ...LIMITS.seamSigma);
-    bounded(s.half, 'seam_smoothing.half', ...LIMITS.seamHalf, true);
-  }
+  validateMotionSteps(m.motion_steps, joints);
 
   const files = obj(m.files, 'files');
   for (const f of [dec.file, bank.file, body.file] as string[]) {

@@ -15,7 +15,7 @@ import { GenerationError } from './errors';
 import { displayName, type Manifest } from './manifest';
 import { padDirections, padLatent, validatePad, type PadSpec } from './latentPad';
 import { filmStream, latentFromSeed } from './prng';
-import type { SequenceRecord, SequenceSpec } from './schedule';
+import type { SequenceRecord, SequenceSpec } from './sequenceSpec';
 import { slerp } from './slerp';
 
 /** A FiLM source: one bank row, or a random entry of an action (and style) drawn per sample. */

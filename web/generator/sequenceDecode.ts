@@ -1,13 +1,13 @@
 /**
  * Decoding a sequence request: its per-frame schedules (schedule.ts) decoded in ONE decoder run on
- * one clock t = 0..T-1, then smoothed at the seams when the manifest asks for it (seamSmoothing.ts).
+ * one clock t = 0..T-1. The motion steps (the seam smoothing among them) run on the page's side
+ * (web/motion/run).
  */
 import type { FilmBank } from './bank';
 import type { MotionTensor } from './decoder';
 import type { Manifest } from './manifest';
 import type { DecoderBatch, GenerateRequest, SampleInfo } from './request';
 import { planSequence } from './schedule';
-import { smoothSeams } from './seamSmoothing';
 
 export interface SequenceDecoder {
   run(batch: DecoderBatch): Promise<MotionTensor>;
@@ -25,6 +25,5 @@ export async function decodeSequence(decoder: SequenceDecoder, manifest: Manifes
   const batch = planSequence(manifest, bank, req);
   const planMs = performance.now() - t0;
   const motion = await decoder.run(batch);
-  if (manifest.seam_smoothing) smoothSeams(motion, batch.sequence.segments.map((s) => s.frames), manifest.seam_smoothing);
   return { motion, samples: batch.samples, planMs };
 }

@@ -1,6 +1,7 @@
 /**
  * Raw data for researchers: the generated 6D poses and root translation as the page shows them
- * (the decoder's output; the root after the foot lock when it was on, recorded as `foot_lock`),
+ * (the decoder's output after the manifest's motion steps that acted, web/motion/run, recorded as
+ * `motion_steps`; the foot lock's settings also as `foot_lock`, null when its toggle was off),
  * with the manifest's layout description and everything needed to reproduce them.
  *
  *   JSON  (`umcvae-motion/1`): metadata + `samples[i].motion` as [T][147] numbers (float32 values,
@@ -9,6 +10,7 @@
  */
 import type { GeneratedMotions } from '../generator/client';
 import type { Manifest } from '../generator/manifest';
+import { stepSettings } from '../motion/run';
 import { encodeNpyFloat32 } from './npy';
 import { sequenceSection } from './sequenceJson';
 
@@ -69,7 +71,8 @@ export function motionDocument(motions: GeneratedMotions, manifest: Manifest, ex
     pose: manifest.pose,
     skeleton: manifest.skeleton,
     request: motions.request,
-    foot_lock: motions.footLock ?? null,
+    foot_lock: stepSettings(motions.steps ?? [], 'foot_lock') ?? null,
+    motion_steps: motions.steps ?? [],
     model: {
       checkpoint_sha256: typeof model.checkpoint_sha256 === 'string' ? model.checkpoint_sha256 : null,
       decoder_sha256: fileSha(manifest.decoder.file),

@@ -5,9 +5,11 @@
  * seam smoothing's settings); the whole sequence is decoded in one pass on one clock.
  */
 import type { Manifest } from '../generator/manifest';
-import type { SequenceRecord } from '../generator/schedule';
+import type { SequenceRecord } from '../generator/sequenceSpec';
+import { stepSettings } from '../motion/run';
 
 export function sequenceSection(record: SequenceRecord, manifest: Manifest): Record<string, unknown> {
+  const smoothing = stepSettings(manifest.motion_steps, 'seam_smoothing');
   const actionName = (id: number): string => manifest.actions[id]?.name ?? String(id);
   const styleName = (id: number | null): string | null => (id === null ? null : (manifest.styles[id]?.name ?? String(id)));
   return {
@@ -25,7 +27,7 @@ export function sequenceSection(record: SequenceRecord, manifest: Manifest): Rec
       easing: record.easing,
       placement: 'centred on each seam, clipped to both neighbouring segments',
       seams: record.seams.map((s) => ({ frame: s.frame, transition: s.width })),
-      seam_smoothing: manifest.seam_smoothing ? { sigma: manifest.seam_smoothing.sigma, half: manifest.seam_smoothing.half } : null,
+      seam_smoothing: smoothing ? { sigma: smoothing.sigma, half: smoothing.half } : null,
     },
   };
 }

@@ -6,8 +6,9 @@
  */
 import type { GeneratedMotions, MotionGenerator } from '../generator/client';
 import { GenerationError } from '../generator/errors';
-import type { FootLockSettings, Manifest } from '../generator/manifest';
-import { lockFeet, type FootLockSkeleton } from '../body/footLock';
+import type { Manifest } from '../generator/manifest';
+import { run } from '../motion/run';
+import type { MotionBody } from '../motion/step';
 import { GenerationTiming } from '../perf/stages';
 import { FrameHold } from './frameHold';
 import { requestsFor } from '../ui/requests';
@@ -45,16 +46,16 @@ export class Generations {
   private awaiting: GenerationTiming | null = null;
   private readonly hold = new FrameHold();
 
-  /** the manifest's foot lock, applied to each answer before it is shown or downloaded */
-  private readonly lock: { skeleton: FootLockSkeleton; settings: FootLockSettings } | null;
+  /** what the motion steps need of the model (web/motion/run) */
+  private readonly body: MotionBody;
 
   constructor(private readonly o: GenerationOptions) {
     this.schedule = throttle(() => void this.regenerate(), REGENERATE_INTERVAL_MS);
     const m = o.manifest;
-    this.lock = m.foot_lock ? {
-      settings: m.foot_lock,
+    this.body = {
+      fps: m.fps,
       skeleton: { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d },
-    } : null;
+    };
   }
 
   /** No regeneration scheduled or running, and the latest motion is on screen. */
@@ -80,11 +81,14 @@ export class Generations {
       timing.received = performance.now();
       this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
-      const decoded = concatMotions(results);
-      if (!decoded) return;
-      const lock = state.footLock ? this.lock : null;
-      if (lock) lockFeet(decoded.data, decoded.dims, lock.skeleton, lock.settings, manifest.fps);
-      const motions: GeneratedMotions = lock ? { ...decoded, footLock: lock.settings } : decoded;
+      // the one place the page turns the decoder's output into the motion it draws and downloads
+      const moved = results.map((r): GeneratedMotions => {
+        const segments = r.request.sequence ? r.request.sequence.segments.map((s) => s.frames) : null;
+        const steps = run(r, { segments, footLock: state.footLock }, manifest.motion_steps, this.body);
+        return steps.length > 0 ? { ...r, steps } : r;
+      });
+      const motions = concatMotions(moved);
+      if (!motions) return;
       this.shownSeq = id;
       this.current = motions;
       const labels = sampleLabels(manifest, motions);

@@ -3,6 +3,7 @@
  * entries, length range) and the body's shape list, bound two-way to the StateStore.
  */
 import { displayName, type Manifest } from '../generator/manifest';
+import { stepSettings } from '../motion/run';
 import { field, fillSelect, h, iconButton, section, segmented, toggle, type Option, type OptionGroup } from './dom';
 import type { StateStore } from './store';
 import type { FilmSource, Overlay, ShapeSpec, StudioState } from './urlState';
@@ -111,9 +112,9 @@ export class ControlPanel {
       return t.el;
     };
 
-    // the foot lock (web/body/footLock), only where the manifest has one
+    // the foot lock (web/motion/footLock), only where the manifest's motion steps have one
     let footLock: HTMLElement | null = null;
-    if (opts.manifest.foot_lock) {
+    if (stepSettings(opts.manifest.motion_steps, 'foot_lock')) {
       const t = toggle('Foot lock', (on) => set({ footLock: on }));
       t.el.dataset.control = 'foot-lock';
       t.el.title = 'After decoding, move the body so that a planted foot stays put (off: the decoder\'s own root)';

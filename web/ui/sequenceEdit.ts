@@ -3,7 +3,7 @@
  * store compares and clones): add, remove, move, change one segment; and which segment plays at
  * a frame. Limits are the engine's (generator/schedule.ts).
  */
-import { MAX_SEGMENTS, MAX_SEQUENCE_FRAMES, SEGMENT_FRAMES, TRANSITION_FRAMES } from '../generator/schedule';
+import { MAX_SEGMENTS, MAX_SEQUENCE_FRAMES, SEGMENT_FRAMES, TRANSITION_FRAMES } from '../generator/sequenceSpec';
 import { DEFAULT_SEGMENT_FRAMES, type SegmentState, type SequenceState } from './sequenceLink';
 
 export function totalFrames(seq: SequenceState): number {

@@ -20,7 +20,7 @@ import {
   SEGMENT_FRAMES,
   TRANSITION_FRAMES,
   type Easing,
-} from '../generator/schedule';
+} from '../generator/sequenceSpec';
 
 export const DEFAULT_SEGMENT_FRAMES = 60;
 /** Longest `seq` value read (12 long segments fit several times over). */

@@ -9,7 +9,7 @@
  */
 import './timeline.css';
 import { displayName, type Manifest } from '../generator/manifest';
-import { DEFAULT_EASING, DEFAULT_TRANSITION, EASINGS, SEGMENT_FRAMES, TRANSITION_FRAMES, type Easing } from '../generator/schedule';
+import { DEFAULT_EASING, DEFAULT_TRANSITION, EASINGS, SEGMENT_FRAMES, TRANSITION_FRAMES, type Easing } from '../generator/sequenceSpec';
 import type { PlaybackClock } from '../viewer/clock';
 import { h } from './dom';
 import { addSegment, canAdd, moveSegment, removeSegment, segmentAt, setTransition, totalFrames, typeEntry, typeLength, updateSegment, type TypedEdit } from './sequenceEdit';

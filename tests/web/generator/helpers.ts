@@ -29,6 +29,7 @@ export function makeManifest(): Manifest {
   return {
     schema: 'umcvae-manifest/1',
     fps: 20,
+    motion_steps: [],
     actions: [
       { id: 0, name: 'walk', label: 'Walk' },
       { id: 1, name: 'run', label: 'Run' },

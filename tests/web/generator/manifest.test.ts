@@ -14,12 +14,21 @@ function codeOf(fn: () => unknown): string {
   return 'no error';
 }
 
-const footLock = { joints: ['left_hip'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 };
+const footLock = { name: 'foot_lock', joints: ['left_hip'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 };
+const seams = { name: 'seam_smoothing', sigma: 2, half: 12 };
 
 describe('validateManifest', () => {
-  it('accepts a foot lock on skeleton joints', () => {
-    const m = { ...makeManifest(), foot_lock: footLock };
-    expect(validateManifest(JSON.parse(JSON.stringify(m))).foot_lock).toEqual(footLock);
+  it('accepts motion steps in any order, a foot lock on skeleton joints', () => {
+    const m = { ...makeManifest(), motion_steps: [footLock, seams] };
+    expect(validateManifest(JSON.parse(JSON.stringify(m))).motion_steps).toEqual([footLock, seams]);
+  });
+
+  it('sends a manifest with the old foot lock or seam smoothing blocks to re-export', () => {
+    for (const block of ['foot_lock', 'seam_smoothing']) {
+      const m: Record<string, unknown> = { ...makeManifest(), [block]: { sigma: 2, half: 12 } };
+      delete m.motion_steps;
+      expect(() => validateManifest(m)).toThrow(new RegExp(`^manifest\\.json: ${block} \\(.*\\) comes from a model exported by an older version`));
+    }
   });
 
   it('accepts a well-formed manifest', () => {
@@ -39,8 +48,8 @@ describe('validateManifest', () => {
     ['an input the page does not feed', (m) => (m.decoder.inputs.speed = { dtype: 'float32', shape: [1] }), /decoder\.inputs must be z, gamma, beta only, got also speed$/],
     ['FiLM rows, not schedules', (m) => (m.decoder.inputs.gamma.shape = ['B', 4]), /decoder\.inputs\.gamma\.shape \(one row per sample, not a per-frame schedule\) comes from a model exported by an older version/],
     ['a schedule of another rank', (m) => (m.decoder.inputs.beta.shape = ['B', 'T', 4, 1]), /decoder\.inputs\.beta\.shape must be \["B", "T", latent_dim\] \(a per-frame schedule\), got \["B","T",4,1\]/],
-    ['seam smoothing without a sigma', (m) => (m.seam_smoothing = { half: 12 }), /seam_smoothing\.sigma must be a number of frames in \(0, 10\]/],
-    ['seam smoothing half not whole', (m) => (m.seam_smoothing = { sigma: 2, half: 1.5 }), /seam_smoothing\.half/],
+    ['seam smoothing without a sigma', (m) => (m.motion_steps = [{ name: 'seam_smoothing', half: 12 }]), /motion_steps\[0\]\.sigma must be a number of frames in \(0, 10\]/],
+    ['seam smoothing half not whole', (m) => (m.motion_steps = [{ ...seams, half: 1.5 }]), /motion_steps\[0\]\.half/],
     ['entry count', (m) => m.film_bank.entries.pop(), /film_bank\.entries/],
     ['entry action out of range', (m) => (m.film_bank.entries[0].action = 9), /entries\[0\]\.action/],
     ['bank dim', (m) => (m.film_bank.dim = 7), /film_bank\.dim/],
@@ -56,14 +65,17 @@ describe('validateManifest', () => {
     ['fps out of range', (m) => (m.fps = 1e300), /fps must be a number from 1 to 240, got 1e\+300/],
     ['latent dim out of range', (m) => (m.decoder.latent_dim = 1e6), /decoder\.latent_dim must be a whole number from 1 to 4096/],
     ['rest joint far away', (m) => (m.skeleton.rest_joints_m[0] = [0, 1e9, 0]), /skeleton\.rest_joints_m\[0\] must be 3 numbers from -10 to 10/],
-    ['foot lock smoothing of a billion frames', (m) => (m.foot_lock = { ...footLock, smooth_frames: 1_000_000_001 }), /foot_lock\.smooth_frames must be a whole number from 1 to 61, got 1000000001/],
-    ['foot lock height of a kilometre', (m) => (m.foot_lock = { ...footLock, height_m: 1000 }), /foot_lock\.height_m must be a number from 0.001 to 1/],
-    ['seam smoothing over a whole sequence', (m) => (m.seam_smoothing = { sigma: 2, half: 1e300 }), /seam_smoothing\.half must be a whole number from 1 to 60, got 1e\+300/],
+    ['foot lock smoothing of a billion frames', (m) => (m.motion_steps = [seams, { ...footLock, smooth_frames: 1_000_000_001 }]), /motion_steps\[1\]\.smooth_frames must be a whole number from 1 to 61, got 1000000001/],
+    ['foot lock height of a kilometre', (m) => (m.motion_steps = [seams, { ...footLock, height_m: 1000 }]), /motion_steps\[1\]\.height_m must be a number from 0.001 to 1/],
+    ['seam smoothing over a whole sequence', (m) => (m.motion_steps = [{ ...seams, half: 1e300 }]), /motion_steps\[0\]\.half must be a whole number from 1 to 60, got 1e\+300/],
     ['a file of terabytes', (m) => (m.files['decoder.onnx'].bytes = 2 ** 45), /files\["decoder\.onnx"\]\.bytes must be a whole number from 1 to 2147483648/],
-    ['foot lock on an unknown joint', (m) => (m.foot_lock = { ...footLock, joints: ['left_toe'] }), /foot_lock\.joints\[0\] "left_toe" is not a skeleton joint/],
-    ['foot lock height', (m) => (m.foot_lock = { ...footLock, height_m: -1 }), /foot_lock\.height_m/],
-    ['foot lock speed', (m) => (m.foot_lock = { ...footLock, max_speed_ms: 'fast' }), /foot_lock\.max_speed_ms must be a positive number or null/],
-    ['foot lock smoothing', (m) => (m.foot_lock = { ...footLock, smooth_frames: 2 }), /foot_lock\.smooth_frames must be odd/],
+    ['foot lock on an unknown joint', (m) => (m.motion_steps = [seams, { ...footLock, joints: ['left_toe'] }]), /motion_steps\[1\]\.joints\[0\] "left_toe" is not a skeleton joint/],
+    ['foot lock height', (m) => (m.motion_steps = [seams, { ...footLock, height_m: -1 }]), /motion_steps\[1\]\.height_m/],
+    ['foot lock speed', (m) => (m.motion_steps = [seams, { ...footLock, max_speed_ms: 'fast' }]), /motion_steps\[1\]\.max_speed_ms must be a positive number or null/],
+    ['foot lock smoothing', (m) => (m.motion_steps = [seams, { ...footLock, smooth_frames: 2 }]), /motion_steps\[1\]\.smooth_frames must be odd/],
+    ['no motion steps', (m) => delete m.motion_steps, /motion_steps must be a list/],
+    ['a step the page does not run', (m) => (m.motion_steps = [{ name: 'grounding' }]), /motion_steps\[0\]\.name "grounding" is not a motion step this page runs \(seam_smoothing, foot_lock\)/],
+    ['a step listed twice', (m) => (m.motion_steps = [seams, seams]), /motion_steps\[1\]\.name "seam_smoothing" is listed twice/],
   ];
   for (const [name, mutate, re] of breakers) {
     it(`rejects: ${name}`, () => {

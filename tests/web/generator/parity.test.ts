@@ -16,6 +16,7 @@ import { decodeFloat32LE } from '../../../web/generator/float16';
 import { validateManifest } from '../../../web/generator/manifest';
 import type { DecoderBatch } from '../../../web/generator/request';
 import { decodeSequence } from '../../../web/generator/sequenceDecode';
+import { run, stepSettings } from '../../../web/motion/run';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
 const dir = process.env.UMCVAE_MODELS_DIR ?? 'public/models';
@@ -85,9 +86,10 @@ describe.skipIf(!present)('parity with torch', async () => {
     });
   }
 
-  it('a three-segment sequence (sequence.json) through the page\'s decodeSequence: one run, then the seam smoothing', async () => {
+  it('a three-segment sequence (sequence.json) through the page\'s decodeSequence: one run, then the seam smoothing step', async () => {
     const c = JSON.parse(readFileSync(join(fixtures, 'sequence.json'), 'utf8')) as SequenceCase;
-    expect(manifest!.seam_smoothing).toMatchObject(c.seam_smoothing);
+    const smoothing = stepSettings(manifest!.motion_steps, 'seam_smoothing')!;
+    expect(smoothing).toMatchObject(c.seam_smoothing);
     const S = c.frames.length;
     const rows = f32(c.rows, c.B * S * 2 * d);
     const z = f32(c.z, c.B * d);
@@ -102,9 +104,10 @@ describe.skipIf(!present)('parity with torch', async () => {
       const segments = c.frames.map((frames, k) => ({ action: manifest!.actions[0]!.name, frames, entry: b * S + k }));
       const req = { action: segments[0]!.action, length: c.T, seed: 1, count: 1, sequence: { segments, transition: c.transition, easing: c.easing } };
       const one = (v: Float32Array) => v.subarray(b * c.T * C, (b + 1) * c.T * C);
-      const plain = await decodeSequence(golden, { ...manifest!, seam_smoothing: undefined }, bank, req);
-      const smoothed = await decodeSequence(golden, manifest!, bank, req);
-      expect(runs.map((r) => r.length)).toEqual([c.T, c.T]); // one decoder run each
+      const plain = await decodeSequence(golden, manifest!, bank, req);
+      expect(runs.map((r) => r.length)).toEqual([c.T]); // one decoder run
+      const smoothed = { motion: { dims: plain.motion.dims, data: plain.motion.data.slice() } };
+      run(smoothed.motion, { segments: c.frames, footLock: false }, [smoothing], { skeleton: { joints: [], parents: [], restJoints: [], rot6d: 'columns' }, fps: manifest!.fps });
       const max = [maxDiff(plain.motion.data, one(want.motion)), maxDiff(smoothed.motion.data, one(want.smoothed))];
       console.log(`parity sequence sample ${b}: max abs diff ${max.map((x) => x.toExponential(2)).join(' (one pass), ')} (seams smoothed)`);
       expect(Math.max(...max)).toBeLessThanOrEqual(1e-4);

@@ -2,7 +2,8 @@ import { describe, expect, it } from 'vitest';
 import { GenerationError, type GenerationErrorCode } from '../../../web/generator/errors';
 import { latentFromSeed } from '../../../web/generator/prng';
 import { planBatch, type GenerateRequest } from '../../../web/generator/request';
-import { ease, frameWeights, layout, planSequence, validateSequenceRequest, type SequenceSpec } from '../../../web/generator/schedule';
+import { planSequence, validateSequenceRequest } from '../../../web/generator/schedule';
+import { ease, frameWeights, layout, type SequenceSpec } from '../../../web/generator/sequenceSpec';
 import { LATENT, makeBank, makeManifest } from './helpers';
 
 const manifest = makeManifest();

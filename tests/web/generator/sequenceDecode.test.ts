@@ -12,6 +12,7 @@ import { FilmBank } from '../../../web/generator/bank';
 import { Decoder, type MotionTensor } from '../../../web/generator/decoder';
 import { validateManifest } from '../../../web/generator/manifest';
 import { planBatch, type DecoderBatch } from '../../../web/generator/request';
+import { planSequence } from '../../../web/generator/schedule';
 import { decodeSequence } from '../../../web/generator/sequenceDecode';
 import { LATENT, makeBank, makeManifest } from './helpers';
 
@@ -45,14 +46,12 @@ describe.skipIf(!present)('sequence decoding (onnxruntime-web in Node)', async (
     expect(worst).toBeLessThan(1e-5);
   });
 
-  it.skipIf(!manifest?.seam_smoothing)('smooths the seams of what it returns with the manifest\'s settings', async () => {
+  it('returns the decoder\'s own motion: the seam smoothing is a motion step (web/motion/run) on the page\'s side', async () => {
     const req = { action: 'walk', length: 120, seed: 5, count: 1, sequence: { segments: [{ action: 'walk', frames: 60 }, { action: 'wave-both-hands', frames: 60 }], transition: 12 } };
-    const smoothed = await decodeSequence(decoder, manifest, bank, req);
-    const plain = await decodeSequence(decoder, { ...manifest, seam_smoothing: undefined }, bank, req);
-    const differs = (t: number) => { let m = 0; for (let c = 0; c < C; c++) m = Math.max(m, Math.abs(smoothed.motion.data[t * C + c]! - plain.motion.data[t * C + c]!)); return m; };
-    expect(differs(60)).toBeGreaterThan(1e-4);
-    expect(differs(20)).toBe(0);
-    expect(differs(100)).toBe(0);
+    const seq = await decodeSequence(decoder, manifest, bank, req);
+    const direct = await decoder.run(planSequence(manifest, bank, req));
+    expect(direct.dims).toEqual(seq.motion.dims);
+    expect(Array.from(seq.motion.data).every((v, i) => v === direct.data[i])).toBe(true);
   });
 });
 

@@ -8,6 +8,7 @@ const SHA = (c: string): string => c.repeat(64);
 export const manifest: Manifest = {
   schema: 'umcvae-manifest/1',
   fps: 20,
+  motion_steps: [],
   actions: [
     { id: 0, name: 'walk', label: 'Walk' },
     { id: 1, name: 'run', label: 'Run' },

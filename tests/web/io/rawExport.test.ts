@@ -35,10 +35,13 @@ describe('rawExport', () => {
     // one frame per line
     expect(text.split('\n').filter((l) => l.trim().startsWith('[')).length).toBeGreaterThanOrEqual(10);
     expect(motionDocument(motions, manifest)).not.toHaveProperty('share_url');
-    // the decoder's own root: no foot lock recorded; a locked one records the settings it used
+    // the decoder's own motion: no step recorded; a locked one records the steps and settings it used
     expect(doc.foot_lock).toBeNull();
-    const footLock = { joints: ['left_foot', 'right_foot'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 };
-    expect(motionDocument({ ...motions, footLock }, manifest).foot_lock).toEqual(footLock);
+    expect(doc.motion_steps).toEqual([]);
+    const footLock = { name: 'foot_lock', joints: ['left_foot', 'right_foot'], height_m: 0.05, max_speed_ms: null, smooth_frames: 3 } as const;
+    const locked = motionDocument({ ...motions, steps: [footLock] }, manifest) as Record<string, any>;
+    expect(locked.foot_lock).toEqual(footLock);
+    expect(locked.motion_steps).toEqual([footLock]);
   });
 
   it('.npy holds [count, T, 147] float32 in C order', () => {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import type { SequenceRecord } from '../../../web/generator/schedule';
+import type { SequenceRecord } from '../../../web/generator/sequenceSpec';
 import { buildExport } from '../../../web/io/exports';
 import { motionDocument } from '../../../web/io/rawExport';
 import { generated, manifest } from './fixtureManifest';
@@ -30,7 +30,7 @@ describe('sequence exports', () => {
     expect(doc.sequence.schedule).toMatchObject({ transition: 12, easing: 'smooth', seams: [{ frame: 3, transition: 3 }] });
     expect(doc.sequence.schedule).not.toHaveProperty('state_refresh');
     expect(doc.sequence.schedule.seam_smoothing).toBeNull();
-    const smoothed = motionDocument(sequenceMotions(), { ...manifest, seam_smoothing: { sigma: 2, half: 12 } }) as Record<string, any>;
+    const smoothed = motionDocument(sequenceMotions(), { ...manifest, motion_steps: [{ name: 'seam_smoothing', sigma: 2, half: 12 }] }) as Record<string, any>;
     expect(smoothed.sequence.schedule.seam_smoothing).toEqual({ sigma: 2, half: 12 });
     expect(doc.samples.map((s: any) => s.sequence_entries)).toEqual([[0, 2], [1, 2]]);
     expect(doc.samples[0].motion.length).toBe(7); // the whole sequence as one clip

@@ -1,5 +1,5 @@
 /** Random valid sequences and the invariants of a parsed one, shared by the link tests. */
-import { EASINGS, MAX_SEGMENTS, MAX_SEQUENCE_FRAMES } from '../../../web/generator/schedule';
+import { EASINGS, MAX_SEGMENTS, MAX_SEQUENCE_FRAMES } from '../../../web/generator/sequenceSpec';
 import type { SequenceLinkContext, SequenceState } from '../../../web/ui/sequenceLink';
 
 export function randomSequence(rand: () => number, ctx: SequenceLinkContext): SequenceState {

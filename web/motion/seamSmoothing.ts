@@ -1,17 +1,35 @@
 /**
- * The seam smoothing of a sequence decoded in one pass (mirror of export/umcvae/seam_smoothing.py):
+ * The seam smoothing of a sequence decoded in one pass, a motion step after the decoder (mirror of
+ * export/umcvae/motion/seam_smoothing.py; web/motion/run.ts applies it to sequences, a clip has no seam):
  * within `half` frames of each seam every pose channel is blended with a Gaussian low-pass of itself
  * (sigma frames), the low-pass's weight a raised cosine, 1 at the seam frame and 0 at `half` (the
  * larger where two seams' windows overlap); frames past the ends repeat the end frames. Without it
- * the hands whip through the transition: the seams' Peak Jerk was 2.4x the segments' own
- * (docs/experiments.md "Where the seams' jerk comes from").
+ * the hands whip through the transition (docs/experiments.md "Where the seams' jerk comes from"
+ * measures it).
  */
-import type { MotionTensor } from './decoder';
-import { layout } from './schedule';
+import type { MotionTensor } from '../generator/decoder';
+import { bounded, fail } from '../generator/manifestFields';
+import { layout } from '../generator/sequenceSpec';
+import type { MotionStepModule } from './step';
 
 export interface SeamSmoothing {
   readonly sigma: number;
   readonly half: number;
+}
+
+export interface SeamSmoothingSettings extends SeamSmoothing {
+  readonly name: 'seam_smoothing';
+}
+
+/** Ranges of the settings (frames): beyond them a value is a damaged or hostile manifest. */
+export const LIMITS = { sigma: [0.1, 10], half: [1, 60] } as const;
+
+/** The manifest's settings of the step (`field` names it in the card). */
+export function seamSmoothingSettings(s: Record<string, unknown>, field: string): SeamSmoothingSettings {
+  if (typeof s.sigma !== 'number' || !(s.sigma > 0 && s.sigma <= 10)) fail(`${field}.sigma`, 'must be a number of frames in (0, 10]');
+  bounded(s.sigma, `${field}.sigma`, ...LIMITS.sigma);
+  bounded(s.half, `${field}.half`, ...LIMITS.half, true);
+  return s as unknown as SeamSmoothingSettings;
 }
 
 export function gaussianKernel(sigma: number): Float64Array {
@@ -62,3 +80,14 @@ export function smoothSeams(motion: MotionTensor, frames: readonly number[], p: 
     }
   }
 }
+
+/** The motion step: a sequence's seams smoothed; a clip has none. */
+export const seamSmoothing: MotionStepModule<SeamSmoothingSettings> = {
+  name: 'seam_smoothing',
+  settings: (s, field) => seamSmoothingSettings(s, field),
+  apply(motion, request, settings) {
+    if (!request.segments || request.segments.length < 2) return false;
+    smoothSeams(motion, request.segments, settings);
+    return true;
+  },
+};

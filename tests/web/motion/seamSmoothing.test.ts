@@ -1,13 +1,13 @@
 /**
- * web/generator/seamSmoothing.ts: the low-pass blended in around the seams only, and the same
- * numbers as export/umcvae/seam_smoothing.py on the committed golden (sequence.smoothed.f32, the
- * refreshed motion of sequence.json smoothed with the shipped settings).
+ * web/motion/seamSmoothing.ts: the low-pass blended in around the seams only, and the same
+ * numbers as export/umcvae/motion/seam_smoothing.py on the committed golden (sequence.smoothed.f32,
+ * the decoded motion of sequence.json smoothed with the shipped settings).
  */
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { decodeFloat32LE } from '../../../web/generator/float16';
-import { gaussianKernel, seamWeights, smoothSeams } from '../../../web/generator/seamSmoothing';
+import { gaussianKernel, seamWeights, smoothSeams } from '../../../web/motion/seamSmoothing';
 
 const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
 const SETTINGS = { sigma: 2, half: 12 };
@@ -53,7 +53,7 @@ describe('seam smoothing', () => {
     expect(() => smoothSeams({ dims: [1, T, C], data }, [50, 40], SETTINGS)).toThrow(/do not match/);
   });
 
-  it.skipIf(!existsSync(join(fixtures, 'sequence.json')))('gives umcvae.seam_smoothing\'s numbers on the golden (max diff <= 1e-5)', () => {
+  it.skipIf(!existsSync(join(fixtures, 'sequence.json')))('gives umcvae.motion.seam_smoothing\'s numbers on the golden (max diff <= 1e-5)', () => {
     const c = JSON.parse(readFileSync(join(fixtures, 'sequence.json'), 'utf8')) as { B: number; T: number; frames: number[]; motion: string; smoothed: string; seam_smoothing: { sigma: number; half: number } };
     const n = c.B * c.T * 147;
     const read = (f: string) => decodeFloat32LE(new Uint8Array(readFileSync(join(fixtures, f))), n);

@@ -1,6 +1,7 @@
 /**
- * Foot lock: the root follows the planted foot, a step after the decoder (mirror of
- * export/umcvae/foot_lock.py, which the evaluation runs on the same settings from the manifest).
+ * Foot lock: the root follows the planted foot, a motion step after the decoder (mirror of
+ * export/umcvae/motion/foot_lock.py, which the evaluation runs on the same settings from the
+ * manifest's motion_steps; web/motion/run.ts applies it, unless the page's toggle is off).
  *
  * In each frame pair where a foot joint is below the height in both frames (and slower than the
  * speed limit, if any), the root's horizontal step becomes the one that keeps the slower such
@@ -8,17 +9,45 @@
  * foot to the other does not jerk the root. Rotations, the root's height and heading stay as
  * decoded: the whole body moves by a per-frame horizontal offset.
  */
-import type { FootLockSettings } from '../generator/manifest';
-import { forwardKinematics } from './kinematics';
-import { poseRotations } from './rot6d';
+import { forwardKinematics } from '../body/kinematics';
+import { poseRotations } from '../body/rot6d';
+import { arr, bounded, fail, str } from '../generator/manifestFields';
+import type { MotionBody, MotionStepModule } from './step';
 
-export interface FootLockSkeleton {
+export interface FootLockSettings {
+  readonly name: 'foot_lock';
+  /** the foot joints tested for contact, by name */
   readonly joints: readonly string[];
-  readonly parents: readonly number[];
-  /** [J*3] rest joint positions, metres */
-  readonly restJoints: ArrayLike<number>;
-  readonly rot6d: 'columns' | 'rows';
+  /** a joint below this height (m) in both frames of a pair is on the ground */
+  readonly height_m: number;
+  /** ... if it moves slower than this (m/s); null: at any speed */
+  readonly max_speed_ms: number | null;
+  /** the root's correction is averaged over this many frames (odd; 1: exact) */
+  readonly smooth_frames: number;
 }
+
+/** Ranges of the settings: beyond them a value is a damaged or hostile manifest. */
+export const LIMITS = { heightM: [0.001, 1], speedMs: [0.01, 100], smoothFrames: [1, 61] } as const;
+
+/** The manifest's settings of the step (`field` names it in the card), checked against the skeleton's joints. */
+export function footLockSettings(s: Record<string, unknown>, field: string, skeletonJoints: readonly unknown[]): FootLockSettings {
+  const feet = arr(s.joints, `${field}.joints`);
+  if (feet.length === 0) fail(`${field}.joints`, 'must name at least one joint');
+  feet.forEach((j, i) => {
+    if (!skeletonJoints.includes(str(j, `${field}.joints[${i}]`))) fail(`${field}.joints[${i}]`, `"${String(j)}" is not a skeleton joint`);
+  });
+  bounded(s.height_m, `${field}.height_m`, ...LIMITS.heightM);
+  if (s.max_speed_ms !== null && (typeof s.max_speed_ms !== 'number' || !(s.max_speed_ms > 0))) {
+    fail(`${field}.max_speed_ms`, 'must be a positive number or null');
+  }
+  if (s.max_speed_ms !== null) bounded(s.max_speed_ms, `${field}.max_speed_ms`, ...LIMITS.speedMs);
+  if (bounded(s.smooth_frames, `${field}.smooth_frames`, ...LIMITS.smoothFrames, true) % 2 !== 1) {
+    fail(`${field}.smooth_frames`, `must be odd, got ${String(s.smooth_frames)}`);
+  }
+  return s as unknown as FootLockSettings;
+}
+
+export type FootLockSkeleton = MotionBody['skeleton'];
 
 /** [T*J*3] joint positions of one sample's frames (root translation added). */
 function jointPositions(data: Float32Array, offset: number, frames: number, channels: number, sk: FootLockSkeleton): Float64Array {
@@ -47,7 +76,7 @@ function jointPositions(data: Float32Array, offset: number, frames: number, chan
 
 /**
  * The X/Z offset of every frame ([T*2], 0 at frame 0) that pins the slower planted foot,
- * from joint positions [T*J*3]; the same numbers as umcvae.foot_lock.foot_lock_offsets.
+ * from joint positions [T*J*3]; the same numbers as umcvae.motion.foot_lock.foot_lock_offsets.
  */
 export function footLockOffsets(positions: Float64Array, frames: number, jointCount: number, feet: readonly number[],
   settings: Pick<FootLockSettings, 'height_m' | 'max_speed_ms' | 'smooth_frames'>, fps: number): Float64Array {
@@ -100,7 +129,7 @@ export function footLockOffsets(positions: Float64Array, frames: number, jointCo
  * returns the largest offset in metres (for the status line and tests).
  */
 export function lockFeet(data: Float32Array, dims: readonly [number, number, number], sk: FootLockSkeleton,
-  settings: FootLockSettings, fps: number): number {
+  settings: Omit<FootLockSettings, 'name'>, fps: number): number {
   const [count, frames, channels] = dims;
   const J = sk.parents.length;
   const feet = settings.joints.map((name) => {
@@ -121,3 +150,14 @@ export function lockFeet(data: Float32Array, dims: readonly [number, number, num
   }
   return largest;
 }
+
+/** The motion step: the root follows the planted foot while the page's toggle is on. */
+export const footLock: MotionStepModule<FootLockSettings> = {
+  name: 'foot_lock',
+  settings: footLockSettings,
+  apply(motion, request, settings, body) {
+    if (!request.footLock) return false;
+    lockFeet(motion.data, motion.dims, body.skeleton, settings, body.fps);
+    return true;
+  },
+};

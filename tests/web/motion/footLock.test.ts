@@ -1,12 +1,13 @@
 /**
- * The foot lock (web/body/footLock.ts): the same root as umcvae.foot_lock on the decoder's parity
+ * The foot lock (web/motion/footLock.ts): the same root as umcvae.motion.foot_lock on the decoder's parity
  * goldens (tests/fixtures/parity, written by `python -m umcvae.parity`), and what it does on a
  * gliding foot.
  */
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { footLockOffsets, lockFeet } from '../../../web/body/footLock';
+import { footLockOffsets, lockFeet } from '../../../web/motion/footLock';
+import { stepSettings } from '../../../web/motion/run';
 import { decodeFloat32LE } from '../../../web/generator/float16';
 import { validateManifest } from '../../../web/generator/manifest';
 
@@ -19,13 +20,13 @@ function f32(file: string): Float32Array {
   return decodeFloat32LE(new Uint8Array(bytes), bytes.byteLength / 4);
 }
 
-describe.skipIf(!present)('foot lock parity with umcvae.foot_lock', () => {
+describe.skipIf(!present)('foot lock parity with umcvae.motion.foot_lock', () => {
   const manifest = present ? validateManifest(JSON.parse(readFileSync(manifestPath, 'utf8'))) : null;
   const cases = present ? (JSON.parse(readFileSync(join(fixtures, 'index.json'), 'utf8')) as
     { name: string; B: number; T: number; motion: string; foot_lock_root: string }[]) : [];
 
   it('the committed manifest has a foot lock', () => {
-    expect(manifest?.foot_lock?.joints).toEqual(['left_foot', 'right_foot']);
+    expect(stepSettings(manifest!.motion_steps, 'foot_lock')?.joints).toEqual(['left_foot', 'right_foot']);
   });
 
   for (const c of cases) {
@@ -35,7 +36,7 @@ describe.skipIf(!present)('foot lock parity with umcvae.foot_lock', () => {
       const before = data.slice();
       const C = m.pose.channels;
       const skeleton = { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d };
-      const largest = lockFeet(data, [c.B, c.T, C], skeleton, m.foot_lock!, m.fps);
+      const largest = lockFeet(data, [c.B, c.T, C], skeleton, stepSettings(m.motion_steps, 'foot_lock')!, m.fps);
       const golden = f32(c.foot_lock_root);
       let err = 0;
       let changedRotations = 0;
