@@ -109,7 +109,7 @@ test('the same seed gives the same pose data after a reload', async () => {
 
 test('the foot lock: on by default; its switch gives the decoder\'s own root, the same rotations', async () => {
   const { page } = main;
-  if (!manifest.foot_lock) return 'skipped: the manifest has no foot lock';
+  if (!manifest.motion_steps.some((s) => s.name === 'foot_lock')) return 'skipped: the manifest\'s motion_steps have no foot lock';
   const locked = await regenerate(page, { action: 'walk', samples: 1, view: 'samples', lengthFrames: 60, seed: 11, filmBlend: 0, zBlend: 0 });
   assert(await page.evaluate(() => window.__studio.state().footLock), 'the foot lock should be on by default');
   const own = await regenerate(page, () => page.locator('[data-control="foot-lock"]').click());
