@@ -11,7 +11,8 @@ import { downloadFile, type Expected } from '../../web/generator/download';
 import { GenerationError } from '../../web/generator/errors';
 import { checkGraph, type GraphInfo } from '../../web/generator/graphCheck';
 import { fetchManifest, parseManifestText } from '../../web/generator/manifest';
-import { formatNotice, parseLocation, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { parseLocation, parseState, type UrlStateContext } from '../../web/ui/urlState';
+import { formatNotice } from '../../web/ui/urlNotice';
 import { makeManifest, mutable } from './generator/helpers';
 
 /** A well-formed manifest's text with one edit. */

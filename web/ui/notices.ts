@@ -6,7 +6,7 @@
  * the visitor is reading it, and on its close button.
  */
 import { h } from './dom';
-import { noticeParts, type UrlNotice } from './urlState';
+import { noticeParts, type UrlNotice } from './urlNotice';
 
 /** A notice from the link, or a plain sentence. */
 export type Notice = UrlNotice | string;

@@ -22,6 +22,8 @@
  */
 import { MAX_SEQ_CHARS, parseSequence, readableSeparators, writeSequence, type SequenceState } from './sequenceLink';
 import { PAD_CENTRE, parsePad, writePad, type PadPoint } from './padLink';
+import { INT_RE, fail, ok, oneOf, readInt, readNum, type Read } from './linkValues';
+import { echo, type UrlNotice } from './urlNotice';
 
 export const CAMERA_MODES = ['orbit', 'follow'] as const;
 export type CameraMode = (typeof CAMERA_MODES)[number];
@@ -98,15 +100,6 @@ export interface UrlStateContext {
   readonly modelId?: string;
   /** overrides of the built-in defaults (validated like URL input) */
   readonly defaults?: Partial<StudioState>;
-}
-
-export interface UrlNotice {
-  /** the parameter as found in the URL (see `echo`: at most 40 characters, no control characters) */
-  readonly key: string;
-  /** the value as found (see `echo`) */
-  readonly value: string;
-  /** why it was ignored, in plain words */
-  readonly reason: string;
 }
 
 export interface ParseResult {
@@ -226,17 +219,6 @@ export function shareUrl(pageHref: string, state: StudioState, ctx: UrlStateCont
   return url.href;
 }
 
-/** A notice as [text before, the part echoed from the link, text after]: the page shows the middle
- * part direction-isolated (<bdi>), so right-to-left text from the link stays inside its quotes. */
-export function noticeParts(n: UrlNotice): [string, string, string] {
-  return n.key ? ['Ignored ', `"${n.key}=${n.value}"`, `: ${n.reason}.`] : ['', '', `${n.reason}.`];
-}
-
-/** One line per notice, for the small banner. */
-export function formatNotice(n: UrlNotice): string {
-  return noticeParts(n).join('');
-}
-
 // ---------------------------------------------------------------------------------------------
 
 function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): ParseResult {
@@ -320,33 +302,6 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   return { state: s, notices };
 }
 
-type Read<T> = { readonly ok: T } | { readonly error: string };
-const ok = <T>(v: T): Read<T> => ({ ok: v });
-const fail = <T>(error: string): Read<T> => ({ error });
-
-function oneOf<T extends string>(v: string, list: readonly T[], reason: string): Read<T> {
-  // The list's own string goes into the state, never the input.
-  const i = list.indexOf(v as T);
-  return i >= 0 ? ok(list[i] as T) : fail(reason);
-}
-
-const INT_RE = /^\d{1,16}$/;
-const NUM_RE = /^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d{1,3})?$/;
-
-function readInt(v: string, min: number, max: number): Read<number> {
-  if (!INT_RE.test(v)) return fail('not a whole number');
-  const x = Number(v);
-  if (!Number.isSafeInteger(x) || x < min || x > max) return fail(`out of range ${min}-${max}`);
-  return ok(x);
-}
-
-function readNum(v: string, min: number, max: number): Read<number> {
-  if (v.length > 40 || !NUM_RE.test(v)) return fail('not a number');
-  const x = Number(v);
-  if (!Number.isFinite(x)) return fail('not a finite number');
-  if (x < min || x > max) return fail(`out of range ${min}-${max}`);
-  return ok(x === 0 ? 0 : x); // no -0 in the state
-}
 
 function readFilm(v: string, ctx: UrlStateContext): Read<FilmSource> {
   if (v === 'auto') return ok({ kind: 'auto' });
@@ -392,18 +347,6 @@ function isShapeKey(key: string, ctx: UrlStateContext): boolean {
 
 function stripLead(s: string): string {
   return s.startsWith('?') || s.startsWith('#') ? s.slice(1) : s;
-}
-
-// Control and format characters (bidirectional overrides and isolates such as U+202E, zero-width
-// characters, line breaks) and runs of 3+ combining marks: each run shows as one U+FFFD.
-const UNSAFE_ECHO = /[\p{Cc}\p{Cf}\p{Zl}\p{Zp}]+|\p{M}{3,}/gu;
-const ECHO_CHARS = 40;
-
-/** Text from the link as the notices may show it: no character that could reorder or hide the
- * rest of the notice, and at most ECHO_CHARS code points (then an ellipsis). */
-export function echo(s: string): string {
-  const chars = Array.from(s.replace(UNSAFE_ECHO, '\uFFFD'));
-  return chars.length > ECHO_CHARS ? `${chars.slice(0, ECHO_CHARS).join('')}…` : chars.join('');
 }
 
 function clampInt(x: number, lo: number, hi: number): number {

@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { mulberry32 } from '../io/syntheticMotion';
 import { parseSequence, writeSequence, type SequenceState } from '../../../web/ui/sequenceLink';
-import { defaultState, formatNotice, parseState, serializeState, shareUrl, type UrlStateContext } from '../../../web/ui/urlState';
+import { defaultState, parseState, serializeState, shareUrl, type UrlStateContext } from '../../../web/ui/urlState';
+import { formatNotice } from '../../../web/ui/urlNotice';
 import { randomSequence, sequenceViolations } from './sequenceHelpers';
 
 const ctx: UrlStateContext = {

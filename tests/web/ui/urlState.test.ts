@@ -6,7 +6,6 @@ import {
   OVERLAYS,
   VIEW_MODES,
   defaultState,
-  formatNotice,
   parseLocation,
   parseState,
   serializeState,
@@ -15,6 +14,7 @@ import {
   type StudioState,
   type UrlStateContext,
 } from '../../../web/ui/urlState';
+import { formatNotice } from '../../../web/ui/urlNotice';
 
 const ctx: UrlStateContext = {
   actions: ['walk', 'run', 'dance', 'wave-both', 'kick'],
