@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The equal-budget rows of the metrics table: UM-CVAE as in the paper, UM-CVAE with the shipped
 # model's switches, and the three ablations of the latter, each trained with the same budget and one
-# recipe (bandai10_equal_budget.json: the shipped train block scaled to 1,500 steps of batch 32 on one
+# recipe (shipped_equal_budget.json: the shipped train block scaled to 1,500 steps of batch 32 on one
 # thread, the first 670 a plain autoencoder; MINUTES=N adds a wall-clock cap), then released (float16
 # weights only) to export/checkpoints/ablations/ (OUT=folder to release elsewhere) with a FiLM bank of
 # one entry per training sequence (as the shipped one).

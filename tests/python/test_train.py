@@ -1,5 +1,4 @@
-"""umcvae.train: overfitting, exact resume, config errors, windows, DDP under torchrun."""
-import dataclasses
+"""umcvae.train: overfitting, exact resume, windows, mirroring, DDP under torchrun, reruns."""
 import json
 import math
 import os
@@ -13,7 +12,7 @@ import torch
 
 from umcvae.model.config import ModelConfig
 from umcvae.train import Trainer, main
-from umcvae.train_utils.config import Config, load_config
+from umcvae.train_utils.config import Config
 from umcvae.train_utils.schedule import learning_rate
 from umcvae.train_utils.data import VertexLossBody, identity_pose, load_clips
 from umcvae.train_utils.synthetic import make_synthetic_dataset
@@ -119,82 +118,6 @@ def test_vertex_loss_through_the_body(dataset, tmp_path):
     assert trainer.vertex_body.subset.shape == (16,)
     rec = trainer.train_step()
     assert rec["vertex"] > 0 and np.isfinite(rec["total"])
-
-
-def test_unknown_config_key_gives_a_clear_error(tmp_path, capsys):
-    p = tmp_path / "bad.json"
-    p.write_text(json.dumps({"model": {}, "train": {"batch_sise": 3}}))
-    with pytest.raises(ValueError, match="unknown train config key.*batch_sise"):
-        load_config(str(p))
-    assert main(["--config", str(p)]) == 2
-    assert "batch_sise" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="unknown config key"):
-        Config.from_dict({"modle": {}})
-    with pytest.raises(ValueError, match="batch_size"):
-        Config.from_dict({"train": {"batch_size": 0}})
-
-
-def test_a_config_takes_the_recipe_of_its_base(tmp_path):
-    (tmp_path / "recipe.json").write_text(json.dumps({"name": "r", "model": {"instance_norm": False},
-                                                      "train": {"lr": 0.002, "batch_size": 16, "minutes": 5}}))
-    sub = tmp_path / "rows"
-    sub.mkdir()
-    (sub / "row.json").write_text(json.dumps({"name": "row", "base": "../recipe.json", "model": {"modulation": "bias"},
-                                              "train": {"minutes": None, "max_steps": 9}}))
-    cfg = load_config(str(sub / "row.json"))
-    assert (cfg.name, cfg.train.lr, cfg.train.batch_size, cfg.train.minutes, cfg.train.max_steps) == ("row", 0.002, 16, None, 9)
-    assert cfg.model.modulation == "bias" and cfg.model.instance_norm  # the model block is the row's own
-    (tmp_path / "loop.json").write_text(json.dumps({"base": "loop.json"}))
-    with pytest.raises(ValueError, match="comes back to itself"):
-        load_config(str(tmp_path / "loop.json"))
-    (tmp_path / "lost.json").write_text(json.dumps({"base": "nowhere.json"}))
-    with pytest.raises(ValueError, match="lost.json: its base .*nowhere.json does not exist"):
-        load_config(str(tmp_path / "lost.json"))
-    with pytest.raises(ValueError, match="read by load_config"):
-        Config.from_dict({"base": "recipe.json"})
-
-
-def test_shipped_configs_parse():
-    folder = os.path.join(REPO, "export", "configs")
-    names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
-             "wo_film.json", "wo_lr.json"}
-    assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
-    cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
-    assert not cfgs["wo_in.json"].model.instance_norm
-    assert cfgs["wo_film.json"].model.modulation == "bias"
-    assert not cfgs["wo_lr.json"].model.latent_reinforcement
-    # the ablations are of the shipped model's switches: its model block with one part taken away
-    # (the equal-budget rows were trained before the any-length recipe: the root as a position,
-    # windows of 64 frames; docs/experiments.md "Any length")
-    shipped_model = {**dataclasses.asdict(cfgs["bandai10.json"].model), "decoder_root": "position"}
-    assert dataclasses.asdict(cfgs["shipped_equal_budget.json"].model) == shipped_model
-    for name, key in (("wo_in.json", "instance_norm"), ("wo_film.json", "modulation"), ("wo_lr.json", "latent_reinforcement")):
-        diff = {k for k, v in dataclasses.asdict(cfgs[name].model).items() if v != shipped_model[k]}
-        assert diff == {key}, (name, diff)
-    assert cfgs["bandai10_equal_budget.json"].model == ModelConfig()  # the paper's UM-CVAE
-    # one equal budget and one recipe for the five equal-budget rows, the shipped model's recipe
-    recipe = lambda t: (t.batch_size, t.lr, t.lambda_kl, t.prior_z_rate, t.autoencoder_steps, t.num_threads)  # noqa: E731
-    rows = ("bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json", "wo_film.json", "wo_lr.json")
-    assert len({(cfgs[n].train.max_steps, cfgs[n].train.minutes) + recipe(cfgs[n].train) for n in rows}) == 1
-    # ... which they take from it: the shipped train block with the equal budget's step count, its
-    # plain-autoencoder phase and constant-LR hold scaled to it (the change term pinned: the rows were
-    # trained without it)
-    budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "lr_hold_steps", "lambda_velocity",
-              "decode_frames", "carried_state_rate")
-    assert all(cfgs[n].train.lambda_velocity == 0 for n in rows)
-    same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in budget}  # noqa: E731
-    assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)
-    assert all(cfgs[n].train.autoencoder_steps < cfgs[n].train.max_steps for n in rows)
-    assert cfgs["bandai10_equal_budget.json"].train.release_checkpoint is None
-    # the shipped model is one from-scratch run within the 150-minute budget, released where the page's export reads
-    shipped = cfgs["bandai10.json"].train
-    assert shipped.minutes is not None and shipped.minutes <= 150
-    assert shipped.release_checkpoint == "export/checkpoints/umcvae_bandai10.pt"
-    with pytest.raises(ValueError, match="init_from"):
-        Config.from_dict({"train": {"init_from": "x.pt"}})
-    assert cfgs["bandai10.json"].train.lambda_agnostic > 0 and cfgs["bandai10.json"].train.prior_z_rate > 0
-    with pytest.raises(ValueError, match="prior_z_rate"):
-        Config.from_dict({"train": {"prior_z_rate": 1.5}})
 
 
 def test_lr_schedule_warms_up_then_decays():

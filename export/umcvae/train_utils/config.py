@@ -185,8 +185,8 @@ class Config:
 
 def _read(path: str, seen: tuple = ()) -> dict:
     """The config file as a dict, its "base" resolved: `"base": "other.json"` (a path relative to
-    this file) takes the other config's train block, the recipe, with this file's train keys over
-    it; the model block and the name are this file's own (the rows of one recipe differ in model)."""
+    this file) takes the other config's model and train blocks, with this file's keys over each, so
+    a config states only what differs from its base; the name and the comment are this file's own."""
     if os.path.abspath(path) in seen:
         raise ValueError(f"{path}: its \"base\" chain comes back to itself")
     with open(path) as f:
@@ -205,7 +205,7 @@ def _read(path: str, seen: tuple = ()) -> dict:
     if not os.path.exists(base_path):
         raise ValueError(f"{path}: its base {base_path} does not exist")
     inherited = _read(base_path, seen + (os.path.abspath(path),))
-    return {**d, "train": {**inherited.get("train", {}), **d.get("train", {})}}
+    return {**d, **{block: {**inherited.get(block, {}), **d.get(block, {})} for block in ("model", "train")}}
 
 
 def load_config(path: str) -> Config:
