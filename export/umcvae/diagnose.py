@@ -37,12 +37,14 @@ import torch
 
 from umcvae.cli import command
 from umcvae.diagnose_generate import generate_rung
+from umcvae.data.action_kinds import LADDER_ACTIONS, limb_of
 from umcvae.evaluate.limb_speed import LIMBS, limb_speed
 from umcvae.model import ModelConfig, UMCVAE
 from umcvae.train_utils.windows import canonicalize
 
 RUNGS = {"memorise": 0.9, "autoencode": 0.8}
-ACTIONS = {"walk": "ankles", "wave-right-hand": "wrists"}
+# the probe actions and the limb each is scored by (umcvae.data.action_kinds)
+ACTIONS = {name: limb_of(name) for name in LADDER_ACTIONS}
 WINDOW = 64
 
 
@@ -202,7 +204,7 @@ def main(argv=None) -> int:
     p.add_argument("--probe", action="store_true", help="gradient norms and the z -> spectrum probe")
     p.add_argument("--seed", type=int, default=0, help="initial weights and crops (the probe windows stay the same)")
     p.add_argument("--every-action", action="store_true",
-                   help="autoencode: train on crops of every action's clips (still scored on walk and wave-right-hand)")
+                   help="autoencode: train on crops of every action's clips (still scored on the two probe actions)")
     p.add_argument("--data", default="data/bandai10.npz")
     p.add_argument("--body", default="public/models/body.glb")
     args = p.parse_args(argv)

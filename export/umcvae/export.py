@@ -180,7 +180,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
         "model": {"config": cfg.to_dict(), "checkpoint_sha256": ckpt["_sha256"],
                   "train_minutes": ckpt.get("train_minutes"), "steps": ckpt.get("steps"),
                   "final_losses": ckpt.get("final_losses"), "trained": bool(ckpt.get("steps"))},
-        "data": {"name": ckpt.get("dataset", "bandai10"),
+        "data": {"name": ckpt.get("dataset") or ckpt["config"]["train"]["dataset_name"],
                  "source": "Bandai Namco Research Motion Dataset (dataset-2), retargeted to SMPL-24",
                  "license": "CC BY-NC 4.0", "credit": DATA_CREDIT, "non_commercial": True,
                  "notice": "The trained model inherits the data's licence: non-commercial use only."},

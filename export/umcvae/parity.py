@@ -23,9 +23,9 @@ import numpy as np
 import torch
 
 from umcvae.cli import command
+from umcvae.data.action_kinds import kind_of
 from umcvae.export import PARITY_BATCHES, PARITY_LENGTHS
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
-from umcvae.evaluate.dynamics import LOCOMOTION
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.motion import MOTION_STEPS, MotionRequest, run, step_settings
 from umcvae.motion_joints import JointsFromPoses
@@ -33,8 +33,8 @@ from umcvae.schedule import schedule
 from umcvae.skeleton import TRANSLATION_SLICE
 
 
-def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: str = "public/models/body.glb",
-                          seed: int = 7, bank: str = "export/checkpoints/film_bank_bandai10.npz") -> list:
+def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, bank: str,
+                          body: str = "public/models/body.glb", seed: int = 7) -> list:
     model, _ = model_from_checkpoint(checkpoint)
     dim = model.cfg.latent_dim
     gen = torch.Generator().manual_seed(seed)
@@ -42,7 +42,7 @@ def write_parity_fixtures(checkpoint: str, out: str, decoder_onnx: str, body: st
     # (random gamma and beta gave motions whose feet never touched the floor)
     entries = np.load(bank, allow_pickle=False)
     names = [str(n) for n in entries["action_names"]]
-    steps = torch.from_numpy(np.flatnonzero(np.isin(entries["action"], [names.index(a) for a in LOCOMOTION])))
+    steps = torch.from_numpy(np.flatnonzero(np.isin(entries["action"], [i for i, n in enumerate(names) if kind_of(n) == "locomotion"])))
     film = torch.from_numpy(entries["film"].astype(np.float32))
     index = []
     cases = [(f"b{b}_t{t}", b, t) for t in PARITY_LENGTHS for b in PARITY_BATCHES]
@@ -126,9 +126,10 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description="write decoder parity fixtures")
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
     p.add_argument("--decoder", default="public/models/decoder.onnx")
+    p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
     p.add_argument("--out", default="tests/fixtures/parity")
     args = p.parse_args(argv)
-    cases = write_parity_fixtures(args.checkpoint, args.out, args.decoder)
+    cases = write_parity_fixtures(args.checkpoint, args.out, args.decoder, args.bank)
     print(json.dumps({"cases": [c["name"] for c in cases], "out": args.out}))
     return 0
 

@@ -26,6 +26,7 @@ import torch
 
 from umcvae.bank import load_bank
 from umcvae.cli import command
+from umcvae.data.action_kinds import limb_of
 from umcvae.evaluate.dynamics import wrist_swings
 from umcvae.model import length_tensor, model_from_checkpoint
 from umcvae.skeleton import SMPL_JOINTS, SMPL_PARENTS
@@ -145,7 +146,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
     motion, rows = generate(model, bank, a, n, frames, seed)
     _, joints = page_motion(motion, body, foot_lock)
     styles = [str(s) for s in bank["style_names"]]
-    hands = "wave" in action_name or "raise" in action_name  # the actions scored by their wrists
+    hands = limb_of(action_name) == "wrists"  # the actions scored by their wrists (umcvae.data.action_kinds)
     swings = wrist_swings(joints) if hands else None
     labels = []
     for i, row in enumerate(rows):

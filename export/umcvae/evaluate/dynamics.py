@@ -25,11 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from umcvae.data.action_kinds import kind_of, limb_of
 from umcvae.skeleton import SMPL_JOINTS
 
 FPS = 20.0
-LOCOMOTION = ("walk", "walk-turn-left", "walk-turn-right", "run")
-WAVES = ("wave-both-hands", "wave-left-hand", "wave-right-hand")
 STEP_DEAD_BAND_M = 0.05
 SWING_DEAD_BAND_M, SWING_WINDOW = 0.02, 9
 SKATE_HEIGHT_M, SKATE_SPEED_MS, SKATE_WINDOW = 0.05, 0.5, 5
@@ -131,9 +130,9 @@ def dynamics(joints: np.ndarray, labels: np.ndarray, names) -> dict:
         name = str(names[a])
         row = {limb: float(speed[limb][m].mean()) for limb in LIMBS}
         row["skating"] = float(skate[m].mean())
-        if name in LOCOMOTION:
+        if kind_of(name) == "locomotion":
             row["steps_per_s"] = float(alternating_steps(joints[m]).mean())
-        if name in WAVES:
+        if kind_of(name) == "waves":
             row["swings_per_s"] = float(wrist_swings(joints[m]).mean())
         out[name] = row
     out["all"] = {"skating": float(skate.mean())}
@@ -153,7 +152,7 @@ def ratios_to_real(row: dict, real: dict) -> dict:
     for action, values in row.items():
         if action == "all" or action not in real:
             continue
-        limb = "ankles" if action in LOCOMOTION else "wrists"
+        limb = limb_of(action)
         r = {limb: values[limb] / max(real[action][limb], 1e-9)}
         for rate in ("steps_per_s", "swings_per_s"):
             if rate in values and rate in real[action]:

@@ -29,6 +29,7 @@ import sys
 import numpy as np
 
 from umcvae.cli import command
+from umcvae.data import action_kinds
 
 WINDOW = 64
 README_MARKERS = ("<!-- long-clips:start -->", "<!-- long-clips:end -->")
@@ -84,22 +85,10 @@ def path_checks(poses: np.ndarray, actions: np.ndarray, names, real_steps: dict)
     return out
 
 
-GROUPS = {"walk, run": ("walk", "run"), "turns": ("walk-turn-left", "walk-turn-right"),
-          "waves": ("wave-both-hands", "wave-left-hand", "wave-right-hand"),
-          "raise-ups": ("raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand")}
-
-
-def groups_of(names) -> dict:
-    """The table's columns: the dataset's actions gathered by kind (each action in one group)."""
-    out = {g: [n for n in members if n in names] for g, members in GROUPS.items()}
-    rest = [n for n in names if not any(n in v for v in out.values())]
-    return {**{g: v for g, v in out.items() if v}, **({"others": rest} if rest else {})}
-
-
 def main_table(result: dict) -> str:
     """Markdown: per window the accuracy and, per group of actions, limb speed / real, steps or
     swings per second / real and (locomotion) root speed / real; then the root's path per action."""
-    names, groups = result["names"], groups_of(result["names"])
+    names, groups = result["names"], action_kinds.groups(result["names"])
 
     def mean(r: dict, members, key: str) -> str:
         vals = [r[a][key] for a in members if key in r.get(a, {})]
@@ -109,7 +98,7 @@ def main_table(result: dict) -> str:
     lines = [head, "|---" * (2 + len(groups)) + "|"]
     for w in result["windows"]:
         r = w["ratios"]
-        cells = [f"{mean(r, m, 'ankles' if m[0] in ('walk', 'run', 'walk-turn-left', 'walk-turn-right') else 'wrists')}"
+        cells = [f"{mean(r, m, action_kinds.limb_of(m[0]))}"
                  f" / {mean(r, m, 'steps_per_s') if mean(r, m, 'steps_per_s') != '-' else mean(r, m, 'swings_per_s')}"
                  f" / {mean(r, m, 'root_speed')}" for m in groups.values()]
         lines.append(f"| {w['frames'][0]}-{w['frames'][1]} | {100 * w['accuracy']:.0f}% | " + " | ".join(cells) + " |")
@@ -129,7 +118,7 @@ def plot(result: dict, out_png: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    groups = groups_of(result["names"])
+    groups = action_kinds.groups(result["names"])
     mids = [np.mean(w["frames"]) for w in result["windows"]]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=120)
     for g, members in groups.items():

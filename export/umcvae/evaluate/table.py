@@ -1,6 +1,8 @@
 """The metrics table in markdown, and its place in the README between two markers."""
 import re
 
+from umcvae.data.action_kinds import KINDS, of_kind
+
 START, END = "<!-- metrics:start -->", "<!-- metrics:end -->"
 ROW_TITLES = {
     "real": "Real data (test vs train)",
@@ -54,11 +56,10 @@ def markdown_table(result: dict) -> str:
     return "\n".join(lines)
 
 
-DYNAMICS_GROUPS = (("walks, turns, run: ankles", ("walk", "walk-turn-left", "walk-turn-right", "run"), "ankles"),
-                   ("waves: wrists", ("wave-both-hands", "wave-left-hand", "wave-right-hand"), "wrists"),
-                   ("raise-ups: wrists", ("raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand"), "wrists"),
-                   ("locomotion: steps/s", ("walk", "walk-turn-left", "walk-turn-right", "run"), "steps_per_s"),
-                   ("waves: swings/s", ("wave-both-hands", "wave-left-hand", "wave-right-hand"), "swings_per_s"))
+# the dynamics table's columns: each kind's limb speed, then each kind's rate (umcvae.data.action_kinds)
+_RATE_WORDS = {"steps_per_s": "steps/s", "swings_per_s": "swings/s"}
+DYNAMICS_GROUPS = (tuple((f"{k['title']}: {k['limb']}", of_kind(kind), k["limb"]) for kind, k in KINDS.items())
+                   + tuple((f"{kind}: {_RATE_WORDS[k['rate']]}", of_kind(kind), k["rate"]) for kind, k in KINDS.items() if k["rate"]))
 
 
 def dynamics_table(rows: list[dict]) -> list[str]:

@@ -15,7 +15,8 @@ DECODER_ROOTS = ("position", "velocity")
 
 @dataclass
 class ModelConfig:
-    """Every hyper-parameter of the network, with the defaults used for bandai10.
+    """Every hyper-parameter of the network with its default (a config file's model block overrides
+    some: export/configs/).
 
     Sizes that differ from the authors' code (method-notes.md) are chosen for the 2-core CPU
     budget; each such field says so.
