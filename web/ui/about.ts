@@ -1,5 +1,5 @@
 /**
- * The About panel: what UM-CVAE does in plain words, a diagram, the metrics table, the citation,
+ * The About panel: what UM-CVAE does in plain words (aboutText.ts), a diagram, the metrics table, the citation,
  * credits and licences.
  *
  * Built with createElement / textContent only (never innerHTML), so strings from manifest.json or
@@ -7,6 +7,7 @@
  * builder takes the Document as a parameter. Styles: about.css (classes prefixed `about-`).
  */
 import type { Manifest } from '../generator/manifest';
+import { aboutFacts, explanation, reinforcedLayers } from './aboutText';
 
 export const CITATION = {
   authors: 'Chongyang Zhong, Lei Hu, Zihao Zhang, Shihong Xia',
@@ -21,25 +22,6 @@ export const BIBTEX = `@inproceedings{zhong2022umcvae,
   booktitle = {European Conference on Computer Vision (ECCV)},
   year      = {2022}
 }`;
-
-/** Plain-words explanation, one paragraph per string. */
-export const EXPLANATION: readonly string[] = [
-  'UM-CVAE is a conditional variational autoencoder that makes a 3D human motion for an action you choose ' +
-    '("walk", "dance", ...). It separates what is common to all motions from what is specific to the action.',
-  'An action-agnostic encoder looks at a motion without its label and compresses it into a latent code z: ' +
-    'rhythm, pace and posture, whatever the action. Here z is simply drawn at random from a seed.',
-  'During training, an action-aware "teacher" encoder sees the motion and its label and produces two vectors, ' +
-    'gamma and beta. FiLM (feature-wise linear modulation) turns z into z\u2032 = gamma \u00d7 z + beta, which the ' +
-    'GRU decoder turns back into a motion, frame by frame, for any length.',
-  'At inference there is no motion to show the teacher, so the (gamma, beta) pairs it produced for the training ' +
-    'motions are stored in a FiLM bank. Generating means: pick a bank entry of the action, modulate a random z, ' +
-    'decode. Blending two entries (slider A\u2013B) morphs one action or style into another.',
-  'Every clip, and every sequence of actions, is decoded in one pass on one clock, from its first frame to its last: ' +
-    'in a sequence, gamma and beta move frame by frame from one segment\u2019s bank entry to the next over each transition, ' +
-    'the GRU carrying the motion across the seams, which a light low-pass then smooths.',
-  'Latent reinforcement adds the unmodulated z once more to the inputs of the last three GRU layers, so the ' +
-    'decoder keeps listening to z: different seeds give visibly different motions of the same action.',
-];
 
 export const CREDITS: readonly { readonly what: string; readonly who: string; readonly licence: string }[] = [
   {
@@ -182,9 +164,9 @@ export function buildAboutPanel(doc: Document, input: AboutInput = {}): HTMLElem
   section.append(el('p', 'Non-commercial use only: the model is trained on motion data licensed CC BY-NC 4.0.', 'about-licence-banner'));
 
   section.append(el('h3', 'What it does'));
-  for (const p of EXPLANATION) section.append(el('p', p));
+  for (const p of explanation(input.manifest)) section.append(el('p', p));
   const figure = el('figure', undefined, 'about-figure');
-  figure.append(buildDiagram(doc));
+  figure.append(buildDiagram(doc, aboutFacts(input.manifest)?.gruLayers ?? 0));
   figure.append(el('figcaption', 'Training uses the teacher (top); the page replaces it with the FiLM bank (bottom).'));
   section.append(figure);
 
@@ -268,7 +250,7 @@ export function buildMetricsTable(doc: Document, t: MetricsTable): HTMLElement {
 const SVG_NS = 'http://www.w3.org/2000/svg';
 
 /** Boxes and arrows of the model: encoder -> z -> FiLM -> z' -> GRU decoder, teacher and bank feeding FiLM. */
-export function buildDiagram(doc: Document): SVGSVGElement {
+export function buildDiagram(doc: Document, gruLayers = 0): SVGSVGElement {
   const svg = doc.createElementNS(SVG_NS, 'svg');
   svg.setAttribute('viewBox', '0 0 640 236');
   svg.setAttribute('role', 'img');
@@ -345,7 +327,7 @@ export function buildDiagram(doc: Document): SVGSVGElement {
   arrow('M 424 102 L 458 102');
   arrow('M 295 52 L 295 78', '\u03b3, \u03b2', 302, 70, true);
   arrow('M 295 148 L 295 126', '\u03b3, \u03b2', 302, 142);
-  arrow('M 182 120 L 182 214 L 520 214 L 520 126', 'latent reinforcement: z added to GRU layers 2-4', 196, 230, true);
+  arrow('M 182 120 L 182 214 L 520 214 L 520 126', `latent reinforcement: z added to ${reinforcedLayers(gruLayers)}`, 196, 230, true);
   return svg;
 }
 

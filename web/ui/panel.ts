@@ -201,7 +201,7 @@ export class ControlPanel {
           field('Source A', filmA),
           field('Source B', filmB),
           field('A → B', filmT, filmTOut),
-          h('p', { class: 'help' }, 'Drag to blend the modulation of two bank entries or actions: watch a walk turn into a run.'),
+          h('p', { class: 'help' }, 'Drag to blend the modulation of two bank entries or actions: watch one action turn into another.'),
         ),
         section('Blend latent z', field('Second seed', h('div', { class: 'seed-row' }, zSeed, zDice)), field('Seed → second seed', zT, zTOut)),
         opts.shapes.length > 0 ? section('Body shape', ...shapeRows) : null,
