@@ -1,6 +1,6 @@
 """One row of the metrics table: FID_tr, FID_te, accuracy, diversity, multimodality, 20 seeds.
 
-Protocol (Action2Motion / ACTOR / UM-CVAE, method-notes.md): the recognizer trained on real data
+Protocol (Action2Motion / ACTOR / UM-CVAE): the recognizer trained on real data
 gives 30-d features; for every repetition s the generator makes one sample per real training
 sequence with the same label and the same (window) length; FID_tr compares them with windows of the
 training clips, FID_te with windows of the test clips; accuracy is the recognizer's on the

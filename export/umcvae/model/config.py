@@ -18,7 +18,7 @@ class ModelConfig:
     """Every hyper-parameter of the network with its default (a config file's model block overrides
     some: export/configs/).
 
-    Sizes that differ from the authors' code (method-notes.md) are chosen for the 2-core CPU
+    Sizes that differ from the paper's are chosen for the 2-core CPU
     budget; each such field says so.
     """
 

@@ -23,9 +23,10 @@ class TemporalDecoder(nn.Module):
     and for a whole sequence.
 
     z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
-    t = 0..T-1, projected by a Linear, and decoded by four separate GRU layers. Latent
-    reinforcement ADDS the unmodulated z to the inputs of GRU layers 2, 3 and 4, keeping the
-    decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
+    t = 0..T-1, projected by a Linear (model.decoder_input "mlp": a per-frame MLP), and decoded by
+    model.decoder_gru_layers separate GRU layers (the paper: four; the shipped config: two, adding to
+    a residual stream with model.decoder_residual). Latent reinforcement ADDS the unmodulated z to
+    the inputs of every GRU layer after the first, keeping the decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
     so that a traced/ONNX graph keeps T dynamic.
     """
 

@@ -46,7 +46,7 @@ class TrainConfig:
     # loss): the pose L2 weighs each temporal frequency by its power, so a wave's small fast swing
     # counts little next to the held pose; the change weighs it by about its frequency squared.
     lambda_velocity: float = 0.0
-    # KL summed over latent dims, mean over the batch, weighed as in ACTOR (method-notes).
+    # KL summed over latent dims, mean over the batch, weighed as in ACTOR.
     # 2e-4 was tried first: the posterior collapsed (KL ~19 nats) and the pose loss plateaued.
     lambda_kl: float = 1e-5
     # Fraction of windows decoded from a prior z instead of the encoder's (UMCVAE.forward). Without
