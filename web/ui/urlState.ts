@@ -64,7 +64,7 @@ export interface StudioState {
   camera: CameraMode;
   speed: number;
   loop: boolean;
-  /** the manifest's foot lock after decoding (web/body/footLock); off: the decoder's own root */
+  /** the manifest's foot lock step after decoding (web/motion/footLock); off: the decoder's own root */
   footLock: boolean;
   view: ViewMode;
   overlays: Overlay[];
