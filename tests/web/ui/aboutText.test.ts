@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { validateManifest } from '../../../web/generator/manifest';
+import { displayName, validateManifest } from '../../../web/generator/manifest';
 import { explanation, reinforcedLayers } from '../../../web/ui/aboutText';
 
 const manifest = validateManifest(JSON.parse(readFileSync('public/models/manifest.json', 'utf8')));
@@ -8,7 +8,7 @@ const manifest = validateManifest(JSON.parse(readFileSync('public/models/manifes
 describe('aboutText', () => {
   it('takes the actions, sizes, layers and bank from the manifest', () => {
     const text = explanation(manifest).join('\n');
-    const first = manifest.actions[0]!.label.toLowerCase();
+    const first = displayName(manifest.actions[0]!).toLowerCase();
     expect(text).toContain(`"${first}"`);
     expect(text).not.toContain('dance');
     expect(text).toContain(`a latent code z of ${manifest.decoder.latent_dim} numbers`);
