@@ -1,9 +1,10 @@
 """`python -m umcvae.diagnose RUNG`: the diagnostic ladder for limb dynamics (run before long training).
 
 Each rung trains the project's UMCVAE as a plain autoencoder (pose L2 only: no KL, no adversary, no
-prior-z windows, no vertex loss) on the training clips of two actions, walk and wave-right-hand, on
-one thread, and prints the limb speed of the reconstructions divided by the real one
-(`umcvae.evaluate.limb_speed`'s formula: walk ankles, wave-right-hand wrists) every --report-every
+prior-z windows, no vertex loss) on the training clips of two probe actions, one of the legs and
+one of the hands (umcvae.data.action_kinds.LADDER_ACTIONS), on one thread, and prints the limb
+speed of the reconstructions divided by the real one (`umcvae.evaluate.limb_speed`'s formula, each
+action's limb: the ankles or the wrists) every --report-every
 steps, as JSON lines, then a summary line.
 
     memorise     the same 48 windows every step (the first 64 frames of 48 clips), scored on them:
@@ -82,7 +83,7 @@ class LadderData:
 
 
 def speed_ratios(real_joints: np.ndarray, recon_joints: np.ndarray, actions: np.ndarray, names) -> dict:
-    """{"walk:ankles": recon / real mean limb speed, ...} over the probe windows of each action."""
+    """{"<action>:<limb>": recon / real mean limb speed, ...} over the probe windows of each action."""
     out = {}
     for action, limb in ACTIONS.items():
         m = actions == names.index(action)

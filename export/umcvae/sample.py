@@ -159,7 +159,7 @@ def render_action(model, bank, action_name: str, n: int, frames: int, seed: int,
 
 
 def parse_segments(text: str, names: list) -> list[tuple[str, int]]:
-    """"walk:60,run:40" -> [("walk", 60), ("run", 40)] (the page's #seq grammar without styles)."""
+    """"<action>:<frames>,..." -> [(action, frames), ...] (the page's #seq grammar without styles)."""
     out = []
     for k, item in enumerate(text.split(",")):
         name, _, frames = item.partition(":")
