@@ -119,7 +119,7 @@ export function modelId(sha256: string): string {
   return sha256.slice(0, 12).toLowerCase();
 }
 
-/** The built-in defaults for a context (walk-like first action, seed 42, 60 frames, one sample). */
+/** The built-in defaults for a context (the manifest's first action, seed 42, 60 frames, one sample). */
 export function defaultState(ctx: UrlStateContext): StudioState {
   const [lenMin, lenMax] = ctx.lengthRange ?? [40, 120];
   const base: StudioState = {
