@@ -2,6 +2,9 @@
 
 `python -m umcvae.export [--checkpoint export/checkpoints/umcvae_bandai10.pt]
                          [--bank export/checkpoints/film_bank_bandai10.npz] [--out public/models]`
+`python -m umcvae.export --row NAME`: an equal-budget row of the evaluation, into public/models/NAME/
+(umcvae.rows); an --out that is a sub-folder (bandai18) gets the shipped body; after any export
+public/models/index.json is rewritten from the folders present (umcvae.model_index).
 
 Every file is written atomically and the manifest last, with the sha256 of every file it names:
 a crashed export leaves the previous model intact, and a page that finds a hash mismatch refuses
@@ -24,6 +27,7 @@ from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
 from umcvae.foot_lock import FOOT_LOCK
 from umcvae.model import length_tensor, model_from_checkpoint
+from umcvae.model_index import MODELS_DIR, ROWS, models_dir_of, write_index
 from umcvae.onnx_feeds import decoder_feeds
 from umcvae.seam_smoothing import SEAM_SMOOTHING
 
@@ -197,10 +201,13 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
     }
 
 
-def export(checkpoint: str, bank_path: str, out: str, body_file: str = "body.glb") -> dict:
+def export(checkpoint: str, bank_path: str | None, out: str, body_file: str = "body.glb") -> dict:
+    """bank_path None: a model without FiLM, its action biases as the bank (umcvae.rows)."""
     from umcvae.motion_joints import JointsFromPoses
+    from umcvae.rows import action_bias_bank
     model, ckpt = model_from_checkpoint(checkpoint)
-    bank = load_bank(bank_path)  # every input checked before the minutes of the ONNX export
+    # every input checked before the minutes of the ONNX export
+    bank = load_bank(bank_path) if bank_path is not None else action_bias_bank(model, ckpt)
     ckpt["_sha256"] = sha256_file(checkpoint)
     cfg = model.cfg
     decoder = model.decoder.eval()
@@ -232,14 +239,30 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
     p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
-    p.add_argument("--out", default="public/models")
+    p.add_argument("--out", default=MODELS_DIR, help="the models folder (a row goes into its sub-folder NAME)")
+    p.add_argument("--row", choices=ROWS, help="export an equal-budget row of the evaluation instead of the shipped model")
     args = p.parse_args(argv)
-    for path in (args.checkpoint, args.bank):
-        if not os.path.exists(path):
-            print(f"error: {path}: no such file (train with `python -m umcvae.train`, then build the bank "
-                  f"with `python -m umcvae.bank`)", file=sys.stderr)
+    if args.row:
+        from umcvae.rows import row_sources
+        try:
+            checkpoint, bank = row_sources(args.row)
+        except FileNotFoundError as e:
+            print(f"error: {e}", file=sys.stderr)
             return 2
-    report = export(args.checkpoint, args.bank, args.out)
+        out = os.path.join(args.out, args.row)
+    else:
+        checkpoint, bank, out = args.checkpoint, args.bank, args.out
+        for path in (checkpoint, bank):
+            if not os.path.exists(path):
+                print(f"error: {path}: no such file (train with `python -m umcvae.train`, then build the bank "
+                      f"with `python -m umcvae.bank`)", file=sys.stderr)
+                return 2
+    models_dir = models_dir_of(out)
+    if os.path.normpath(out) != os.path.normpath(models_dir):
+        from umcvae.rows import prepare_sub_folder
+        prepare_sub_folder(out, models_dir, with_metrics=bool(args.row))
+    report = export(checkpoint, bank, out)
+    report["index"] = write_index(models_dir)
     print(json.dumps(report, indent=1))
     return 0
 

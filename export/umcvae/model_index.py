@@ -1,0 +1,97 @@
+"""public/models/index.json: the models the page's menu lists (web/generator/modelIndex.ts).
+
+`python -m umcvae.model_index [--models public/models]` rewrites it from the folders present;
+`python -m umcvae.export` (the shipped model, bandai18, or `--row NAME`) rewrites it after every export.
+
+Each model is a folder that `python -m umcvae.export` writes (manifest.json, decoder.onnx,
+film_bank.bin, bank_map.bin, body.glb, metrics.json): the shipped bandai10 is the models folder
+itself (folder ""), bandai18 and each equal-budget row of the evaluation a sub-folder, git-ignored
+(not committed: the tree's size limit) and built by the command its entry names. `built` says
+whether the folder's manifest.json was there when the index was written; the page lists an
+unbuilt model with its command instead of offering it. Same folders, same bytes.
+"""
+import argparse
+import json
+import os
+import sys
+
+from umcvae.io_utils import atomic_write_json
+
+INDEX_FILE = "index.json"
+SCHEMA = "umcvae-models/1"
+SHIPPED = "bandai10"
+MODELS_DIR = "public/models"
+ABLATIONS_DIR = "export/checkpoints/ablations"
+
+#: the evaluation's equal-budget rows, in the paper's words (umcvae.evaluate.table.ROW_TITLES)
+ROWS = ("umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr")
+
+
+def shipped_entry() -> dict:
+    return {"id": SHIPPED, "label": "UM-CVAE, bandai10 (shipped)", "folder": "", "committed": True,
+            "detail": "the shipped model: 10 actions, 7 styles, trained from scratch on bandai10",
+            "build": "python -m umcvae.export"}
+
+
+def bandai18_entry() -> dict:
+    return {"id": "bandai18", "label": "UM-CVAE, bandai18 (18 actions)", "folder": "bandai18", "committed": False,
+            "detail": "18 actions (bandai10's ten and eight with 15 clips each), trained like the shipped model "
+                      "(export/configs/bandai18.json)",
+            "build": "python -m umcvae.export --checkpoint export/checkpoints/umcvae_bandai18.pt "
+                     "--bank export/checkpoints/film_bank_bandai18.npz --out public/models/bandai18"}
+
+
+def row_entry(name: str) -> dict:
+    from umcvae.evaluate.table import ROW_TITLES
+    if name not in ROWS:
+        raise ValueError(f"--row {name}: not an equal-budget row; the rows are {', '.join(ROWS)}")
+    return {"id": name, "label": ROW_TITLES[name], "folder": name, "committed": False,
+            "detail": "a row of the evaluation's equal-budget table (docs/results.md), exported like the shipped model",
+            "build": f"python -m umcvae.export --row {name}"}
+
+
+def known_entries() -> list[dict]:
+    """Every model the project makes, the shipped one first, the rows in the table's order."""
+    return [shipped_entry(), bandai18_entry()] + [row_entry(n) for n in ROWS]
+
+
+def sub_folders() -> set[str]:
+    return {e["folder"] for e in known_entries() if e["folder"]}
+
+
+def models_dir_of(out: str) -> str:
+    """The models folder of an export's --out: its parent when --out is a known sub-folder."""
+    out = os.path.normpath(out)
+    return os.path.dirname(out) if os.path.basename(out) in sub_folders() else out
+
+
+def build_index(models_dir: str) -> dict:
+    entries = []
+    for e in known_entries():
+        built = os.path.exists(os.path.join(models_dir, e["folder"], "manifest.json"))
+        entries.append({**e, "built": built})
+    return {"schema": SCHEMA, "default": SHIPPED, "models": entries}
+
+
+def write_index(models_dir: str) -> str:
+    """Rewrites index.json from the folders present (the same bytes for the same folders)."""
+    path = os.path.join(models_dir, INDEX_FILE)
+    atomic_write_json(path, build_index(models_dir))
+    return path
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description="rewrite public/models/index.json from the model folders present")
+    p.add_argument("--models", default=MODELS_DIR)
+    args = p.parse_args(argv)
+    if not os.path.isdir(args.models):
+        print(f"error: {args.models}: no such folder", file=sys.stderr)
+        return 2
+    index = build_index(args.models)
+    write_index(args.models)
+    print(json.dumps({e["id"]: e["built"] for e in index["models"]}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
