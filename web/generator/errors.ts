@@ -11,6 +11,9 @@ export type GenerationErrorCode =
   | 'file-corrupt' // wrong first bytes for its kind, or its sha256 differs from the manifest's
   | 'file-unreadable' // size and sha256 match, but onnxruntime could not open the file
   | 'model-mismatch' // the decoder graph's inputs, outputs or shapes do not fit the manifest and the bank
+  | 'index-invalid' // models/index.json (the model menu) missing, not JSON or of the wrong shape
+  | 'model-unknown' // the link names a model the index does not list
+  | 'model-absent' // the index lists the model, but its folder is not on the site (not built)
   | 'wasm-unsupported' // this browser cannot run WebAssembly (or onnxruntime's runtime would not start)
   | 'unknown-action'
   | 'unknown-style'

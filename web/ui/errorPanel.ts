@@ -29,6 +29,18 @@ const ADVICE: Partial<Record<StudioErrorKind, Advice>> = {
     title: 'The model description is broken',
     todo: 'manifest.json does not match the format the page expects. Re-run the export (python -m umcvae.export) and deploy its output unchanged.',
   },
+  'index-invalid': {
+    title: 'The list of models is broken',
+    todo: 'public/models/index.json does not match the format the page expects. Rewrite it with python -m umcvae.model_index and deploy it with the models it lists.',
+  },
+  'model-unknown': {
+    title: 'The link names an unknown model',
+    todo: 'Open the page without "?model=" to get the shipped model, or pick one from the Model menu.',
+  },
+  'model-absent': {
+    title: 'This model is not built on this site',
+    todo: 'The message names the command that builds its folder; run it, rebuild the site, or open the page without "?model=" for the shipped model.',
+  },
   'file-missing': {
     title: 'A file could not be downloaded',
     todo: 'Check your connection and reload. If you host this site, make sure every file of public/models and of the build\'s assets folder was deployed.',
