@@ -24,6 +24,8 @@ export interface StudioHook {
   timings: Record<string, number>;
   /** true when the page shows the user's own SMPL body (public/models/user/body.glb) */
   userBody: boolean;
+  /** the shown model's id in models/index.json (null: the index could not be read) */
+  model: string | null;
   /** true when no regeneration is scheduled or running and the latest motion is on screen */
   settled: () => boolean;
   state: () => StudioState;
@@ -50,6 +52,7 @@ export function installHook(): StudioHook {
     lastStages: null,
     timings: {},
     userBody: false,
+    model: null,
     settled: () => false,
     state: () => {
       throw new Error('not ready');
