@@ -8,7 +8,7 @@ import './ui/about.css';
 import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { fetchManifest, PAGE_LENGTHS, type Manifest } from './generator/manifest';
+import { PAGE_LENGTHS, type Manifest } from './generator/manifest';
 import { QUALITY_LEVELS } from './viewer/renderQuality';
 import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
@@ -33,10 +33,12 @@ import { chooseBody } from './io/userBody';
 import { Viewer } from './viewer/viewer';
 import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
+import { chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
+import { modelMenu } from './ui/modelMenu';
 import { TeachPanel } from './teach/teachPanel';
 import './teach/teach.css';
 
-const MANIFEST_URL = new URL('models/manifest.json', document.baseURI).href;
+const MODELS_URL = new URL('models/', document.baseURI).href;
 const MAX_SAMPLES = 6;
 
 const hook = installHook();
@@ -97,16 +99,20 @@ async function start(): Promise<void> {
   const loading = new LoadingOverlay();
   viewport.append(loading.el);
 
-  let manifest: Manifest;
+  // the model the link names (?model=ID), else the shipped one (models/index.json: the menu)
+  const linkModel = modelParam(location.search);
+  let chosen: ChosenModel;
   try {
-    manifest = await fetchManifest(MANIFEST_URL);
+    chosen = await chooseModelFrom(MODELS_URL, linkModel);
   } catch (err) {
     failWith(err, 'manifest-invalid');
     return;
   }
+  const { manifest, baseUrl: base } = chosen;
   hook.timings.manifest = performance.now();
-  const base = new URL('./', MANIFEST_URL).href;
-  const body = chooseBody(manifest.body.file, manifest.files, __USER_BODY__);
+  hook.model = chosen.entry?.id ?? null;
+  // the user's own SMPL body lives beside the shipped model (models/user/body.glb)
+  const body = chooseBody(manifest.body.file, manifest.files, chosen.entry?.folder ? null : __USER_BODY__);
   hook.userBody = body.user;
   for (const f of [manifest.decoder.file, manifest.film_bank.file]) loading.expect(f, manifest.files[f]?.bytes ?? 0);
   loading.expect(body.file, body.info?.bytes ?? 0);
@@ -152,7 +158,9 @@ async function start(): Promise<void> {
     samplesRange: [1, MAX_SAMPLES],
     modelId: modelId(manifest.files[manifest.decoder.file]?.sha256 ?? ''),
   };
-  const parsed = parseLocation(location, ctx);
+  const settingsOf = () => ({ search: withoutModel(location.search), hash: location.hash });
+  const linkOf = () => linkWithModel(shareUrl(location.href, store.get(), ctx), linkModel);
+  const parsed = parseLocation(settingsOf(), ctx);
   const store = new StateStore(parsed.state);
 
   // --- view and controls ------------------------------------------------------------------
@@ -181,6 +189,8 @@ async function start(): Promise<void> {
     onAbout: () => about.open(),
   });
   app.prepend(panel.el);
+  const menu = modelMenu({ ...chosen, current: chosen.entry, open: (e) => location.assign(linkWithModel(location.href, e.id === chosen.index?.default ? null : e.id)) });
+  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu));
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');
@@ -208,7 +218,7 @@ async function start(): Promise<void> {
   copyLink.innerHTML = ICONS.link;
   copyLink.append('Copy link');
   copyLink.addEventListener('click', async () => {
-    const url = shareUrl(location.href, store.get(), ctx);
+    const url = linkOf();
     const done = await copyText(url);
     copyLink.lastChild!.textContent = done ? 'Copied' : 'Copy failed';
     setTimeout(() => (copyLink.lastChild!.textContent = 'Copy link'), 1600);
@@ -223,12 +233,12 @@ async function start(): Promise<void> {
     current: () => generations.current,
     manifest,
     body: () => viewer.firstBody(),
-    shareUrl: () => shareUrl(location.href, store.get(), ctx),
+    shareUrl: linkOf,
   });
 
   // A link edited in the open tab, or back / forward: applied as a fresh load would, with its notices.
   const link = new LinkWatcher(window, () => {
-    const next = parseLocation(location, ctx);
+    const next = parseLocation(settingsOf(), ctx);
     notices.show([...next.notices, ...bodyNotice]);
     store.set(next.state);
   });

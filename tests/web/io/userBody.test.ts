@@ -34,6 +34,6 @@ describe('userBody', () => {
     const config = fs.readFileSync(path.join(__dirname, '../../../vite.config.ts'), 'utf8');
     expect(config).toMatch(/__USER_BODY__: JSON\.stringify\(userBody\)/);
     const main = fs.readFileSync(path.join(__dirname, '../../../web/main.ts'), 'utf8');
-    expect(main).toMatch(/chooseBody\(manifest\.body\.file, manifest\.files, __USER_BODY__\)/);
+    expect(main).toMatch(/chooseBody\(manifest\.body\.file, manifest\.files, [^;]*__USER_BODY__\)/);
   });
 });
