@@ -2,7 +2,7 @@
 # Browser end-to-end tests: build the site, serve it with `vite preview` on 127.0.0.1:4173,
 # run tests/e2e/studio.e2e.mjs in headless Chromium (/usr/bin/chromium), stop the server;
 # then issue 8's tests/e2e/share.e2e.mjs, issue 17's tests/e2e/sequence.e2e.mjs and issue 35's
-# tests/e2e/teach.e2e.mjs (they serve dist/ themselves).
+# tests/e2e/teach.e2e.mjs and issue 34's tests/e2e/models.e2e.mjs (they serve dist/ themselves).
 # Screenshots land in test-results/ (git-ignored).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,4 +38,6 @@ E2E_DIST=dist node tests/e2e/sequence.e2e.mjs || status=1
 E2E_DIST=dist node tests/e2e/motion.e2e.mjs || status=1
 # Issue 35's "see inside" view (the bank map, the latent pad, the pipeline) serves dist/ itself.
 E2E_DIST=dist node tests/e2e/teach.e2e.mjs || status=1
+# Issue 34's model menu (switching models; absent, damaged, unknown ones) serves a copy of dist/ itself.
+E2E_DIST=dist node tests/e2e/models.e2e.mjs || status=1
 exit "$status"

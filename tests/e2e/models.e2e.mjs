@@ -1,0 +1,133 @@
+#!/usr/bin/env node
+// Browser end-to-end checks of the model menu (issue 34) on a copy of the built site (E2E_DIST,
+// default dist/) with fixture model folders: wo_in a complete export (the shipped files, as
+// `python -m umcvae.export --row wo_in` lays them out), wo_lr the same with its decoder cut short,
+// wo_film listed as built but absent. The first visit fetches the index and the shipped model only;
+// the menu lists every model (an unbuilt one disabled, with its command); picking one opens the page
+// on ?model=ID and runs that folder's files; the link keeps it; an absent, damaged or unknown model
+// gets its precise error. Headless Chromium from /usr/bin/chromium through playwright-core.
+import { cpSync, existsSync, mkdirSync, readFileSync, rmSync, truncateSync, writeFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { assert, check, finish } from './checks.mjs';
+import { keepToOrigin, serveDist } from './distServer.mjs';
+import { chromium } from 'playwright-core';
+
+const DIST = resolve(process.env.E2E_DIST ?? 'dist');
+const SITE = resolve(process.env.E2E_OUT ?? 'test-results/models', 'site');
+const READY_MS = Number(process.env.E2E_READY_TIMEOUT_MS ?? 240000);
+const STEP_MS = Number(process.env.E2E_STEP_TIMEOUT_MS ?? 120000);
+if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
+  console.log(`models.e2e skipped: ${DIST}/models/manifest.json does not exist`);
+  process.exit(0);
+}
+
+// --- the fixture site -------------------------------------------------------------------------
+rmSync(SITE, { recursive: true, force: true });
+mkdirSync(SITE, { recursive: true });
+cpSync(DIST, SITE, { recursive: true });
+const MODELS = join(SITE, 'models');
+const index = JSON.parse(readFileSync(join(MODELS, 'index.json'), 'utf8'));
+for (const e of index.models) if (e.folder) rmSync(join(MODELS, e.folder), { recursive: true, force: true });
+const SHIPPED_FILES = ['manifest.json', 'decoder.onnx', 'film_bank.bin', 'bank_map.bin', 'body.glb', 'metrics.json'];
+for (const folder of ['wo_in', 'wo_lr']) {
+  mkdirSync(join(MODELS, folder));
+  for (const f of SHIPPED_FILES) if (existsSync(join(MODELS, f))) cpSync(join(MODELS, f), join(MODELS, folder, f));
+}
+truncateSync(join(MODELS, 'wo_lr', 'decoder.onnx'), 1000);
+for (const e of index.models) e.built = e.folder === '' || ['wo_in', 'wo_lr', 'wo_film'].includes(e.folder);
+writeFileSync(join(MODELS, 'index.json'), JSON.stringify(index));
+
+const { server, origin: ORIGIN } = await serveDist(SITE);
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'] });
+const offOrigin = [];
+const problems = [];
+async function open(path, { expectError = false } = {}) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  context.setDefaultTimeout(STEP_MS);
+  context.setDefaultNavigationTimeout(READY_MS);
+  await keepToOrigin(context, ORIGIN, offOrigin);
+  await context.addInitScript(() => {
+    window.__studioTest = true;
+    window.__studioTestFast = true;
+  });
+  const page = await context.newPage();
+  const requests = [];
+  page.on('request', (r) => requests.push(new URL(r.url()).pathname));
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  if (!expectError) page.on('console', (m) => m.type() === 'error' && problems.push(`console error: ${m.text()}`));
+  await page.goto(`${ORIGIN}/${path}`);
+  await page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
+  const err = await page.evaluate(() => window.__studio.error);
+  if (err && !expectError) throw new Error(`the studio failed to start: ${err.kind}: ${err.message}`);
+  return { context, page, requests };
+}
+const settled = (page) => page.waitForFunction(() => window.__studio.settled(), null, { timeout: STEP_MS, polling: 50 });
+const modelRequests = (requests) => requests.filter((p) => p.startsWith('/models/'));
+
+const first = await open('');
+await settled(first.page);
+
+await check('the first visit fetches the index and the shipped model only, and the menu lists every model', async () => {
+  const asked = modelRequests(first.requests);
+  assert(asked.includes('/models/index.json'), `index.json was not fetched: ${asked.join(', ')}`);
+  const sub = asked.filter((p) => p.split('/').length > 3);
+  assert(sub.length === 0, `the first visit fetched files of other models: ${sub.join(', ')}`);
+  const extra = asked.filter((p) => !['/models/index.json', '/models/manifest.json', '/models/decoder.onnx', '/models/film_bank.bin', '/models/body.glb'].includes(p));
+  assert(extra.length === 0, `the first visit fetched more model files than before the menu: ${extra.join(', ')}`);
+  const options = await first.page.$$eval('[data-control="model"] option', (os) => os.map((o) => ({ value: o.value, disabled: o.disabled, text: o.textContent })));
+  assert(options.map((o) => o.value).join() === index.models.map((m) => m.id).join(), `menu: ${options.map((o) => o.value).join()}`);
+  assert((await first.page.$eval('[data-control="model"]', (s) => s.value)) === 'bandai10', 'the shipped model is not the one selected');
+  const b18 = options.find((o) => o.value === 'bandai18');
+  assert(b18.disabled && b18.text.includes('python -m umcvae.export'), `bandai18 (not built) should be disabled with its command: ${JSON.stringify(b18)}`);
+  assert((await first.page.evaluate(() => window.__studio.model)) === 'bandai10', 'hook.model is not bandai10');
+});
+
+await check('picking a model in the menu opens its folder, keeps the settings, and the link names it', async () => {
+  await first.page.evaluate(() => window.__studio.set({ seed: 777 }));
+  await settled(first.page);
+  await first.page.waitForFunction(() => location.hash.includes('seed=777'), null, { timeout: STEP_MS });
+  first.requests.length = 0;
+  await Promise.all([first.page.waitForURL(/\?model=wo_in/), first.page.selectOption('[data-control="model"]', 'wo_in')]);
+  await first.page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
+  const err = await first.page.evaluate(() => window.__studio.error);
+  assert(!err, `wo_in failed: ${JSON.stringify(err)}`);
+  await settled(first.page);
+  const asked = modelRequests(first.requests);
+  for (const f of ['manifest.json', 'decoder.onnx', 'film_bank.bin', 'body.glb']) assert(asked.includes(`/models/wo_in/${f}`), `wo_in/${f} not fetched: ${asked.join(', ')}`);
+  assert(!asked.includes('/models/decoder.onnx'), 'the shipped decoder was fetched for wo_in');
+  assert((await first.page.evaluate(() => window.__studio.model)) === 'wo_in', 'hook.model is not wo_in');
+  assert((await first.page.evaluate(() => window.__studio.state().seed)) === 777, 'the seed did not carry over');
+  assert(new URL(first.page.url()).search === '?model=wo_in', `the page's link: ${first.page.url()}`);
+  const m = await first.page.evaluate(() => window.__studio.lastMotion());
+  assert(m && m.data.every(Number.isFinite), 'no finite motion from wo_in');
+  await Promise.all([first.page.waitForURL((u) => !u.search.includes('model=')), first.page.selectOption('[data-control="model"]', 'bandai10')]);
+  await first.page.waitForFunction(() => window.__studio?.ready, null, { timeout: READY_MS });
+  assert((await first.page.evaluate(() => window.__studio.model)) === 'bandai10', 'back to the shipped model');
+});
+await first.context.close();
+
+const failures = [
+  ['an absent model names the command that builds it', '?model=wo_film', 'model-absent', /public\/models\/wo_film.*python -m umcvae\.export --row wo_film/],
+  ['a damaged model gets the shipped model\u2019s precise error', '?model=wo_lr', 'file-truncated', /decoder\.onnx is shorter than the manifest's size \(1000 of \d+ bytes\)/],
+  ['an unknown model is named with the ones the index lists', '?model=wo_everything', 'model-unknown', /"wo_everything".*it lists bandai10, bandai18/],
+];
+for (const [name, path, kind, message] of failures) {
+  await check(name, async () => {
+    const { context, page } = await open(path, { expectError: true });
+    const err = await page.evaluate(() => window.__studio.error);
+    assert(err && err.kind === kind, `expected ${kind}, got ${JSON.stringify(err)}`);
+    assert(message.test(err.message), `message: ${err.message}`);
+    assert(await page.isVisible('[data-testid="error-panel"]'), 'the error panel is not shown');
+    await context.close();
+  });
+}
+
+await check('no request left the page\u2019s origin and no page errors', async () => {
+  assert(offOrigin.length === 0, `off-origin requests: ${offOrigin.join(', ')}`);
+  assert(problems.length === 0, problems.slice(0, 5).join('; '));
+});
+
+await browser.close();
+server.close();
+rmSync(SITE, { recursive: true, force: true });
+finish('models.e2e');
