@@ -157,12 +157,13 @@ def test_a_config_takes_the_recipe_of_its_base(tmp_path):
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
-             "wo_film.json", "wo_lr.json"}
+             "wo_film.json", "wo_lr.json", "bandai18.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
+    assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # the ablations are of the shipped model's switches: its model block with one part taken away
     # (the equal-budget rows were trained before the any-length recipe: the root as a position,
     # windows of 64 frames; docs/experiments.md "Any length")
