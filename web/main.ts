@@ -35,6 +35,8 @@ import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
 import { chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
 import { modelMenu } from './ui/modelMenu';
+import { sourceMenu } from './ui/sourceMenu';
+import { loadRealClips, realMotions, type RealClipSet } from './studio/realClips';
 import { TeachPanel } from './teach/teachPanel';
 import './teach/teach.css';
 
@@ -190,7 +192,7 @@ async function start(): Promise<void> {
   });
   app.prepend(panel.el);
   const menu = modelMenu({ ...chosen, current: chosen.entry, open: (e) => location.assign(linkWithModel(location.href, e.id === chosen.index?.default ? null : e.id)) });
-  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu));
+  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu, sourceMenu(store)));
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');
@@ -204,6 +206,8 @@ async function start(): Promise<void> {
   panel.downloads.closest('.panel-section')?.before(section('Action sequence', timeline.toggle));
   timeline.start();
 
+  // the real test clips (models/real_clips), fetched when first chosen as the source
+  let realSet: Promise<RealClipSet> | null = null;
   const generations = new Generations({
     store,
     manifest,
@@ -213,6 +217,13 @@ async function start(): Promise<void> {
     busy: generating,
     setStatus: (text) => panel.setStatus(text),
     fail: (err) => failWith(err, 'unexpected'),
+    real: (s) => {
+      realSet ??= loadRealClips(MODELS_URL, manifest).catch((err: unknown) => {
+        realSet = null; // the next change tries again
+        throw err;
+      });
+      return realSet.then((set) => realMotions(set, s, manifest));
+    },
   });
   const copyLink = h('button', { type: 'button', class: 'button', 'data-control': 'copy-link', title: 'Copy a link that reopens exactly these motions' });
   copyLink.innerHTML = ICONS.link;

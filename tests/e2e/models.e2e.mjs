@@ -82,6 +82,31 @@ await check('the first visit fetches the index and the shipped model only, and t
   assert((await first.page.evaluate(() => window.__studio.model)) === 'bandai10', 'hook.model is not bandai10');
 });
 
+await check('real clips as the source: fetched when chosen, drawn with their names, credited, exported like a sample', async () => {
+  const clips = JSON.parse(readFileSync(join(MODELS, 'real_clips', 'clips.json'), 'utf8'));
+  assert(!first.requests.some((p) => p.startsWith('/models/real_clips/')), 'the real clips were fetched before they were chosen');
+  const gen = await first.page.evaluate(() => window.__studio.generation);
+  await first.page.selectOption('[data-control="source"]', 'real');
+  await first.page.waitForFunction((g) => window.__studio.generation > g && window.__studio.settled(), gen, { timeout: STEP_MS, polling: 50 });
+  const walk = clips.clips.filter((c) => c.action === 'walk');
+  const clip = walk[42 % walk.length];
+  const m = await first.page.evaluate(() => window.__studio.lastMotion());
+  assert(m.dims.join() === `1,${clip.frames},147`, `real clip dims ${m.dims} (expected ${clip.frames} frames of ${clip.name})`);
+  const label = await first.page.evaluate(() => document.querySelector('.label3d')?.textContent ?? '');
+  assert(label.includes('Real') && label.includes(clip.name) && label.includes('CC BY-NC 4.0'), `label: ${label}`);
+  assert(await first.page.isVisible('[data-testid="real-credit"]'), 'the dataset credit is not shown');
+  await first.page.waitForFunction(() => location.hash.includes('src=real'), null, { timeout: STEP_MS });
+  const button = first.page.locator('[data-export=json]');
+  await button.scrollIntoViewIfNeeded();
+  const [download] = await Promise.all([first.page.waitForEvent('download', { timeout: 60000 }), button.click()]);
+  const doc = JSON.parse(readFileSync(await download.path(), 'utf8'));
+  assert(doc.samples[0].real_clip.name === clip.name && /CC BY-NC 4\.0/.test(doc.license), `exported JSON: ${JSON.stringify(doc.samples[0].real_clip)} ${doc.license}`);
+  const gen2 = await first.page.evaluate(() => window.__studio.generation);
+  await first.page.selectOption('[data-control="source"]', 'generated');
+  await first.page.waitForFunction((g) => window.__studio.generation > g && window.__studio.settled(), gen2, { timeout: STEP_MS, polling: 50 });
+  assert(!(await first.page.isVisible('[data-testid="real-credit"]')), 'the credit stays after going back to generated samples');
+});
+
 await check('picking a model in the menu opens its folder, keeps the settings, and the link names it', async () => {
   await first.page.evaluate(() => window.__studio.set({ seed: 777 }));
   await settled(first.page);

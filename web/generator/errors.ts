@@ -14,6 +14,7 @@ export type GenerationErrorCode =
   | 'index-invalid' // models/index.json (the model menu) missing, not JSON or of the wrong shape
   | 'model-unknown' // the link names a model the index does not list
   | 'model-absent' // the index lists the model, but its folder is not on the site (not built)
+  | 'real-clips-invalid' // models/real_clips (the real test clips) missing, damaged or not in the model's layout
   | 'wasm-unsupported' // this browser cannot run WebAssembly (or onnxruntime's runtime would not start)
   | 'unknown-action'
   | 'unknown-style'

@@ -65,6 +65,18 @@ export interface SampleInfo {
   readonly film: readonly WeightedEntry[];
   /** the segments, their frames and the schedule, for a sample of a sequence */
   readonly sequence?: SequenceRecord;
+  /** a real test-split clip shown in place of a generated sample (web/studio/realClips) */
+  readonly real?: RealClipRecord;
+}
+
+/** Which real clip a sample is, and its licence: the dataset's, not the model's. */
+export interface RealClipRecord {
+  readonly name: string;
+  readonly source_start: number;
+  readonly frames: number;
+  readonly split: string;
+  readonly license: string;
+  readonly credit: string;
 }
 
 /**

@@ -12,6 +12,7 @@ import { GenerationTiming } from '../perf/stages';
 import { FrameHold } from './frameHold';
 import { requestsFor } from '../ui/requests';
 import type { StateStore } from '../ui/store';
+import type { StudioState } from '../ui/urlState';
 import { throttle } from '../ui/throttle';
 import { clipFromMotion } from '../viewer/motionClip';
 import type { Viewer, ViewerSample } from '../viewer/viewer';
@@ -32,6 +33,8 @@ export interface GenerationOptions {
   readonly busy: HTMLElement;
   readonly setStatus: (text: string) => void;
   readonly fail: (err: unknown) => void;
+  /** the real clips of the state's view (source 'real'), shown like the engine's answer */
+  readonly real?: (state: Readonly<StudioState>) => Promise<GeneratedMotions>;
 }
 
 export class Generations {
@@ -71,8 +74,8 @@ export class Generations {
     const state = store.get();
     try {
       // every request goes to the worker at once; it decodes them in order
-      const requests = requestsFor(state, manifest);
-      const pending = requests.map((r) => generator.generate(r));
+      const requests = state.source === 'real' && this.o.real ? [] : requestsFor(state, manifest);
+      const pending = requests.length > 0 ? requests.map((r) => generator.generate(r)) : [this.o.real!(state)];
       timing.posted = performance.now();
       const size = requests.reduce((n, r) => n + r.count * r.length, 0);
       this.hold.requested(id, timing.posted, size);
@@ -82,7 +85,7 @@ export class Generations {
       if (id < this.shownSeq) return; // a newer result is already on screen
       const decoded = concatMotions(results);
       if (!decoded) return;
-      const lock = state.footLock ? this.lock : null;
+      const lock = state.footLock && state.source !== 'real' ? this.lock : null;
       if (lock) lockFeet(decoded.data, decoded.dims, lock.skeleton, lock.settings, manifest.fps);
       const motions: GeneratedMotions = lock ? { ...decoded, footLock: lock.settings } : decoded;
       this.shownSeq = id;
@@ -97,7 +100,7 @@ export class Generations {
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      this.o.setStatus(`${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
+      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);
       else this.o.setStatus(err instanceof Error ? err.message : String(err));

@@ -7,6 +7,10 @@ import type { ViewerSample } from '../viewer/viewer';
 export function sampleLabels(manifest: Manifest, motions: GeneratedMotions): ViewerSample['label'][] {
   const name = (list: Manifest['actions'], i: number) => displayName(list[i] ?? { id: i, name: String(i) });
   return motions.samples.map((s) => {
+    if (s.real) {
+      const style = s.style !== null && manifest.styles.length > 0 ? name(manifest.styles, s.style) : '';
+      return { title: `Real: ${name(manifest.actions, s.action)}`, style, detail: `${s.real.name} · ${s.real.license}` };
+    }
     const entries = s.film.map((f) => ({ ...f, entry: manifest.film_bank.entries[f.index] }));
     if (entries.length === 1) {
       const e = entries[0]?.entry;

@@ -18,7 +18,7 @@ import type { FilmSource, StudioState } from './urlState';
 export const REVIEW_SAMPLES = 9;
 
 /** Keys of the state that change the generated motion (others are display-only). */
-export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view', 'sequence', 'footLock', 'pad'] as const;
+export const MOTION_KEYS = ['action', 'style', 'lengthFrames', 'samples', 'seed', 'filmA', 'filmB', 'filmBlend', 'zSeedB', 'zBlend', 'view', 'sequence', 'footLock', 'pad', 'source'] as const;
 
 function source(src: FilmSource, state: Readonly<StudioState>): EngineFilmSource {
   const style = state.style === 'any' ? null : state.style;

@@ -32,6 +32,10 @@ export type CameraMode = (typeof CAMERA_MODES)[number];
 export const VIEW_MODES = ['samples', 'review_actions', 'review_samples', 'teach'] as const;
 export type ViewMode = (typeof VIEW_MODES)[number];
 
+/** Where the view's samples come from: the decoder, or real test-split clips (web/studio/realClips). */
+export const SOURCES = ['generated', 'real'] as const;
+export type MotionSource = (typeof SOURCES)[number];
+
 export const OVERLAYS = ['mesh', 'skel', 'trails'] as const;
 export type Overlay = (typeof OVERLAYS)[number];
 
@@ -70,6 +74,8 @@ export interface StudioState {
   sequence: SequenceState | null;
   /** the latent pad's point (the teach view moves z with it) */
   pad: PadPoint;
+  /** generated samples, or real clips of the same action (and style) */
+  source: MotionSource;
 }
 
 export interface ShapeSpec {
@@ -118,7 +124,7 @@ const MAX_INPUT_CHARS = 8192;
 const MAX_VALUE_CHARS = 200;
 const MAX_NOTICES = 20;
 const UINT32_MAX = 4294967295;
-const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'lock', 'view', 'show', 'm', 'seq', 'tr', 'ease', 'pad']);
+const KNOWN_KEYS = new Set(['a', 'st', 'len', 'n', 'seed', 'fa', 'fb', 'ft', 'zs', 'zt', 'cam', 'speed', 'loop', 'lock', 'view', 'show', 'm', 'seq', 'tr', 'ease', 'pad', 'src']);
 const SHAPE_PREFIX = 'shape.';
 
 /** First 12 hex digits of a sha256: short enough for a URL, long enough to tell models apart. */
@@ -149,6 +155,7 @@ export function defaultState(ctx: UrlStateContext): StudioState {
     overlays: ['mesh'],
     sequence: null,
     pad: PAD_CENTRE,
+    source: 'generated',
   };
   if (!ctx.defaults) return base;
   // Overrides go through the same validation as URL input, so a bad override cannot poison the page.
@@ -214,6 +221,7 @@ export function serializeState(state: StudioState, ctx: UrlStateContext): string
   if (state.overlays.length !== 1 || state.overlays[0] !== 'mesh') p.set('show', state.overlays.join('.') || 'none');
   writeSequence(p, state.sequence);
   writePad(p, state.pad);
+  if (state.source !== 'generated') p.set('src', state.source);
   if (ctx.modelId) p.set('m', ctx.modelId);
   return readableSeparators(p.toString());
 }
@@ -307,6 +315,7 @@ function parseWith(raw: string, ctx: UrlStateContext, defaults: StudioState): Pa
   take('lock', zeroOne, (v) => (s.footLock = v));
   take('view', (v) => oneOf(v, VIEW_MODES, 'not a view mode'), (v) => (s.view = v));
   take('show', readOverlays, (v) => (s.overlays = v));
+  take('src', (v) => oneOf(v, SOURCES, 'not a source (generated or real)'), (v) => (s.source = v));
   s.sequence = parseSequence(values.get('seq'), values.get('tr'), values.get('ease'), ctx, (k, v, reason) => note(k, v, reason, orderOf.get(k)));
   s.pad = parsePad(values.get('pad'), (k, v, reason) => note(k, v, reason, orderOf.get(k)));
   const m = values.get('m');

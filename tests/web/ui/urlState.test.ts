@@ -92,6 +92,7 @@ function randomState(rand: () => number): StudioState {
     overlays: OVERLAYS.filter(() => rand() < 0.5),
     sequence: rand() < 0.5 ? null : randomSequence(rand, ctx),
     pad: rand() < 0.5 ? { u: 0, v: 0 } : { u: Math.round(rand() * 600 - 300) / 100 || 0, v: Math.round(rand() * 600 - 300) / 100 || 0 },
+    source: rand() < 0.5 ? 'generated' : 'real',
   };
 }
 
