@@ -8,11 +8,14 @@ film_bank.bin, bank_map.bin, body.glb, metrics.json): the shipped bandai10 is th
 itself (folder ""), bandai18 and each equal-budget row of the evaluation a sub-folder, git-ignored
 (not committed: the tree's size limit) and built by the command its entry names. `built` says
 whether the folder's manifest.json was there when the index was written; the page lists an
-unbuilt model with its command instead of offering it. Same folders, same bytes.
+unbuilt model with its command instead of offering it. Any other sub-folder holding a manifest.json
+(your own export: `python -m umcvae.export --out public/models/NAME`) is listed after them, by name.
+Same folders, same bytes.
 """
 import argparse
 import json
 import os
+import re
 import sys
 
 from umcvae.io_utils import atomic_write_json
@@ -25,6 +28,10 @@ ABLATIONS_DIR = "export/checkpoints/ablations"
 
 #: the evaluation's equal-budget rows, in the paper's words (umcvae.evaluate.table.ROW_TITLES)
 ROWS = ("umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr")
+#: sub-folders of the models folder that are not models
+NOT_MODELS = ("real_clips", "recognizer", "user")
+#: what the page accepts as a model's id and folder (web/generator/modelIndex.ts)
+OWN_ID = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
 
 
 def shipped_entry() -> dict:
@@ -60,9 +67,28 @@ def sub_folders() -> set[str]:
 
 
 def models_dir_of(out: str) -> str:
-    """The models folder of an export's --out: its parent when --out is a known sub-folder."""
+    """The models folder of an export's --out: its parent when --out is a known sub-folder or a
+    folder beside the shipped model (your own export), else --out itself."""
     out = os.path.normpath(out)
-    return os.path.dirname(out) if os.path.basename(out) in sub_folders() else out
+    parent = os.path.dirname(out)
+    beside = parent and os.path.exists(os.path.join(parent, INDEX_FILE))
+    return parent if os.path.basename(out) in sub_folders() or beside else out
+
+
+def own_entry(folder: str) -> dict:
+    """A folder of your own export, listed by its name."""
+    return {"id": folder, "label": f"{folder} (your own export)", "folder": folder, "committed": False,
+            "detail": f"your own export in public/models/{folder} (git-ignored), not one the project makes",
+            "build": f"python -m umcvae.export --out public/models/{folder} (with your checkpoint and bank)"}
+
+
+def own_folders(models_dir: str) -> list[str]:
+    """Sub-folders holding a manifest.json that are none of the project's models, sorted; a name
+    the page cannot take (not lowercase letters, digits, "_" or "-") is left out."""
+    known = sub_folders() | set(NOT_MODELS)
+    names = sorted(n for n in os.listdir(models_dir) if n not in known
+                   and os.path.isfile(os.path.join(models_dir, n, "manifest.json")))
+    return [n for n in names if OWN_ID.match(n)][:40]
 
 
 def build_index(models_dir: str) -> dict:
@@ -70,6 +96,7 @@ def build_index(models_dir: str) -> dict:
     for e in known_entries():
         built = os.path.exists(os.path.join(models_dir, e["folder"], "manifest.json"))
         entries.append({**e, "built": built})
+    entries += [{**own_entry(n), "built": True} for n in own_folders(models_dir)]
     return {"schema": SCHEMA, "default": SHIPPED, "models": entries}
 
 

@@ -37,12 +37,28 @@ def test_a_sub_folder_export_writes_the_index_of_its_models_folder():
     assert models_dir_of("public/models") == os.path.normpath("public/models")
 
 
+def test_your_own_export_is_listed_by_its_folder(tmp_path):
+    (tmp_path / "manifest.json").write_text("{}")
+    write_index(str(tmp_path))
+    for name in ("mine", "real_clips", "Bad Name", "empty"):
+        (tmp_path / name).mkdir()
+    for name in ("mine", "real_clips", "Bad Name"):
+        (tmp_path / name / "manifest.json").write_text("{}")
+    index = build_index(str(tmp_path))
+    own = [e for e in index["models"] if e["id"] not in {k["id"] for k in model_index.known_entries()}]
+    assert [(e["id"], e["folder"], e["built"], e["committed"]) for e in own] == [("mine", "mine", True, False)]
+    assert "--out public/models/mine" in own[0]["build"]
+    # its export rewrites the index of the models folder beside it, not one of its own
+    assert models_dir_of(str(tmp_path / "mine")) == str(tmp_path)
+
+
 def test_the_committed_index_is_the_command_output():
     with open(os.path.join(MODELS, "index.json")) as f:
         committed = json.load(f)
     now = build_index(MODELS)
     # rows built in this checkout (git-ignored) may be marked built here; the committed entries are the same otherwise
-    strip = lambda idx: [{k: v for k, v in e.items() if k != "built"} for e in idx["models"]]
+    known = {e["id"] for e in model_index.known_entries()}  # your own exports here are not committed
+    strip = lambda idx: [{k: v for k, v in e.items() if k != "built"} for e in idx["models"] if e["id"] in known]
     assert strip(committed) == strip(now)
     assert committed["models"][0]["built"] is True
 
