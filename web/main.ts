@@ -12,7 +12,7 @@ import { PAGE_LENGTHS, type Manifest } from './generator/manifest';
 import { QUALITY_LEVELS } from './viewer/renderQuality';
 import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
-import { h, ICONS, section } from './ui/dom';
+import { h, ICONS, section, toggle } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
 import { bindKeyboard } from './ui/keyboard';
 import { LoadingOverlay } from './ui/loading';
@@ -37,6 +37,7 @@ import { chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenMo
 import { modelMenu } from './ui/modelMenu';
 import { sourceMenu } from './ui/sourceMenu';
 import { loadRealClips, realMotions, type RealClipSet } from './studio/realClips';
+import { Recognizer, verdictText } from './studio/verdict';
 import { TeachPanel } from './teach/teachPanel';
 import './teach/teach.css';
 
@@ -192,7 +193,15 @@ async function start(): Promise<void> {
   });
   app.prepend(panel.el);
   const menu = modelMenu({ ...chosen, current: chosen.entry, open: (e) => location.assign(linkWithModel(location.href, e.id === chosen.index?.default ? null : e.id)) });
-  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu, sourceMenu(store)));
+  // the recogniser's verdict on every label (web/studio/verdict): loaded when first switched on
+  let verdictOn = false;
+  let recognizer: Promise<Recognizer> | null = null;
+  const verdictSwitch = toggle("Recogniser's verdict", (on) => {
+    verdictOn = on;
+    generations.schedule();
+  });
+  verdictSwitch.input.dataset.control = 'verdict';
+  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu, sourceMenu(store), verdictSwitch.el));
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');
@@ -223,6 +232,22 @@ async function start(): Promise<void> {
         throw err;
       });
       return realSet.then((set) => realMotions(set, s, manifest));
+    },
+    verdict: async (m) => {
+      hook.verdict = null;
+      if (!verdictOn) return null;
+      try {
+        recognizer ??= Recognizer.load(MODELS_URL).catch((err: unknown) => {
+          recognizer = null; // the next motion tries again
+          throw err;
+        });
+        const r = await recognizer;
+        const v = await r.judge(m);
+        hook.verdict = v;
+        return v.map((segments) => verdictText(segments, r.meta));
+      } catch (err) {
+        return m.samples.map(() => `recogniser unavailable: ${err instanceof Error ? err.message : String(err)}`);
+      }
     },
   });
   const copyLink = h('button', { type: 'button', class: 'button', 'data-control': 'copy-link', title: 'Copy a link that reopens exactly these motions' });

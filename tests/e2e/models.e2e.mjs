@@ -107,6 +107,45 @@ await check('real clips as the source: fetched when chosen, drawn with their nam
   assert(!(await first.page.isVisible('[data-testid="real-credit"]')), 'the credit stays after going back to generated samples');
 });
 
+const newMotion = async (page, act) => {
+  const gen = await page.evaluate(() => window.__studio.generation);
+  await act();
+  await page.waitForFunction((g) => window.__studio.generation > g && window.__studio.settled(), gen, { timeout: STEP_MS, polling: 50 });
+};
+
+await check('the recogniser\u2019s verdict: loaded when switched on, top action, confidence and nearest training clip on the label', async () => {
+  assert(!first.requests.some((p) => p.startsWith('/models/recognizer/')), 'the recogniser was fetched before it was asked for');
+  await newMotion(first.page, () => first.page.evaluate(() => window.__studio.set({ source: 'real', action: 'run', samples: 2 })));
+  await newMotion(first.page, () => first.page.$eval('[data-control="verdict"]', (el) => el.click()));
+  const meta = JSON.parse(readFileSync(join(MODELS, 'recognizer', 'recognizer.json'), 'utf8'));
+  const real = await first.page.evaluate(() => window.__studio.verdict);
+  assert(real && real.length === 2 && real.every((s) => s.length === 1), `verdict: ${JSON.stringify(real)}`);
+  for (const [v] of real) {
+    assert(meta.classes.includes(v.action) && v.confidence > 0 && v.confidence <= 1, `verdict ${JSON.stringify(v)}`);
+    assert(meta.windows.clips.includes(v.nearest) && Number.isFinite(v.distance), `nearest ${JSON.stringify(v)}`);
+  }
+  assert(real.filter(([v]) => v.action === 'run').length >= 1, `real runs not read as runs: ${JSON.stringify(real)}`);
+  const label = await first.page.evaluate(() => document.querySelector('.label3d')?.textContent ?? '');
+  assert(/recogniser: [a-z-]+ \d+% · nearest train clip \S+ at \d\.\d{3} \(real-to-real median \d\.\d{3}\)/.test(label), `label: ${label}`);
+  await newMotion(first.page, () => first.page.evaluate(() => window.__studio.set({ source: 'generated', action: 'walk', samples: 1 })));
+  const gen = await first.page.evaluate(() => window.__studio.verdict);
+  assert(gen && gen.length === 1 && gen[0][0].confidence > 0, `generated: ${JSON.stringify(gen)}`);
+  console.log(`  (generated walk read as ${gen[0][0].action} ${(gen[0][0].confidence * 100).toFixed(0)}%, nearest ${gen[0][0].nearest} at ${gen[0][0].distance.toFixed(3)}; real-to-real median ${meta.real_to_real.median})`);
+  await newMotion(first.page, () => first.page.$eval('[data-control="verdict"]', (el) => el.click()));
+  assert((await first.page.evaluate(() => window.__studio.verdict)) === null, 'the verdict stays after switching it off');
+});
+
+await check('the verdict of a sequence is one per segment', async () => {
+  const { context, page } = await open('#seq=walk:60,run:40&tr=12&seed=7');
+  await settled(page);
+  await newMotion(page, () => page.$eval('[data-control="verdict"]', (el) => el.click()));
+  const v = await page.evaluate(() => window.__studio.verdict);
+  assert(v && v.length === 1 && v[0].length === 2, `sequence verdict: ${JSON.stringify(v)}`);
+  const label = await page.evaluate(() => document.querySelector('.label3d')?.textContent ?? '');
+  assert(/recogniser: [a-z-]+ \d+% → [a-z-]+ \d+%/.test(label), `label: ${label}`);
+  await context.close();
+});
+
 await check('picking a model in the menu opens its folder, keeps the settings, and the link names it', async () => {
   await first.page.evaluate(() => window.__studio.set({ seed: 777 }));
   await settled(first.page);

@@ -15,6 +15,7 @@ export type GenerationErrorCode =
   | 'model-unknown' // the link names a model the index does not list
   | 'model-absent' // the index lists the model, but its folder is not on the site (not built)
   | 'real-clips-invalid' // models/real_clips (the real test clips) missing, damaged or not in the model's layout
+  | 'recognizer-invalid' // models/recognizer (the recogniser's verdict) missing or damaged
   | 'wasm-unsupported' // this browser cannot run WebAssembly (or onnxruntime's runtime would not start)
   | 'unknown-action'
   | 'unknown-style'

@@ -35,6 +35,8 @@ export interface GenerationOptions {
   readonly fail: (err: unknown) => void;
   /** the real clips of the state's view (source 'real'), shown like the engine's answer */
   readonly real?: (state: Readonly<StudioState>) => Promise<GeneratedMotions>;
+  /** one more line per sample for its label (the recogniser's verdict), or null for none */
+  readonly verdict?: (motions: GeneratedMotions) => Promise<string[] | null>;
 }
 
 export class Generations {
@@ -88,9 +90,12 @@ export class Generations {
       const lock = state.footLock && state.source !== 'real' ? this.lock : null;
       if (lock) lockFeet(decoded.data, decoded.dims, lock.skeleton, lock.settings, manifest.fps);
       const motions: GeneratedMotions = lock ? { ...decoded, footLock: lock.settings } : decoded;
+      // the recogniser's verdict, when asked for, goes on the labels (it reads the motion as shown)
+      const extra = this.o.verdict ? await this.o.verdict(motions) : null;
+      if (id < this.shownSeq) return;
       this.shownSeq = id;
       this.current = motions;
-      const labels = sampleLabels(manifest, motions);
+      const labels = sampleLabels(manifest, motions).map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
       const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
       timing.clipsBuilt = performance.now();
       viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.view === 'teach' || state.sequence ? 'row' : 'grid');

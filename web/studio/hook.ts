@@ -26,6 +26,8 @@ export interface StudioHook {
   userBody: boolean;
   /** the shown model's id in models/index.json (null: the index could not be read) */
   model: string | null;
+  /** the recogniser's verdict on the samples on screen (per sample, per segment); null: not asked for */
+  verdict: { action: string; confidence: number; nearest: string; distance: number }[][] | null;
   /** true when no regeneration is scheduled or running and the latest motion is on screen */
   settled: () => boolean;
   state: () => StudioState;
@@ -53,6 +55,7 @@ export function installHook(): StudioHook {
     timings: {},
     userBody: false,
     model: null,
+    verdict: null,
     settled: () => false,
     state: () => {
       throw new Error('not ready');

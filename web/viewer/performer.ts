@@ -57,6 +57,8 @@ export interface PerformerLabel {
   /** e.g. "Elderly" (hidden in the compact grid labels); empty when none */
   readonly style: string;
   readonly detail: string;
+  /** the recogniser's verdict (web/studio/verdict), on its own line; the timeline leaves it as it is */
+  readonly verdict?: string;
   readonly color: string;
 }
 
@@ -160,6 +162,7 @@ export class Performer {
     sub.className = 'sub';
     sub.textContent = label.detail;
     this.labelEl.append(sw, b, style, sub);
+    if (label.verdict) this.labelEl.append(Object.assign(document.createElement('span'), { className: 'verdict', textContent: label.verdict }));
   }
 
   setClip(clip: MotionClip): void {
