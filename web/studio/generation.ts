@@ -13,6 +13,7 @@ import { GenerationTiming } from '../perf/stages';
 import { FrameHold } from './frameHold';
 import { requestsFor } from '../ui/requests';
 import type { StateStore } from '../ui/store';
+import type { StudioState } from '../ui/urlState';
 import { throttle } from '../ui/throttle';
 import { clipFromMotion } from '../viewer/motionClip';
 import type { Viewer, ViewerSample } from '../viewer/viewer';
@@ -33,6 +34,10 @@ export interface GenerationOptions {
   readonly busy: HTMLElement;
   readonly setStatus: (text: string) => void;
   readonly fail: (err: unknown) => void;
+  /** the real clips of the state's view (source 'real'), shown like the engine's answer */
+  readonly real?: (state: Readonly<StudioState>) => Promise<GeneratedMotions>;
+  /** one more line per sample for its label (the recogniser's verdict), or null for none */
+  readonly verdict?: (motions: GeneratedMotions) => Promise<string[] | null>;
 }
 
 export class Generations {
@@ -72,8 +77,8 @@ export class Generations {
     const state = store.get();
     try {
       // every request goes to the worker at once; it decodes them in order
-      const requests = requestsFor(state, manifest);
-      const pending = requests.map((r) => generator.generate(r));
+      const requests = state.source === 'real' && this.o.real ? [] : requestsFor(state, manifest);
+      const pending = requests.length > 0 ? requests.map((r) => generator.generate(r)) : [this.o.real!(state)];
       timing.posted = performance.now();
       const size = requests.reduce((n, r) => n + r.count * r.length, 0);
       this.hold.requested(id, timing.posted, size);
@@ -82,16 +87,21 @@ export class Generations {
       this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
       // the one place the page turns the decoder's output into the motion it draws and downloads
+      // (real clips are drawn as captured: no foot lock)
+      const footLock = state.footLock && state.source !== 'real';
       const moved = results.map((r): GeneratedMotions => {
         const segments = r.request.sequence ? r.request.sequence.segments.map((s) => s.frames) : null;
-        const steps = run(r, { segments, footLock: state.footLock }, manifest.motion_steps, this.body);
+        const steps = run(r, { segments, footLock }, manifest.motion_steps, this.body);
         return steps.length > 0 ? { ...r, steps } : r;
       });
       const motions = concatMotions(moved);
       if (!motions) return;
+      // the recogniser's verdict, when asked for, goes on the labels (it reads the motion as shown)
+      const extra = this.o.verdict ? await this.o.verdict(motions) : null;
+      if (id < this.shownSeq) return;
       this.shownSeq = id;
       this.current = motions;
-      const labels = sampleLabels(manifest, motions);
+      const labels = sampleLabels(manifest, motions).map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
       const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
       timing.clipsBuilt = performance.now();
       viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.view === 'teach' || state.sequence ? 'row' : 'grid');
@@ -101,7 +111,7 @@ export class Generations {
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      this.o.setStatus(`${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
+      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);
       else this.o.setStatus(err instanceof Error ? err.message : String(err));
