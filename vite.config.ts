@@ -4,6 +4,9 @@ import { createRequire } from 'node:module';
 import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY, DEV_HEADERS, PAGE_HEADERS } from './web/io/csp.ts';
 import { describeUserBody } from './web/io/userBody.ts';
+import { SERVICE_WORKER_FILE } from './web/isolation/register.ts';
+
+const SERVICE_WORKER = SERVICE_WORKER_FILE.replace(/\.js$/, '');
 
 // A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
 // starts or the site is built: the page learns of it without probing the server.
@@ -21,8 +24,19 @@ export default defineConfig({
   publicDir: 'public',
   worker: { format: 'es' },
   define: { __USER_BODY__: JSON.stringify(userBody), __ORT_WASM__: JSON.stringify(runtimeWasm) },
-  build: { outDir: 'dist', target: 'es2022', chunkSizeWarningLimit: 1500 },
-  // The policy as a header too: it governs the inference worker, which the <meta> tag does not.
+  build: {
+    outDir: 'dist',
+    target: 'es2022',
+    chunkSizeWarningLimit: 1500,
+    // The page's service worker (web/isolation/sw.ts) at a fixed name next to index.html: its
+    // scope is the folder the site is served from (static hosts: web/isolation/register.ts).
+    rollupOptions: {
+      input: { index: 'index.html', [SERVICE_WORKER]: 'web/isolation/sw.ts' },
+      output: { entryFileNames: (chunk) => (chunk.name === SERVICE_WORKER ? SERVICE_WORKER_FILE : 'assets/[name]-[hash].js') },
+    },
+  },
+  // The policy as a header too: it governs the inference worker, which the <meta> tag does not;
+  // with COOP/COEP (ISOLATION_HEADERS) the page is cross-origin isolated and decodes on several threads.
   server: { host: '127.0.0.1', headers: { ...DEV_HEADERS } },
   preview: { headers: { ...PAGE_HEADERS } },
   plugins: [

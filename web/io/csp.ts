@@ -46,14 +46,27 @@ const policy = (directives: Readonly<Record<string, readonly string[]>>): string
 export const CONTENT_SECURITY_POLICY: string = policy(CSP_DIRECTIVES);
 
 /**
+ * Cross-origin isolation (self.crossOriginIsolated): what onnxruntime-web needs to decode on more
+ * than one thread (SharedArrayBuffer). Every file of the site is same-origin, so `require-corp`
+ * blocks nothing. Static hosts that cannot set headers get them from the page's own service
+ * worker (web/isolation/sw.ts), which adds PAGE_HEADERS to every response.
+ */
+export const ISOLATION_HEADERS: Readonly<Record<string, string>> = {
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Embedder-Policy': 'require-corp',
+};
+
+/**
  * The HTTP headers of every response the project serves (vite.config.ts: `npm run preview`), and
  * the ones a static host should set (docs/architecture.md, "Headers"). Unlike the <meta> policy,
  * a header also governs the inference worker: a worker takes its policy from its own script's
- * response, not from the page. One object, so that further headers join it in one place.
+ * response, not from the page. With ISOLATION_HEADERS the page is cross-origin isolated. One
+ * object, so that further headers join it in one place.
  */
 export const PAGE_HEADERS: Readonly<Record<string, string>> = {
   'Content-Security-Policy': CONTENT_SECURITY_POLICY,
   'X-Content-Type-Options': 'nosniff',
+  ...ISOLATION_HEADERS,
 };
 
 /** `npm run dev`: the same, but Vite's hot-reload client injects inline <style> elements. */

@@ -21,6 +21,11 @@ describe('headers', () => {
     expect(config.preview.headers).toEqual(PAGE_HEADERS);
     expect(config.server.headers).toEqual(DEV_HEADERS);
     expect(PAGE_HEADERS['Content-Security-Policy']).toBe(CONTENT_SECURITY_POLICY);
+    // cross-origin isolated (the decoder's threads): on dev and preview alike
+    for (const h of [PAGE_HEADERS, DEV_HEADERS]) {
+      expect(h['Cross-Origin-Opener-Policy']).toBe('same-origin');
+      expect(h['Cross-Origin-Embedder-Policy']).toBe('require-corp');
+    }
     // the dev server differs only in the inline styles Vite's hot-reload client injects
     expect(DEV_HEADERS['Content-Security-Policy']).toBe(CONTENT_SECURITY_POLICY.replace("style-src 'self'", "style-src 'self' 'unsafe-inline'"));
   });
