@@ -30,6 +30,7 @@ import { NoticeBox, type Notice } from './ui/notices';
 import { BodyTemplate, BodyTemplateError } from './viewer/bodyTemplate';
 import { webglAvailable } from './viewer/stage';
 import { chooseBody } from './io/userBody';
+import { ensureIsolation, pageIsolationEnv, SERVICE_WORKER_FILE } from './isolation/register';
 import { Viewer } from './viewer/viewer';
 import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
@@ -94,6 +95,9 @@ async function start(): Promise<void> {
     fail('wasm-unsupported', 'WebAssembly is not available in this browser.');
     return;
   }
+  // A static host without COOP/COEP: the page's service worker isolates it after one reload
+  // (web/isolation); the dev and preview servers send the headers themselves.
+  if (import.meta.env.PROD && (await ensureIsolation(pageIsolationEnv(), new URL(SERVICE_WORKER_FILE, document.baseURI).href)) === 'reloading') return;
   const loading = new LoadingOverlay();
   viewport.append(loading.el);
 
@@ -112,6 +116,8 @@ async function start(): Promise<void> {
   loading.expect(body.file, body.info?.bytes ?? 0);
   loading.expect(__ORT_WASM__.file, __ORT_WASM__.bytes);
   const onProgress = (p: { file: string; loaded: number; total: number }) => loading.progress(p.file, p.loaded, p.total);
+  // The browser tests ask for a thread count (the parity checks at 1 and 2) with an init script.
+  const testThreads = (window as unknown as { __studioTestThreads?: number }).__studioTestThreads ?? null;
 
   // The view is built once the model is ready: building it (the WebGL context, the stage) while
   // the worker loads competes with it for the CPU and made the first frame later (bench:page).
@@ -120,7 +126,7 @@ async function start(): Promise<void> {
   try {
     const bodyFile = body.file;
     [generator, template] = await Promise.all([
-      MotionGenerator.load({ manifest, baseUrl: base, onProgress }).then((g) => {
+      MotionGenerator.load({ manifest, baseUrl: base, onProgress, threads: testThreads }).then((g) => {
         hook.timings.model = performance.now();
         hook.timings.modelDownload = g.timings.downloadMs;
         hook.timings.modelSession = g.timings.sessionMs;
@@ -268,6 +274,8 @@ async function start(): Promise<void> {
   hook.actions = () => manifest.actions.map((a) => a.name);
   hook.clock = () => ({ frame: viewer.clock.frame, playing: viewer.clock.playing, frames: viewer.clock.frames });
   hook.probe = (groundFrames = 0) => viewer.probe(groundFrames);
+  hook.runtime = generator.runtime;
+  hook.decode = (inputs) => generator.decode(inputs);
 
   // --- render loop --------------------------------------------------------------------------
   let last = performance.now();

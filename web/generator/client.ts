@@ -6,7 +6,7 @@
  */
 import { GenerationError, type GenerationErrorJSON } from './errors';
 import type { FootLockSettings, Manifest } from './manifest';
-import type { FromWorker, LoadTimings, ToWorker } from './protocol';
+import type { DecoderInputs, FromWorker, LoadTimings, RuntimeInfo, ToWorker } from './protocol';
 import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
 import { validateSequenceRequest } from './schedule';
 import type { Progress } from './download';
@@ -32,26 +32,32 @@ export interface LoadOptions {
   /** URL of the folder holding manifest.json (model files are relative to it). */
   readonly baseUrl: string;
   readonly onProgress?: (p: Progress) => void;
+  /** threads to ask for where the page is isolated (the browser tests); absent: the runtime's default */
+  readonly threads?: number | null;
 }
 
+type Result = Extract<FromWorker, { type: 'result' }>;
+
 interface Pending {
-  readonly resolve: (m: GeneratedMotions) => void;
+  readonly resolve: (m: Result) => void;
   readonly reject: (e: GenerationError) => void;
-  readonly request: GenerateRequest;
 }
 
 export class MotionGenerator {
   readonly manifest: Manifest;
   readonly timings: LoadTimings;
+  /** the backend and the threads the decoder runs on */
+  readonly runtime: RuntimeInfo;
   private readonly worker: Worker;
   private readonly pending = new Map<number, Pending>();
   private nextId = 1;
   private dead: GenerationError | null = null;
 
-  private constructor(worker: Worker, manifest: Manifest, timings: LoadTimings) {
+  private constructor(worker: Worker, manifest: Manifest, timings: LoadTimings, runtime: RuntimeInfo) {
     this.worker = worker;
     this.manifest = manifest;
     this.timings = timings;
+    this.runtime = runtime;
     worker.onmessage = (ev: MessageEvent<FromWorker>) => this.onMessage(ev.data);
     worker.onerror = (ev: ErrorEvent) => {
       ev.preventDefault();
@@ -72,7 +78,7 @@ export class MotionGenerator {
       worker.onmessage = (ev: MessageEvent<FromWorker>) => {
         const msg = ev.data;
         if (msg.type === 'progress') options.onProgress?.(msg);
-        else if (msg.type === 'ready') resolve(new MotionGenerator(worker, options.manifest, msg.timings));
+        else if (msg.type === 'ready') resolve(new MotionGenerator(worker, options.manifest, msg.timings, msg.runtime));
         else if (msg.type === 'error' && msg.id === null) {
           worker.terminate();
           reject(GenerationError.fromJSON(msg.error));
@@ -83,7 +89,7 @@ export class MotionGenerator {
         worker.terminate();
         reject(new GenerationError('worker-crashed', `the generator worker failed to start: ${ev.message || 'script error'}`));
       };
-      const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl };
+      const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl, threads: options.threads ?? null };
       worker.postMessage(init);
     });
   }
@@ -98,11 +104,22 @@ export class MotionGenerator {
     } catch (err) {
       return Promise.reject(GenerationError.wrap(err, 'bad-request', 'bad request'));
     }
+    return this.post((id) => ({ type: 'generate', id, request })).then((msg) => ({
+      dims: msg.dims, data: msg.data, samples: msg.samples, request, decodeMs: msg.planMs + msg.runMs, planMs: msg.planMs, runMs: msg.runMs,
+    }));
+  }
+
+  /** One decoder run of given z, gamma and beta (the browser tests' parity check): [B, T, channels]. */
+  decode(inputs: DecoderInputs): Promise<{ dims: readonly [number, number, number]; data: Float32Array; runMs: number }> {
+    if (this.dead) return Promise.reject(this.dead);
+    return this.post((id) => ({ type: 'decode', id, inputs })).then((msg) => ({ dims: msg.dims, data: msg.data, runMs: msg.runMs }));
+  }
+
+  private post(message: (id: number) => ToWorker): Promise<Result> {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, request });
-      const msg: ToWorker = { type: 'generate', id, request };
-      this.worker.postMessage(msg);
+      this.pending.set(id, { resolve, reject });
+      this.worker.postMessage(message(id));
     });
   }
 
@@ -115,7 +132,7 @@ export class MotionGenerator {
     if (msg.type === 'result') {
       const p = this.pending.get(msg.id);
       this.pending.delete(msg.id);
-      p?.resolve({ dims: msg.dims, data: msg.data, samples: msg.samples, request: p.request, decodeMs: msg.planMs + msg.runMs, planMs: msg.planMs, runMs: msg.runMs });
+      p?.resolve(msg);
     } else if (msg.type === 'error') {
       if (msg.id === null) {
         this.fail(GenerationError.fromJSON(msg.error));

@@ -1,6 +1,7 @@
 /**
- * The engine's module Web Worker: owns the one InferenceSession (onnxruntime-web, wasm, 1 thread)
- * and the FiLM bank; answers generate requests with batched decoder runs. Every failure is
+ * The engine's module Web Worker: owns the one InferenceSession (onnxruntime-web, wasm, on the
+ * threads the page's isolation allows: threads.ts) and the FiLM bank; answers generate requests
+ * with batched decoder runs. Every failure is
  * posted back as an 'error' message (with the request id, or null for loading).
  */
 import * as ort from 'onnxruntime-web/wasm';
@@ -12,9 +13,10 @@ import { downloadFile } from './download';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import { modelFileUrl } from './modelUrl';
-import type { FromWorker, ToWorker } from './protocol';
+import type { DecoderInputs, FromWorker, ToWorker } from './protocol';
 import { planBatch } from './request';
 import { decodeSequence } from './sequenceDecode';
+import { threadsFor } from './threads';
 import { measure } from '../perf/stages';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -28,7 +30,7 @@ function post(msg: FromWorker, transfer: Transferable[] = []): void {
   scope.postMessage(msg, transfer);
 }
 
-async function load(m: Manifest, baseUrl: string): Promise<void> {
+async function load(m: Manifest, baseUrl: string, threads: number | null | undefined): Promise<void> {
   if (typeof WebAssembly !== 'object') throw new GenerationError('wasm-unsupported', 'this browser cannot run WebAssembly');
   const started = performance.now();
   const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
@@ -41,27 +43,47 @@ async function load(m: Manifest, baseUrl: string): Promise<void> {
   ]);
   const downloaded = performance.now();
   bank = FilmBank.fromBytes(bankBytes, m);
-  ort.env.wasm.numThreads = 1; // threads need cross-origin isolation and are slower for this model
+  const isolated = self.crossOriginIsolated === true;
+  ort.env.wasm.numThreads = threadsFor(isolated, navigator.hardwareConcurrency, threads);
   ort.env.wasm.wasmPaths = { wasm: wasmAbsolute, mjs: new URL(mjsUrl, import.meta.url).href };
   ort.env.wasm.wasmBinary = wasmBytes;
   decoder = await Decoder.create(ort, modelBytes, m);
   manifest = m;
-  post({ type: 'ready', timings: { downloadMs: downloaded - started, sessionMs: performance.now() - downloaded } });
+  // what the runtime started with (it falls back to 1 where threads cannot start)
+  const runtime = { backend: 'wasm', threads: ort.env.wasm.numThreads ?? 1, isolated } as const;
+  post({ type: 'ready', timings: { downloadMs: downloaded - started, sessionMs: performance.now() - downloaded }, runtime });
+}
+
+/** One decoder run of given inputs, answered like a generate request with no samples. */
+async function decodeInputs(id: number, inputs: DecoderInputs): Promise<void> {
+  try {
+    await loading;
+    if (!decoder) throw new GenerationError('not-loaded', 'the model is not loaded');
+    const t0 = performance.now();
+    const motion = await decoder.run({ ...inputs, samples: [] });
+    post({ type: 'result', id, dims: motion.dims, data: motion.data, samples: [], planMs: 0, runMs: performance.now() - t0 }, [motion.data.buffer]);
+  } catch (err) {
+    post({ type: 'error', id, error: errorJSON(err, 'inference-failed') });
+  }
 }
 
 function errorJSON(err: unknown, fallback: 'inference-failed' | 'worker-crashed') {
   return GenerationError.wrap(err, fallback, 'unexpected failure in the generator').toJSON();
 }
 
-// Requests are decoded one after another (one session, one thread).
+// Requests are decoded one after another (one session; its threads share each run).
 let queue: Promise<void> = Promise.resolve();
 
 scope.onmessage = (ev: MessageEvent<ToWorker>) => {
   const msg = ev.data;
   if (msg.type === 'init') {
-    loading ??= load(msg.manifest, msg.baseUrl).catch((err: unknown) => {
+    loading ??= load(msg.manifest, msg.baseUrl, msg.threads).catch((err: unknown) => {
       post({ type: 'error', id: null, error: errorJSON(err, 'worker-crashed') });
     });
+    return;
+  }
+  if (msg.type === 'decode') {
+    queue = queue.then(() => decodeInputs(msg.id, msg.inputs));
     return;
   }
   if (msg.type === 'generate') {

@@ -6,6 +6,7 @@
  */
 import type { GeneratedMotions, MotionGenerator } from '../generator/client';
 import { GenerationError } from '../generator/errors';
+import { runtimeLabel } from '../generator/threads';
 import type { FootLockSettings, Manifest } from '../generator/manifest';
 import { lockFeet, type FootLockSkeleton } from '../body/footLock';
 import { GenerationTiming } from '../perf/stages';
@@ -97,7 +98,7 @@ export class Generations {
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      this.o.setStatus(`${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
+      this.o.setStatus(`${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · ${runtimeLabel(generator.runtime.backend, generator.runtime.threads)}`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);
       else this.o.setStatus(err instanceof Error ? err.message : String(err));

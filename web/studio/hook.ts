@@ -6,6 +6,7 @@ import type { StudioState } from '../ui/urlState';
 import type { Viewer } from '../viewer/viewer';
 import type { StageBreakdown } from '../perf/stages';
 import type { TeachProbe } from '../teach/teachPanel';
+import type { DecoderInputs, RuntimeInfo } from '../generator/protocol';
 
 export interface StudioHook {
   ready: boolean;
@@ -35,6 +36,10 @@ export interface StudioHook {
   probe: (groundFrames?: number) => ReturnType<Viewer['probe']> | null;
   /** the "see inside" view's map and pad, where the tests point (web/teach) */
   teach: TeachProbe | null;
+  /** the decoder's backend and threads, once the model is loaded */
+  runtime: RuntimeInfo | null;
+  /** one decoder run of given inputs (the parity check against the torch goldens) */
+  decode: (inputs: DecoderInputs) => Promise<{ dims: readonly number[]; data: Float32Array }>;
 }
 
 /** Creates the hook in its not-ready state and publishes it as window.__studio. */
@@ -60,6 +65,8 @@ export function installHook(): StudioHook {
     clock: () => ({ frame: 0, playing: false, frames: 0 }),
     probe: () => null,
     teach: null,
+    runtime: null,
+    decode: () => Promise.reject(new Error('not ready')),
   };
   (window as unknown as { __studio: StudioHook }).__studio = hook;
   return hook;
