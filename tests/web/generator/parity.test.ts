@@ -4,35 +4,17 @@
  * gamma and beta one [B, D] row per sample, raw little-endian float32 files, written by the Python
  * export's parity command), every clip on one clock t = 0..T-1; and the page's sequence decode
  * (web/generator/sequenceDecode.ts: one run of the per-frame schedule, then the seam smoothing)
- * against sequence.json's three-segment golden. max |web - torch| <= 1e-4.
+ * against sequence.json's three-segment golden. max |web - torch| <= 1e-4. The same clip cases
+ * on two threads: parityThreads.test.ts.
  */
 import { describe, expect, it } from 'vitest';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
 import type { FilmBank } from '../../../web/generator/bank';
-import { Decoder } from '../../../web/generator/decoder';
-import { decodeFloat32LE } from '../../../web/generator/float16';
-import { validateManifest } from '../../../web/generator/manifest';
 import type { DecoderBatch } from '../../../web/generator/request';
 import { decodeSequence } from '../../../web/generator/sequenceDecode';
-
-const fixtures = process.env.UMCVAE_PARITY_DIR ?? 'tests/fixtures/parity';
-const dir = process.env.UMCVAE_MODELS_DIR ?? 'public/models';
-const model = join(dir, 'decoder.onnx');
-const index = join(fixtures, 'index.json');
-const present = existsSync(index) && existsSync(model) && existsSync(join(dir, 'manifest.json'));
-if (!present) console.log(`parity tests skipped: ${existsSync(index) ? model : index} does not exist yet`);
-
-interface Case {
-  name: string;
-  B: number;
-  T: number;
-  z: string;
-  gamma: string;
-  beta: string;
-  motion: string;
-}
+import { clipParityTests, f32, fixtures, loadGoldens, maxDiff, present } from './parityGoldens';
 
 interface SequenceCase {
   frames: number[];
@@ -48,25 +30,9 @@ interface SequenceCase {
   smoothed: string;
 }
 
-function f32(file: string, count: number): Float32Array {
-  const bytes = readFileSync(join(fixtures, file));
-  if (bytes.byteLength !== count * 4) throw new Error(`${file}: ${bytes.byteLength} bytes, expected ${count * 4}`);
-  return decodeFloat32LE(new Uint8Array(bytes), count);
-}
-
-function maxDiff(got: Float32Array, want: Float32Array): number {
-  expect(got.length).toBe(want.length);
-  let max = 0;
-  for (let i = 0; i < got.length; i++) max = Math.max(max, Math.abs(got[i]! - want[i]!));
-  return max;
-}
-
-ort.env.wasm.numThreads = 1;
-
 describe.skipIf(!present)('parity with torch', async () => {
-  const cases = present ? (JSON.parse(readFileSync(index, 'utf8')) as Case[]) : [];
-  const manifest = present ? validateManifest(JSON.parse(readFileSync(join(dir, 'manifest.json'), 'utf8'))) : null;
-  const decoder = present ? await Decoder.create(ort, new Uint8Array(readFileSync(model)), manifest!) : null;
+  const goldens = await loadGoldens(ort, 1);
+  const { cases, manifest, decoder } = goldens;
   const d = manifest?.decoder.latent_dim ?? 0;
 
   it('has clip cases of the lengths the page offers, each with one row per sample', () => {
@@ -74,16 +40,7 @@ describe.skipIf(!present)('parity with torch', async () => {
     for (const c of cases) expect(Object.keys(c)).not.toContain('clock');
   });
 
-  for (const c of cases) {
-    it(`${c.name}: B=${c.B} T=${c.T} max abs diff <= 1e-4`, async () => {
-      const batch = { batch: c.B, length: c.T, z: f32(c.z, c.B * d), gamma: f32(c.gamma, c.B * d), beta: f32(c.beta, c.B * d), samples: [] };
-      const motion = await decoder!.run(batch);
-      expect(motion.dims).toEqual([c.B, c.T, 147]);
-      const max = maxDiff(motion.data, f32(c.motion, c.B * c.T * 147));
-      console.log(`parity ${c.name}: max abs diff ${max.toExponential(2)}`);
-      expect(max).toBeLessThanOrEqual(1e-4);
-    });
-  }
+  clipParityTests(goldens, 1);
 
   it('a three-segment sequence (sequence.json) through the page\'s decodeSequence: one run, then the seam smoothing', async () => {
     const c = JSON.parse(readFileSync(join(fixtures, 'sequence.json'), 'utf8')) as SequenceCase;
