@@ -1,11 +1,13 @@
 #!/usr/bin/env node
-// Decoder latency under onnxruntime-web in Node (wasm, 1 thread) for T = 60, 120 and B = 1, 8,
-// and of a 30-second action sequence (B = 1, 600 frames, three segments) as the page decodes it:
-// ONE run of its per-frame gamma/beta schedule on one clock t = 0..T-1.
-// Usage: npm run bench [-- path/to/decoder.onnx] [--reps N]
+// Decoder latency under onnxruntime-web in Node (wasm, 1 thread, or --threads N) for T = 60, 120
+// and B = 1, 8, and of a 30-second action sequence (B = 1, 600 frames, three segments) as the page
+// decodes it: ONE run of its per-frame gamma/beta schedule on one clock t = 0..T-1. The runtime's
+// thread count is fixed per process: scripts/bench-threads.mjs (`npm run bench`) runs this once
+// per count and sets them side by side.
+// Usage: node scripts/bench.mjs [path/to/decoder.onnx] [--reps N] [--threads N]
 // Prints human-readable lines on stderr and ONE JSON line on stdout, which the Python bench
 // (python -m umcvae.bench) merges into its table:
-//   {"bench":"decoder","runtime":"onnxruntime-web","backend":"wasm","threads":1,"node":"v20...",
+//   {"bench":"decoder","runtime":"onnxruntime-web","backend":"wasm","threads":N,"node":"v20...",
 //    "ort_version":"1.30.0","model":"public/models/decoder.onnx","model_sha256":"...",
 //    "session_ms":..,"results":[{"B":1,"T":60,"median_ms":..,"min_ms":..,"p90_ms":..,"reps":..},...],
 //    "sequence":{"B":1,"T":600,"segments":3,"mode":"schedule","runs":1,"median_ms":..,...,"goal_ms":200}}
@@ -16,17 +18,28 @@ import * as ort from 'onnxruntime-web';
 const args = process.argv.slice(2);
 const repsAt = args.indexOf('--reps');
 const reps = repsAt >= 0 ? Number(args[repsAt + 1]) : 30;
-const modelPath = args.find((a, i) => !a.startsWith('--') && args[i - 1] !== '--reps') ?? 'public/models/decoder.onnx';
+const threadsAt = args.indexOf('--threads');
+const threads = threadsAt >= 0 ? Number(args[threadsAt + 1]) : 1;
+const modelPath = args.find((a, i) => !a.startsWith('--') && args[i - 1] !== '--reps' && args[i - 1] !== '--threads') ?? 'public/models/decoder.onnx';
+if (!Number.isInteger(threads) || threads < 1) {
+  console.error(`bench: --threads must be a whole number >= 1, got ${args[threadsAt + 1]}`);
+  process.exit(2);
+}
 if (!existsSync(modelPath)) {
   console.error(`bench: ${modelPath} does not exist (run the export first: python -m umcvae.export)`);
   process.exit(2);
 }
 
-ort.env.wasm.numThreads = 1;
+ort.env.wasm.numThreads = threads;
 const bytes = new Uint8Array(readFileSync(modelPath));
 const t0 = performance.now();
 const session = await ort.InferenceSession.create(bytes, { executionProviders: ['wasm'], graphOptimizationLevel: 'all' });
 const sessionMs = performance.now() - t0;
+if (ort.env.wasm.numThreads !== threads) {
+  console.error(`bench: asked for ${threads} threads, the runtime started ${ort.env.wasm.numThreads}`);
+  process.exit(2);
+}
+const label = `onnxruntime-web wasm ${threads} thread${threads === 1 ? ' ' : 's'}`;
 
 // Latent width from the graph itself (z is declared [B, latent_dim]).
 const zMeta = session.inputMetadata.find((m) => m.name === 'z');
@@ -77,7 +90,7 @@ for (const T of [60, 120]) {
     const f = feeds(B, T);
     const r = { B, T, ...(await time(() => session.run(f))) };
     results.push(r);
-    console.error(`onnxruntime-web wasm 1 thread  B=${B} T=${T}: median ${r.median_ms} ms (min ${r.min_ms}, p90 ${r.p90_ms})`);
+    console.error(`${label} B=${B} T=${T}: median ${r.median_ms} ms (min ${r.min_ms}, p90 ${r.p90_ms})`);
   }
 }
 
@@ -87,14 +100,14 @@ const SEG = 200;
 const segmentRow = (t) => 1 + 0.1 * Math.min(2, Math.floor((t + 6) / SEG));
 const seqFeeds = feeds(1, SEQ_T, segmentRow);
 const sequence = { B: 1, T: SEQ_T, segments: 3, mode: 'schedule', runs: 1, ...(await time(() => session.run(seqFeeds))), goal_ms: 200 };
-console.error(`onnxruntime-web wasm 1 thread  sequence B=1 T=${SEQ_T} (one run): median ${sequence.median_ms} ms (min ${sequence.min_ms}, p90 ${sequence.p90_ms}; goal <= 200 ms)`);
+console.error(`${label} sequence B=1 T=${SEQ_T} (one run): median ${sequence.median_ms} ms (min ${sequence.min_ms}, p90 ${sequence.p90_ms}; goal <= 200 ms)`);
 const ortVersion = JSON.parse(readFileSync(new URL('../node_modules/onnxruntime-web/package.json', import.meta.url), 'utf8')).version;
 console.log(
   JSON.stringify({
     bench: 'decoder',
     runtime: 'onnxruntime-web',
     backend: 'wasm',
-    threads: 1,
+    threads,
     node: process.version,
     ort_version: ortVersion,
     model: modelPath,

@@ -6,7 +6,9 @@ All three run single-threaded on the same inputs in the same minute; the table r
 median latency, the ratio to torch eager and the achieved GFLOP/s against the decoder's FLOP
 count (counted analytically from the config: GRU gates, the input and output Linears). The
 onnxruntime-web figures come from `node scripts/bench.mjs`, started from here so that all rows
-share one run. Machines are noisy: read the ratios, not the milliseconds.
+share one run (`--no-web` leaves them out: `npm run bench` starts this for its torch and
+onnxruntime columns beside the web runtime at several thread counts). Machines are noisy: read the
+ratios, not the milliseconds.
 """
 import argparse
 import json
@@ -73,6 +75,7 @@ def main(argv=None) -> int:
     p.add_argument("--decoder", default="public/models/decoder.onnx")
     p.add_argument("--checkpoint", default="export/checkpoints/umcvae_bandai10.pt")
     p.add_argument("--repeats", type=int, default=30)
+    p.add_argument("--no-web", action="store_true", help="torch and onnxruntime only (npm run bench adds the web runtime)")
     args = p.parse_args(argv)
     import onnxruntime as ort
     torch.set_num_threads(1)
@@ -83,7 +86,7 @@ def main(argv=None) -> int:
     opts.inter_op_num_threads = 1
     session = ort.InferenceSession(args.decoder, opts, providers=["CPUExecutionProvider"])
     rows = []
-    web = run_web(args.decoder, args.repeats)
+    web = {} if args.no_web else run_web(args.decoder, args.repeats)
     for batch, frames in CASES:
         rng = np.random.default_rng(0)
         z, g, b = (rng.standard_normal((batch, cfg.latent_dim)).astype(np.float32) for _ in range(3))
