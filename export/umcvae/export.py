@@ -19,6 +19,7 @@ import onnx
 import torch
 
 from umcvae import skeleton
+from umcvae.bank_entries import compact_entries
 from umcvae.bank_map import with_bank_map, write_bank_map
 from umcvae.cli import command
 from umcvae.io_utils import atomic_write_bytes, atomic_write_json, sha256_file
@@ -173,8 +174,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "file": BANK_FILE, "dtype": bank_dtype, "count": int(len(bank["film"])),
             "dim": int(bank["film"].shape[1]),
             "layout": "row-major [count, dim], little-endian; each row: gamma (latent_dim) then beta (latent_dim)",
-            "entries": [{"action": int(a), "style": int(s), "clip": str(c), "start": int(w)}
-                        for a, s, c, w in zip(bank["action"], bank["style"], bank["clip"], bank["window_start"])],
+            "entries": compact_entries(bank["action"], bank["style"], bank["clip"], bank["window_start"]),
         },
         "foot_lock": {**FOOT_LOCK, "detail": "after decoding, the root moves horizontally so that a planted "
                       "foot stays put: in each frame pair where a listed joint is below height_m in both frames (and "

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from umcvae import skeleton
+from umcvae.bank_entries import expand_entries
 from umcvae.io_utils import sha256_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -35,10 +36,11 @@ def test_manifest_schema(manifest):
     assert manifest["skeleton"]["parents"] == list(skeleton.SMPL_PARENTS)
     assert np.asarray(manifest["skeleton"]["rest_joints_m"]).shape == (24, 3)
     bank = manifest["film_bank"]
-    assert len(bank["entries"]) == bank["count"]
+    entries = expand_entries(bank["entries"], bank["count"])
+    assert len(entries) == bank["count"]
     assert bank["dim"] == 2 * manifest["decoder"]["latent_dim"]
     actions = {a["id"] for a in manifest["actions"]}
-    assert {e["action"] for e in bank["entries"]} == actions, "every action needs bank entries"
+    assert {e["action"] for e in entries} == actions, "every action needs bank entries"
     assert manifest["model"]["trained"] is True
     assert manifest["data"]["non_commercial"] is True
 

@@ -3,6 +3,7 @@
  * validator that turns any malformed JSON into a GenerationError('manifest-invalid') naming the
  * field. Everything the page knows about the model comes from here.
  */
+import { expandBankEntries } from './bankEntries';
 import { validateBankMap, type BankMapSettings } from './bankMap';
 import { GenerationError } from './errors';
 import { htmlInsteadOf, looksLikeHtml } from './fileCheck';
@@ -233,7 +234,8 @@ export function validateManifest(json: unknown): Manifest {
   const count = bounded(bank.count, 'film_bank.count', ...LIMITS.bankCount, true);
   const dim = int(bank.dim, 'film_bank.dim', 2);
   if (dim !== 2 * latentDim) fail('film_bank.dim', `is ${dim}, expected 2 x latent_dim = ${2 * latentDim}`);
-  const entries = arr(bank.entries, 'film_bank.entries');
+  // shipped as columns (bankEntries.ts); the rows replace them, so the page reads one entry a row
+  const entries = arr((bank.entries = expandBankEntries(bank.entries, count)), 'film_bank.entries');
   if (entries.length !== count) fail('film_bank.entries', `has ${entries.length} rows, count says ${count}`);
   entries.forEach((e, i) => {
     const o = obj(e, `film_bank.entries[${i}]`);

@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 
+from umcvae.bank_entries import expand_entries
 from umcvae.onnx_feeds import decoder_feeds
 from umcvae.skeleton import POSE_CHANNELS
 
@@ -49,7 +50,7 @@ class OnnxGenerator(BankGenerator):
         if raw.size != bank["count"] * bank["dim"]:
             raise ValueError(f"{bank['file']}: {raw.size} values, manifest says {bank['count']} x {bank['dim']}")
         self.film = raw.reshape(bank["count"], bank["dim"]).astype(np.float32)
-        self.bank_action = np.array([e["action"] for e in bank["entries"]])
+        self.bank_action = np.array([e["action"] for e in expand_entries(bank["entries"], bank["count"])])
         self.latent_dim = self.manifest["decoder"]["latent_dim"]
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = threads or os.cpu_count() or 1
