@@ -2,7 +2,7 @@
 # Browser end-to-end tests: build the site, serve it with `vite preview` on 127.0.0.1:4173,
 # run tests/e2e/studio.e2e.mjs in headless Chromium (/usr/bin/chromium), stop the server;
 # then issue 8's tests/e2e/share.e2e.mjs, issue 17's tests/e2e/sequence.e2e.mjs and issue 35's
-# tests/e2e/teach.e2e.mjs (they serve dist/ themselves).
+# tests/e2e/teach.e2e.mjs (they serve dist/ themselves); issue 36's tests/e2e/threads.e2e.mjs uses both.
 # Screenshots land in test-results/ (git-ignored).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,9 @@ if ! kill -0 "$SERVER" 2>/dev/null; then
 fi
 status=0
 E2E_URL="http://127.0.0.1:$PORT/" node tests/e2e/studio.e2e.mjs || status=1
+# Issue 36's threads: preview (headers) at 1 and 2 threads with parity, dist/ with no headers (the
+# service worker's one reload), and service workers blocked (one thread).
+E2E_URL="http://127.0.0.1:$PORT/" E2E_DIST=dist node tests/e2e/threads.e2e.mjs || status=1
 # Issue 8's checks (sharing, downloads, sub-path, phone) serve dist/ themselves.
 if [[ -f tests/e2e/share.e2e.mjs ]]; then
   E2E_DIST=dist node tests/e2e/share.e2e.mjs || status=1
