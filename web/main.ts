@@ -98,6 +98,7 @@ async function start(): Promise<void> {
   // A static host without COOP/COEP: the page's service worker isolates it after one reload
   // (web/isolation); the dev and preview servers send the headers themselves.
   if (import.meta.env.PROD && (await ensureIsolation(pageIsolationEnv(), new URL(SERVICE_WORKER_FILE, document.baseURI).href)) === 'reloading') return;
+  MotionGenerator.prestart(); // its runtime download overlaps the manifest's
   const loading = new LoadingOverlay();
   viewport.append(loading.el);
 

@@ -43,6 +43,16 @@ interface Pending {
   readonly reject: (e: GenerationError) => void;
 }
 
+const newWorker = (): Worker => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'umcvae-generator' });
+
+/** A worker started by prestart(): the error it met and its latest progress per file before load() took it over. */
+interface Early {
+  readonly worker: Worker;
+  error: string | null;
+  readonly progress: Map<string, Progress>;
+}
+let early: Early | null = null;
+
 export class MotionGenerator {
   readonly manifest: Manifest;
   readonly timings: LoadTimings;
@@ -66,13 +76,41 @@ export class MotionGenerator {
     worker.onmessageerror = () => this.fail(new GenerationError('worker-crashed', 'the generator sent an unreadable message'));
   }
 
+  /**
+   * Starts the worker before the manifest is in, so that it downloads the runtime's wasm meanwhile;
+   * the next load() takes it over (a failure to start is reported there).
+   */
+  static prestart(): void {
+    if (early) return;
+    try {
+      const started: Early = { worker: newWorker(), error: null, progress: new Map() };
+      started.worker.onmessage = (ev: MessageEvent<FromWorker>) => {
+        if (ev.data.type === 'progress') started.progress.set(ev.data.file, ev.data);
+      };
+      started.worker.onerror = (ev: ErrorEvent) => {
+        ev.preventDefault();
+        started.error = ev.message || 'script error';
+      };
+      early = started;
+    } catch {
+      // load() tries again and reports it
+    }
+  }
+
   static load(options: LoadOptions): Promise<MotionGenerator> {
     return new Promise((resolve, reject) => {
+      const pre = early;
+      early = null;
       let worker: Worker;
       try {
-        worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'umcvae-generator' });
+        worker = pre?.worker ?? newWorker();
       } catch (err) {
         reject(GenerationError.wrap(err, 'worker-crashed', 'could not start the generator worker'));
+        return;
+      }
+      if (pre?.error) {
+        worker.terminate();
+        reject(new GenerationError('worker-crashed', `the generator worker failed to start: ${pre.error}`));
         return;
       }
       worker.onmessage = (ev: MessageEvent<FromWorker>) => {
@@ -89,6 +127,7 @@ export class MotionGenerator {
         worker.terminate();
         reject(new GenerationError('worker-crashed', `the generator worker failed to start: ${ev.message || 'script error'}`));
       };
+      for (const p of pre?.progress.values() ?? []) options.onProgress?.(p);
       const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl, threads: options.threads ?? null };
       worker.postMessage(init);
     });

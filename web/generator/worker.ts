@@ -1,8 +1,9 @@
 /**
  * The engine's module Web Worker: owns the one InferenceSession (onnxruntime-web, wasm, on the
  * threads the page's isolation allows: threads.ts) and the FiLM bank; answers generate requests
- * with batched decoder runs. Every failure is
- * posted back as an 'error' message (with the request id, or null for loading).
+ * with batched decoder runs. The runtime's wasm downloads from the worker's start; the session is
+ * created while the bank still downloads. Every failure is posted back as an 'error' message (with
+ * the request id, or null for loading).
  */
 import * as ort from 'onnxruntime-web/wasm';
 import wasmUrl from 'onnxruntime-web/ort-wasm-simd-threaded.wasm?url';
@@ -30,28 +31,46 @@ function post(msg: FromWorker, transfer: Transferable[] = []): void {
   scope.postMessage(msg, transfer);
 }
 
+const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
+const wasmAbsolute = new URL(wasmUrl, import.meta.url).href;
+// The runtime's wasm does not depend on the model: its download starts with the worker (which the
+// page starts before its manifest is in: client.ts prestart), not with the init message.
+const wasmDownload = downloadFile(wasmAbsolute, __ORT_WASM__.file, { ...__ORT_WASM__, source: "this build's" }, progress);
+wasmDownload.catch(() => {}); // reported by load(), which awaits it
+
 async function load(m: Manifest, baseUrl: string, threads: number | null | undefined): Promise<void> {
   if (typeof WebAssembly !== 'object') throw new GenerationError('wasm-unsupported', 'this browser cannot run WebAssembly');
   const started = performance.now();
-  const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
   const url = (file: string) => modelFileUrl(file, baseUrl); // only plain names inside the models folder
-  const wasmAbsolute = new URL(wasmUrl, import.meta.url).href;
-  const [modelBytes, bankBytes, wasmBytes] = await Promise.all([
-    downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),
-    downloadFile(url(m.film_bank.file), m.film_bank.file, m.files[m.film_bank.file] ?? null, progress),
-    downloadFile(wasmAbsolute, __ORT_WASM__.file, { ...__ORT_WASM__, source: "this build's" }, progress),
-  ]);
-  const downloaded = performance.now();
-  bank = FilmBank.fromBytes(bankBytes, m);
   const isolated = self.crossOriginIsolated === true;
-  ort.env.wasm.numThreads = threadsFor(isolated, navigator.hardwareConcurrency, threads);
-  ort.env.wasm.wasmPaths = { wasm: wasmAbsolute, mjs: new URL(mjsUrl, import.meta.url).href };
-  ort.env.wasm.wasmBinary = wasmBytes;
-  decoder = await Decoder.create(ort, modelBytes, m);
+  let sessionStart = 0;
+  let created = 0;
+  // the session is created as soon as the graph and the runtime are in, while the bank still loads
+  const session = Promise.all([
+    downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),
+    wasmDownload,
+  ]).then(async ([modelBytes, wasmBytes]) => {
+    sessionStart = performance.now();
+    ort.env.wasm.numThreads = threadsFor(isolated, navigator.hardwareConcurrency, threads);
+    ort.env.wasm.wasmPaths = { wasm: wasmAbsolute, mjs: new URL(mjsUrl, import.meta.url).href };
+    ort.env.wasm.wasmBinary = wasmBytes;
+    const made = await Decoder.create(ort, modelBytes, m);
+    created = performance.now();
+    return made;
+  });
+  let downloaded = 0;
+  const bankBytes = downloadFile(url(m.film_bank.file), m.film_bank.file, m.files[m.film_bank.file] ?? null, progress).then((b) => {
+    downloaded = performance.now();
+    return b;
+  });
+  const [d, b] = await Promise.all([session, bankBytes]);
+  bank = FilmBank.fromBytes(b, m);
+  decoder = d;
   manifest = m;
   // what the runtime started with (it falls back to 1 where threads cannot start)
   const runtime = { backend: 'wasm', threads: ort.env.wasm.numThreads ?? 1, isolated } as const;
-  post({ type: 'ready', timings: { downloadMs: downloaded - started, sessionMs: performance.now() - downloaded }, runtime });
+  const timings = { downloadMs: Math.max(downloaded, sessionStart) - started, sessionMs: created - sessionStart };
+  post({ type: 'ready', timings, runtime });
 }
 
 /** One decoder run of given inputs, answered like a generate request with no samples. */
