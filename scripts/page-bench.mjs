@@ -36,6 +36,7 @@ const TARGET = opt('target', null);
 const REPORT = resolve(ROOT, opt('out', 'docs/page-bench.md'));
 const BUILD = !argv.includes('--no-build');
 const DRAGS_ONLY = argv.includes('--drags'); // the drags alone: no start-up visits, no seed-change traces
+const STARTUP_ONLY = argv.includes('--startup'); // the start-up visits alone (first visit and reload)
 const COUNTS = [1, 4];
 const SLIDERS = [['FiLM blend', 'film-t'], ['z blend', 'z-t'], ['length', 'length']];
 const DRAG_MS = 2000;
@@ -157,7 +158,7 @@ async function startupNumbers(page, net) {
   await page.waitForTimeout(1500); // let the last requests finish and be counted
   const t = await page.evaluate(() => {
     const nav = performance.getEntriesByType('navigation')[0];
-    return { ...window.__studio.timings, firstFrame: window.__studio.firstFrameMs, dcl: nav?.domContentLoadedEventEnd ?? NaN };
+    return { ...window.__studio.timings, firstFrame: window.__studio.firstFrameMs, dcl: nav?.domContentLoadedEventEnd ?? NaN, threads: window.__studio.runtime?.threads ?? NaN };
   });
   return { ...t, kbDownloaded: net.bytes / 1024, requests: net.requests, notModified: net.notModified };
 }
@@ -243,6 +244,7 @@ async function ensureServer(site) {
 async function measureSite(site, round) {
   await ensureServer(site);
   if (!DRAGS_ONLY) await visits(site);
+  if (STARTUP_ONLY) return;
   const { context, page, net, errors } = await openSite(site.url);
   await page.goto(site.url);
   await waitReady(page);
@@ -272,7 +274,7 @@ Chromium (SwiftShader, 1280 x 800): the stages from a control change to the firs
 (1 and 4 samples, 10 seed changes each per round), the frames per second while a slider, the latent
 pad or the bank map is dragged for 2 s, and the start-up of a first visit and of a reload.
 \`-- --baseline REF\` measures another commit's site in the same run, alternating the two;
-\`-- --rounds N\`, \`-- --drags\` (the drags only), \`-- --out FILE\` (default: this file). Measure on
+\`-- --rounds N\`, \`-- --drags\` (the drags only), \`-- --startup\` (the start-up visits only), \`-- --out FILE\` (default: this file). Measure on
 an idle CPU: a training run or the browser tests beside it move every figure by 1.5-3x. The runs
 before this one are in this file's history (\`git log -p docs/page-bench.md\`).
 

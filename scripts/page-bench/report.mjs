@@ -52,6 +52,7 @@ const STARTUP = [
   ['firstFrame', '**first animated frame**'],
   ['kbDownloaded', 'kB downloaded (response bodies)'],
   ['requests', 'requests (of which 304 Not Modified)'],
+  ['threads', 'decoder threads (wasm; the runtime says what it started)'],
 ];
 
 export function startupTable(sites) {
@@ -61,6 +62,7 @@ export function startupTable(sites) {
   const rows = STARTUP.map(([key, label]) => {
     const cells = cols.map((c) => {
       const list = c.s[c.kind];
+      if (key === 'threads') return list.length ? String(percentile(list.map((x) => x.threads), 50)) : '–';
       if (key === 'requests') return list.length ? `${percentile(list.map((x) => x.requests), 50)} (${percentile(list.map((x) => x.notModified), 50)})` : '–';
       return ms(percentile(list.map((x) => x[key]), 50));
     });
