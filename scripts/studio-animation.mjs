@@ -42,7 +42,7 @@ let shot = 0;
 try {
   for (const scene of SCENES) {
     await page.goto(`${origin}/${scene.hash ?? ''}`);
-    await page.waitForFunction(() => window.__studio?.ready === true || window.__studio?.error !== null);
+    await page.waitForFunction(() => window.__studio?.ready === true || (window.__studio?.error ?? null) !== null);
     const error = await page.evaluate(() => window.__studio.error);
     if (error) throw new Error(`the page failed to start: ${error.message}`);
     if (scene.patch) await page.evaluate((p) => window.__studio.set(p), scene.patch);

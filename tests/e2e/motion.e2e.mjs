@@ -86,7 +86,7 @@ await context.addInitScript(() => {
 });
 const page = await context.newPage();
 await page.goto(ORIGIN + '/#seed=21');
-await page.waitForFunction(() => window.__studio?.ready === true || window.__studio?.error !== null, null, { timeout: READY_MS });
+await page.waitForFunction(() => window.__studio?.ready === true || (window.__studio?.error ?? null) !== null, null, { timeout: READY_MS });
 const defaultLength = await page.evaluate(() => window.__studio.state().lengthFrames);
 const manifest = JSON.parse(readFileSync(join(DIST, 'models', 'manifest.json'), 'utf8'));
 

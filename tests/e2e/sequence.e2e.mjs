@@ -46,7 +46,7 @@ page.on('console', (m) => m.type() === 'error' && problems.push(`console error: 
 let motion = null;
 await check('the link opens one 160-frame sequence', async () => {
   await page.goto(ORIGIN + '/' + LINK);
-  await page.waitForFunction(() => window.__studio?.ready === true || window.__studio?.error !== null, null, { timeout: READY_MS });
+  await page.waitForFunction(() => window.__studio?.ready === true || (window.__studio?.error ?? null) !== null, null, { timeout: READY_MS });
   assert((await page.evaluate(() => window.__studio.error)) === null, 'the page failed to start');
   await page.waitForFunction(() => window.__studio.settled(), null, { polling: 100 });
   motion = await page.evaluate(() => window.__studio.lastMotion());

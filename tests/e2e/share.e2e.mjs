@@ -104,7 +104,7 @@ async function openStudio(context, path, label) {
   const page = await context.newPage();
   watch(page, label);
   await page.goto(ORIGIN + path);
-  await page.waitForFunction(() => window.__studio?.ready === true || window.__studio?.error !== null, null, { timeout: READY_TIMEOUT_MS });
+  await page.waitForFunction(() => window.__studio?.ready === true || (window.__studio?.error ?? null) !== null, null, { timeout: READY_TIMEOUT_MS });
   const error = await page.evaluate(() => window.__studio.error);
   assert(error === null, `${label}: the page failed: ${JSON.stringify(error)}`);
   return page;
