@@ -6,6 +6,7 @@
  */
 import type { GeneratedMotions, MotionGenerator } from '../generator/client';
 import { GenerationError } from '../generator/errors';
+import { runtimeLabel } from '../generator/threads';
 import type { Manifest } from '../generator/manifest';
 import { run } from '../motion/run';
 import type { MotionBody } from '../motion/step';
@@ -111,7 +112,7 @@ export class Generations {
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · wasm, 1 thread`);
+      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · ${runtimeLabel(generator.runtime.backend, generator.runtime.threads)}`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);
       else this.o.setStatus(err instanceof Error ? err.message : String(err));
