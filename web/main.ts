@@ -8,7 +8,7 @@ import './ui/about.css';
 import { MotionGenerator } from './generator/client';
 import { downloadFile } from './generator/download';
 import { GenerationError } from './generator/errors';
-import { PAGE_LENGTHS, type Manifest } from './generator/manifest';
+import { clipLengths, type Manifest } from './generator/manifest';
 import { QUALITY_LEVELS } from './viewer/renderQuality';
 import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
@@ -156,8 +156,7 @@ async function start(): Promise<void> {
   loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------
-  const [lo, hi] = manifest.decoder.length_range;
-  const lengthRange: [number, number] = [Math.max(lo, PAGE_LENGTHS[0]), Math.min(hi, PAGE_LENGTHS[1])];
+  const lengthRange = clipLengths(manifest);
   const shapes = shapeSpecs(template);
   const ctx: UrlStateContext = {
     actions: manifest.actions.map((a) => a.name),

@@ -1,10 +1,10 @@
 #!/usr/bin/env node
 // Browser end-to-end checks of the root's path as the page gives it (issue 31): the JSON download
 // (the motion as shown: the root after the foot lock when it is on) of 6 samples of every action, at
-// the default length and at 120 frames, on the built site (E2E_DIST, default dist/) in headless
+// the default length and at the longest length the page offers, on the built site (E2E_DIST, default dist/) in headless
 // Chromium. Per action, against the real clips (tests/fixtures/real_root_steps.json, written by
 // `python -m umcvae.evaluate.root_steps`): no one-frame step of the root beyond 1.5x the real 99th
-// percentile (a lurch), and for the walks and runs no slide back (a move against the body's heading
+// percentile or 2.5 cm, where that is more (a lurch), and for the walks and runs no slide back (a move against the body's heading
 // over 4 frames beyond 2 cm); walks and runs also with the foot lock off.
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -106,7 +106,8 @@ async function shown(action, frames, footLock) {
   return doc.samples.map((s) => s.motion);
 }
 
-for (const frames of [defaultLength, 120]) {
+const longest = await page.evaluate(() => Number(document.querySelector('[data-control=length]').max));
+for (const frames of [defaultLength, longest]) {
   for (const { name } of manifest.actions) {
     for (const footLock of FORWARD.has(name) ? [true, false] : [true]) {
       await check(`${name}, ${frames} frames, foot lock ${footLock ? 'on' : 'off'}: no lurch${FORWARD.has(name) ? ', no slide back' : ''}`, async () => {
@@ -114,9 +115,9 @@ for (const frames of [defaultLength, 120]) {
         assert(real, `tests/fixtures/real_root_steps.json has no row for ${name}`);
         const samples = await shown(name, frames, footLock);
         const big = largestStep(samples);
-        const limit = (REAL.lurch_factor * real.step_p99_cm) / 100;
+        const limit = Math.max(REAL.lurch_factor * real.step_p99_cm, REAL.lurch_floor_cm) / 100;
         console.log(`       largest step ${(100 * big.step).toFixed(1)} cm (sample ${big.sample}, frame ${big.frame}); real p99 ${real.step_p99_cm} cm`);
-        assert(big.step <= limit, `a ${(100 * big.step).toFixed(1)} cm step at frame ${big.frame} of sample ${big.sample}: over ${REAL.lurch_factor} x the real p99 (${(100 * limit).toFixed(1)} cm)`);
+        assert(big.step <= limit, `a ${(100 * big.step).toFixed(1)} cm step at frame ${big.frame} of sample ${big.sample}: over ${REAL.lurch_factor} x the real p99 or ${REAL.lurch_floor_cm} cm (${(100 * limit).toFixed(1)} cm)`);
         if (FORWARD.has(name)) {
           const back = leastHeadingMove(samples, REAL.span_frames);
           assert(back.move >= -REAL.slide_back_cm / 100, `sample ${back.sample} slides back ${(-100 * back.move).toFixed(1)} cm over frames ${back.frame}-${back.frame + REAL.span_frames}`);

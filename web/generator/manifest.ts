@@ -54,6 +54,8 @@ export interface Manifest {
     readonly latent_dim: number;
     readonly length_range: readonly [number, number];
     readonly train_length?: number;
+    /** the shortest and longest windows it was trained to decode (frames) */
+    readonly train_lengths?: readonly [number, number];
   };
   readonly film_bank: {
     readonly file: string;
@@ -105,6 +107,18 @@ function labelled(v: unknown, field: string): Labelled[] {
 
 /** The clip lengths the page offers (frames): a decoder's length_range must reach into them. */
 export const PAGE_LENGTHS: readonly [number, number] = [40, 120];
+
+/**
+ * The clip lengths the page offers for this decoder: PAGE_LENGTHS inside its length_range, and no
+ * longer than the longest window it was trained to decode (a decoder trained on 64-frame windows
+ * loses its course past them), but never below the page's shortest length.
+ */
+export function clipLengths(m: Manifest): [number, number] {
+  const [lo, hi] = m.decoder.length_range;
+  const trained = m.decoder.train_lengths?.[1] ?? m.decoder.train_length ?? hi;
+  const min = Math.max(lo, PAGE_LENGTHS[0]);
+  return [min, Math.max(min, Math.min(hi, PAGE_LENGTHS[1], trained))];
+}
 /** Ranges of the manifest's numbers: beyond them a value is a damaged or hostile manifest. */
 export const LIMITS = {
   fps: [1, 240], restJointM: 10, latentDim: [1, 4096],
@@ -182,6 +196,13 @@ export function validateManifest(json: unknown): Manifest {
     fail('decoder.length_range', `[${lo}, ${hi}] must overlap the clip lengths the page offers, ${PAGE_LENGTHS[0]} to ${PAGE_LENGTHS[1]} frames`);
   }
   if (dec.train_length !== undefined) bounded(dec.train_length, 'decoder.train_length', ...LIMITS.frames, true);
+  if (dec.train_lengths !== undefined) {
+    const t = arr(dec.train_lengths, 'decoder.train_lengths');
+    if (t.length !== 2) fail('decoder.train_lengths', 'must be [shortest, longest]');
+    const a = bounded(t[0], 'decoder.train_lengths[0]', ...LIMITS.frames, true);
+    const b = bounded(t[1], 'decoder.train_lengths[1]', ...LIMITS.frames, true);
+    if (b < a) fail('decoder.train_lengths', `must have shortest <= longest, got [${a}, ${b}]`);
+  }
 
   const bank = obj(m.film_bank, 'film_bank');
   relativeFile(bank.file, 'film_bank.file');

@@ -4,7 +4,9 @@
 
 A lurch is a one-frame move of the root far beyond what people do: per action, the real clips' 99th
 percentile of the horizontal one-frame step is the yardstick (a generated clip's largest step must
-stay within 1.5x of it). A slide back is the root moving against the body's heading: over
+stay within 1.5x of it, or within `FLOOR_M` where that is more: the standing actions' real roots
+move under 1 cm a frame, and a standing body's sway of 1-2 cm in a frame is not the jump this is
+for). A slide back is the root moving against the body's heading: over
 `SPAN` frames, the horizontal move along the heading at the span's first frame below -`BACK_M`
 (real walks and runs never do it). The browser tests read the file this writes
 (tests/e2e/motion.e2e.mjs checks the page's downloads against it).
@@ -24,6 +26,7 @@ from umcvae.skeleton import TRANSLATION_SLICE
 SPAN = 4  # frames a slide back is measured over
 BACK_M = 0.02  # metres against the heading over SPAN frames that count as a slide back
 LURCH_FACTOR = 1.5  # a clip's largest step may be this many times the real 99th percentile
+FLOOR_M = 0.025  # ... or this many metres, where that is more
 
 
 def steps(poses: np.ndarray) -> np.ndarray:
@@ -69,7 +72,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="tests/fixtures/real_root_steps.json")
     args = p.parse_args(argv)
     result = {"dataset": os.path.basename(args.dataset), "span_frames": SPAN, "slide_back_cm": BACK_M * 100,
-              "lurch_factor": LURCH_FACTOR, "actions": real_root_steps(args.dataset)}
+              "lurch_factor": LURCH_FACTOR, "lurch_floor_cm": FLOOR_M * 100, "actions": real_root_steps(args.dataset)}
     from umcvae.io_utils import atomic_write_json
     atomic_write_json(args.out, result)
     print(json.dumps(result["actions"], indent=1))

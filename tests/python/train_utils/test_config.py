@@ -49,7 +49,7 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
-             "wo_film.json", "wo_lr.json", "bandai18.json"}
+             "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm

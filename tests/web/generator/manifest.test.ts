@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { existsSync, readFileSync } from 'node:fs';
 import { GenerationError } from '../../../web/generator/errors';
-import { displayName, validateManifest } from '../../../web/generator/manifest';
+import { clipLengths, displayName, validateManifest } from '../../../web/generator/manifest';
 import { makeManifest, mutable } from './helpers';
 
 function codeOf(fn: () => unknown): string {
@@ -126,5 +126,24 @@ describe('displayName', () => {
   it('prefers the label and makes names readable', () => {
     expect(displayName({ id: 0, name: 'walk', label: 'Walking' })).toBe('Walking');
     expect(displayName({ id: 0, name: 'wave_left-hand' })).toBe('Wave left hand');
+  });
+});
+
+describe('clipLengths', () => {
+  const withDecoder = (d: Record<string, unknown>) => {
+    const m = makeManifest();
+    return validateManifest(JSON.parse(JSON.stringify({ ...m, decoder: { ...m.decoder, ...d } })));
+  };
+  it('offers the page lengths up to the longest window the decoder was trained on', () => {
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [64, 64] }))).toEqual([40, 64]);
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [32, 160] }))).toEqual([40, 120]);
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_length: 64 }))).toEqual([40, 64]);
+    expect(clipLengths(withDecoder({ length_range: [16, 90] }))).toEqual([40, 90]);
+    // a decoder trained on short windows still gets the page's shortest length
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [16, 32] }))).toEqual([40, 40]);
+  });
+  it('refuses training lengths that are not [shortest, longest]', () => {
+    expect(() => withDecoder({ train_lengths: [64] })).toThrow(/decoder\.train_lengths must be \[shortest, longest\]/);
+    expect(() => withDecoder({ train_lengths: [160, 32] })).toThrow(/decoder\.train_lengths must have shortest <= longest, got \[160, 32\]/);
   });
 });
