@@ -134,14 +134,14 @@ console.log(`share.e2e: ${DIST} served at ${ORIGIN} (and ${SUBPATH}); ${actions.
 // One page (A) carries the link, reload, keyboard and download checks; a page load costs seconds
 // under SwiftShader on a busy machine, so the suite opens as few as it can.
 let pageA = null;
-const shareLink = `a=${otherAction}&st=any&len=80&n=2&seed=1234&fa=auto&fb=auto&ft=0.3&zs=99&zt=0.25&speed=0.5&cam=follow`;
+const shareLink = `a=${otherAction}&st=any&len=50&n=2&seed=1234&fa=auto&fb=auto&ft=0.3&zs=99&zt=0.25&speed=0.5&cam=follow`;
 let shareMotion = null; // the motion data hash that shareLink gives on a fresh load
 await check('a share link sets every control and reproduces the motion exactly, also after a reload', async () => {
   const link = `/#${shareLink}`;
   const page = await openStudio(desktop, link, 'share');
   pageA = page;
   const s = await page.evaluate(() => window.__studio.state());
-  const want = { action: otherAction, style: 'any', lengthFrames: 80, samples: 2, seed: 1234, filmBlend: 0.3, zSeedB: 99, zBlend: 0.25, speed: 0.5, camera: 'follow' };
+  const want = { action: otherAction, style: 'any', lengthFrames: 50, samples: 2, seed: 1234, filmBlend: 0.3, zSeedB: 99, zBlend: 0.25, speed: 0.5, camera: 'follow' };
   for (const [k, v] of Object.entries(want)) assert(JSON.stringify(s[k]) === JSON.stringify(v), `state.${k} is ${JSON.stringify(s[k])}, the link says ${JSON.stringify(v)}`);
   const controls = await page.evaluate(() => {
     const v = (sel) => document.querySelector(sel)?.value ?? null;
@@ -262,7 +262,7 @@ await check('a hostile link falls back to defaults, names what it ignored, and n
   await page.evaluate((h) => (location.hash = h), shareLink);
   await waitGeneration(page, gen);
   const edited = await page.evaluate(() => window.__studio.state());
-  assert(edited.action === otherAction && edited.seed === 1234 && edited.lengthFrames === 80 && edited.samples === 2, `an edited link was not applied: ${JSON.stringify(edited)}`);
+  assert(edited.action === otherAction && edited.seed === 1234 && edited.lengthFrames === 50 && edited.samples === 2, `an edited link was not applied: ${JSON.stringify(edited)}`);
   if (shareMotion) assert((await motionHash(page)) === shareMotion, 'the edited link shows another motion than a fresh load of it');
   assert(!(await notices(page)).shown, 'the notices of the old link stay after an edit to a clean link');
   // back: the hostile link again, with its notices

@@ -81,8 +81,11 @@ test('changing the action, the length and the FiLM slider changes the motion', a
   const other = await regenerate(page, () => page.selectOption('[data-control="action"]', (a1 ?? a0).name));
   if (a1) assert(digest(other) !== digest(base), 'changing the action did not change the motion');
   await regenerate(page, () => page.selectOption('[data-control="action"]', a0.name));
-  const longer = await regenerate(page, () => page.locator('[data-control="length"]').fill('80'));
-  assert(longer.dims[1] === 80, `length slider: got ${longer.dims[1]} frames, wanted 80`);
+  // the slider's longest length (the longest window the decoder was trained on, at most 120)
+  const longest = Number(await page.locator('[data-control="length"]').getAttribute('max'));
+  assert(longest > 60, `length slider: its longest length is ${longest} frames`);
+  const longer = await regenerate(page, () => page.locator('[data-control="length"]').fill(String(longest)));
+  assert(longer.dims[1] === longest, `length slider: got ${longer.dims[1]} frames, wanted ${longest}`);
   await regenerate(page, () => page.locator('[data-control="length"]').fill('60'));
   const again = await page.evaluate(() => window.__studio.lastMotion());
   assert(digest(again) === digest(base), 'returning to the same controls did not give the same motion');
