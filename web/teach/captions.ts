@@ -38,7 +38,7 @@ export function teachFacts(m: Manifest): TeachFacts {
     joints: m.skeleton.joints.length,
     channels: m.pose.channels,
     fps: m.fps,
-    trainFrames: m.decoder.train_length ?? null,
+    trainFrames: m.decoder.train_lengths?.[1] ?? m.decoder.train_length ?? null,
     mapVariance: v ? v[0] + v[1] : null,
   };
 }

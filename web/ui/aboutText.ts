@@ -28,6 +28,12 @@ export function aboutFacts(manifest: Manifest | null | undefined): TeachFacts | 
   return manifest && Array.isArray(manifest.actions) ? teachFacts(manifest) : null;
 }
 
+/** "; it was trained on windows of up to N frames ..." from the manifest, or nothing without it. */
+function trainedFor(f: TeachFacts | null): string {
+  if (!f || !f.trainFrames) return '';
+  return `; it was trained on windows of up to ${f.trainFrames} frames (${(f.trainFrames / f.fps).toFixed(1)} s), and the page offers clips up to that length`;
+}
+
 /** One paragraph per string. */
 export function explanation(manifest?: Manifest | null): string[] {
   const f = aboutFacts(manifest);
@@ -41,7 +47,7 @@ export function explanation(manifest?: Manifest | null): string[] {
       'rhythm, pace and posture, whatever the action. Here z is simply drawn at random from a seed.',
     'During training, an action-aware "teacher" encoder sees the motion and its label and produces two vectors, ' +
       'gamma and beta. FiLM (feature-wise linear modulation) turns z into z\u2032 = gamma \u00d7 z + beta, which the ' +
-      `${decoder} turns back into a motion, frame by frame, for any length.`,
+      `${decoder} turns back into a motion, frame by frame${trainedFor(f)}.`,
     'At inference there is no motion to show the teacher, so the (gamma, beta) pairs it produced for the training ' +
       `motions are stored in ${bank}. Generating means: pick a bank entry of the action, modulate a random z, ` +
       'decode. Blending two entries (slider A\u2013B) morphs one action or style into another.',

@@ -16,6 +16,9 @@ describe('aboutText', () => {
     expect(text).toContain(`decoder of ${layers} GRU layers`);
     expect(text).toContain(`to the input of ${reinforcedLayers(layers)}`);
     expect(text).toContain(`a FiLM bank of ${manifest.film_bank.count.toLocaleString('en-US')} entries`);
+    const trained = manifest.decoder.train_lengths?.[1] ?? manifest.decoder.train_length;
+    expect(text).toContain(`trained on windows of up to ${trained} frames`);
+    expect(text).not.toContain('any length');
   });
 
   it('names the layers latent reinforcement feeds, and leaves it out where the model has none', () => {
