@@ -148,12 +148,12 @@ await check('a share link sets every control and reproduces the motion exactly, 
     return { action: v('[data-control=action]'), length: v('[data-control=length]'), seed: v('[data-control=seed]'), filmT: v('[data-control=film-t]'), zSeed: v('[data-control=z-seed]') };
   });
   assert(controls.action === otherAction, `the action control shows ${controls.action}`);
-  assert(controls.length === '80', `the length control shows ${controls.length}`);
+  assert(controls.length === '50', `the length control shows ${controls.length}`);
   assert(controls.seed === '1234', `the seed control shows ${controls.seed}`);
   assert(controls.filmT === null || Number(controls.filmT) === 0.3, `the FiLM blend control shows ${controls.filmT}`);
   assert(controls.zSeed === null || controls.zSeed === '99', `the second seed control shows ${controls.zSeed}`);
   const m = await page.evaluate(() => window.__studio.lastMotion().dims);
-  assert(m[0] === 2 && m[1] === 80, `motion dims ${JSON.stringify(m)}, expected [2, 80, ...]`);
+  assert(m[0] === 2 && m[1] === 50, `motion dims ${JSON.stringify(m)}, expected [2, 50, ...]`);
   const first = await motionHash(page);
   shareMotion = first;
   await page.reload();
