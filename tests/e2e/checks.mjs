@@ -1,5 +1,5 @@
 // The small check runner of the browser checks that serve dist/ themselves (sequence.e2e.mjs,
-// teach.e2e.mjs): one line per check, `ok` or `FAIL` with the reason; E2E_ONLY=regex runs the
+// teach.e2e.mjs, motion.e2e.mjs): one line per check, `ok` or `FAIL` with the reason; E2E_ONLY=regex runs the
 // first check (it opens the page) and the checks whose names match.
 
 export const results = [];

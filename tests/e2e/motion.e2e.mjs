@@ -8,6 +8,7 @@
 // over 4 frames beyond 2 cm); walks and runs also with the foot lock off.
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
+import { assert, check, finish } from './checks.mjs';
 import { keepToOrigin, serveDist } from './distServer.mjs';
 import { chromium } from 'playwright-core';
 
@@ -24,21 +25,6 @@ if (!existsSync(join(DIST, 'models', 'manifest.json'))) {
 }
 
 const { server, origin: ORIGIN } = await serveDist(DIST);
-const results = [];
-async function check(name, fn) {
-  const t0 = Date.now();
-  try {
-    await fn();
-    results.push(true);
-    console.log(`  ok   ${name} (${Date.now() - t0} ms)`);
-  } catch (err) {
-    results.push(false);
-    console.log(`  FAIL ${name}: ${err?.message ?? err}`);
-  }
-}
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
-}
 
 /** samples [n][T][147] -> the root's largest one-frame horizontal step (m) and where. */
 export function largestStep(samples) {
@@ -127,9 +113,9 @@ for (const frames of [defaultLength, longest]) {
   }
 }
 
-assert(offOrigin.length === 0, `requests left the origin: ${offOrigin.join(', ')}`);
+await check('no request leaves the origin', () => {
+  assert(offOrigin.length === 0, `requests left the origin: ${offOrigin.join(', ')}`);
+});
 await browser.close();
 server.close();
-const failed = results.filter((r) => !r).length;
-console.log(`motion.e2e: ${results.length - failed}/${results.length} passed`);
-process.exit(failed || offOrigin.length ? 1 : 0);
+finish('motion.e2e');

@@ -6,6 +6,7 @@
  * model is loading its folder's manifest.json, checked like the shipped one (manifest.ts).
  */
 import { GenerationError } from './errors';
+import { fieldChecks, type FieldChecks } from './manifestFields';
 import { isPlainFileName, modelFileUrl } from './modelUrl';
 
 export const INDEX_SCHEMA = 'umcvae-models/1';
@@ -34,9 +35,9 @@ export interface ModelIndex {
   readonly models: readonly ModelEntry[];
 }
 
-function fail(field: string, why: string): never {
-  throw new GenerationError('index-invalid', `${INDEX_FILE}: ${field} ${why}`);
-}
+const checks = fieldChecks('index-invalid', INDEX_FILE);
+const fail: FieldChecks['fail'] = checks.fail;
+const obj: FieldChecks['obj'] = checks.obj;
 
 function text(e: Record<string, unknown>, key: string, where: string, max = 400): string {
   const v = e[key];
@@ -46,15 +47,13 @@ function text(e: Record<string, unknown>, key: string, where: string, max = 400)
 
 /** The parsed index.json -> the checked index; anything off throws 'index-invalid' naming the field. */
 export function validateIndex(json: unknown): ModelIndex {
-  if (typeof json !== 'object' || json === null || Array.isArray(json)) fail('the file', 'must be a JSON object');
-  const o = json as Record<string, unknown>;
+  const o = obj(json, 'the file');
   if (o.schema !== INDEX_SCHEMA) fail('schema', `must be "${INDEX_SCHEMA}", got ${JSON.stringify(o.schema)}`);
   if (!Array.isArray(o.models) || o.models.length === 0 || o.models.length > MAX_MODELS) fail('models', `must be a list of 1 to ${MAX_MODELS} entries`);
   const ids = new Set<string>();
   const models = o.models.map((raw, i): ModelEntry => {
     const where = `models[${i}]`;
-    if (typeof raw !== 'object' || raw === null || Array.isArray(raw)) fail(where, 'must be an object');
-    const e = raw as Record<string, unknown>;
+    const e = obj(raw, where);
     const id = text(e, 'id', where, 64);
     if (!ID.test(id)) fail(`${where}.id`, `must be lowercase letters, digits, "_" or "-", got ${JSON.stringify(id)}`);
     if (ids.has(id)) fail(`${where}.id`, `"${id}" is listed twice`);

@@ -26,6 +26,7 @@ describe('validateIndex', () => {
 
   const breakers: [string, (o: Record<string, any>) => void, RegExp][] = [
     ['another schema', (o) => (o.schema = 'umcvae-models/0'), /^index-invalid: index\.json: schema must be "umcvae-models\/1", got "umcvae-models\/0"$/],
+    ['an entry that is not an object', (o) => (o.models[1] = ['bandai18']), /^index-invalid: index\.json: models\[1\] must be an object$/],
     ['no models', (o) => (o.models = []), /models must be a list of 1 to 64 entries/],
     ['an id with capitals', (o) => (o.models[1].id = 'Wo_IN'), /models\[1\]\.id must be lowercase letters, digits, "_" or "-", got "Wo_IN"/],
     ['an id twice', (o) => (o.models[2].id = 'bandai10'), /models\[2\]\.id "bandai10" is listed twice/],
@@ -43,6 +44,10 @@ describe('validateIndex', () => {
       expect(errorOf(() => validateIndex(o))).toMatch(want);
     });
   }
+
+  it('refuses a file that is not a JSON object, naming it', () => {
+    expect(errorOf(() => validateIndex([committed()]))).toBe('index-invalid: index.json: the file must be an object');
+  });
 
   it('names the JSON error of a broken file, and a web page in its place', () => {
     expect(errorOf(() => parseIndexText('{"schema": '))).toMatch(/^index-invalid: index\.json is not valid JSON: /);
