@@ -34,7 +34,10 @@ import { ensureIsolation, pageIsolationEnv, SERVICE_WORKER_FILE } from './isolat
 import { Viewer } from './viewer/viewer';
 import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
-import { chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
+import { chooseCompared, chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
+import { compareParam } from './studio/compare';
+import type { ComparedModel } from './studio/generation';
+import type { ModelEntry } from './generator/modelIndex';
 import { modelMenu } from './ui/modelMenu';
 import { sourceMenu } from './ui/sourceMenu';
 import { loadRealClips, realMotions, type RealClipSet } from './studio/realClips';
@@ -153,6 +156,19 @@ async function start(): Promise<void> {
     failWith(err, 'unexpected');
     return;
   }
+  // the model decoded beside it (?compare=ID): a failure leaves the page on the first model alone
+  const compareId = compareParam(location.search);
+  let compared: ComparedModel | undefined;
+  let compareNotice: Notice[] = [];
+  if (compareId !== null) {
+    try {
+      const c = await chooseCompared(MODELS_URL, compareId);
+      const g = await MotionGenerator.load({ manifest: c.manifest, baseUrl: c.baseUrl, threads: testThreads });
+      compared = { id: c.entry.id, manifest: c.manifest, generator: g, labels: [chosen.entry?.id ?? 'shown', c.entry.id] };
+    } catch (err) {
+      compareNotice = [`Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`];
+    }
+  }
   loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------
@@ -168,7 +184,7 @@ async function start(): Promise<void> {
     modelId: modelId(manifest.files[manifest.decoder.file]?.sha256 ?? ''),
   };
   const settingsOf = () => ({ search: withoutModel(location.search), hash: location.hash });
-  const linkOf = () => linkWithModel(shareUrl(location.href, store.get(), ctx), linkModel);
+  const linkOf = () => linkWithModel(shareUrl(location.href, store.get(), ctx), linkModel, compared?.id ?? null);
   const parsed = parseLocation(settingsOf(), ctx);
   const store = new StateStore(parsed.state);
 
@@ -198,7 +214,14 @@ async function start(): Promise<void> {
     onAbout: () => about.open(),
   });
   app.prepend(panel.el);
-  const menu = modelMenu({ ...chosen, current: chosen.entry, open: (e) => location.assign(linkWithModel(location.href, e.id === chosen.index?.default ? null : e.id)) });
+  const modelLink = (e: ModelEntry | null) => (e === null || e.id === chosen.index?.default ? null : e.id);
+  const menu = modelMenu({
+    ...chosen,
+    current: chosen.entry,
+    open: (e) => location.assign(linkWithModel(location.href, modelLink(e), compared?.id ?? null)),
+    compared: compared?.id ?? null,
+    compare: (e) => location.assign(linkWithModel(location.href, linkModel, e?.id ?? null)),
+  });
   // the recogniser's verdict on every label (web/studio/verdict): loaded when first switched on
   let verdictOn = false;
   let recognizer: Promise<Recognizer> | null = null;
@@ -214,7 +237,7 @@ async function start(): Promise<void> {
   // the user's SMPL body is under SMPL's licence, not ours: say so where the visitor looks
   const bodyNotice: Notice[] = body.user ? [`Body: your own SMPL model (public/models/${body.file}), SMPL licence terms apply.`] : [];
   const notices = new NoticeBox();
-  notices.show([...parsed.notices, ...bodyNotice]);
+  notices.show([...parsed.notices, ...bodyNotice, ...compareNotice]);
   viewport.append(h('div', { class: 'hud' }, notices.el, generating), playbar.el);
   const timeline = new Timeline({ store, manifest, clock: viewer.clock, labels: () => viewport.querySelectorAll<HTMLElement>('.label3d') });
   app.append(timeline.el);
@@ -232,6 +255,7 @@ async function start(): Promise<void> {
     busy: generating,
     setStatus: (text) => panel.setStatus(text),
     fail: (err) => failWith(err, 'unexpected'),
+    ...(compared ? { compare: compared } : {}),
     real: (s) => {
       realSet ??= loadRealClips(MODELS_URL, manifest).catch((err: unknown) => {
         realSet = null; // the next change tries again

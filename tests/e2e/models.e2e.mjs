@@ -170,6 +170,45 @@ await check('picking a model in the menu opens its folder, keeps the settings, a
 });
 await first.context.close();
 
+await check('compare: a second model beside the first, the same seeds and z, one row each, the link keeps it', async () => {
+  const { context, page } = await open('?compare=wo_in#a=walk&n=2&seed=5&len=50');
+  await settled(page);
+  const cmp = await page.evaluate(() => window.__studio.compare);
+  assert(cmp && cmp.model === 'wo_in' && cmp.samples === 2 && cmp.sameZ && cmp.missing.length === 0, `hook.compare: ${JSON.stringify(cmp)}`);
+  const m = await page.evaluate(() => window.__studio.lastMotion());
+  assert(m.dims.join() === '4,50,147', `dims ${m.dims}`);
+  // wo_in here is a copy of the shipped files: the same seed, z and bank entry give the same motion
+  const per = 50 * 147;
+  let worst = 0;
+  for (let i = 0; i < 2 * per; i++) worst = Math.max(worst, Math.abs(m.data[i] - m.data[i + 2 * per]));
+  assert(worst < 1e-5, `the compared samples differ from the first model's by up to ${worst}`);
+  const labels = await page.$$eval('.label3d', (els) => els.map((e) => e.textContent ?? ''));
+  assert(labels.filter((l) => l.startsWith('bandai10 · ')).length === 2 && labels.filter((l) => l.startsWith('wo_in · ')).length === 2, `labels: ${labels.join(' | ')}`);
+  assert((await page.$eval('[data-control="compare"]', (sel) => sel.value)) === 'wo_in', 'the menu does not show the comparison');
+  const status = await page.evaluate(() => document.querySelector('.panel-status')?.textContent ?? '');
+  assert(status.includes('wo_in: 2 sample(s), the same z'), `status: ${status.slice(0, 300)}`);
+  await page.screenshot({ path: resolve(SITE, '..', 'compare.png') });
+  await page.evaluate(() => window.__studio.set({ seed: 9 }));
+  await settled(page);
+  await page.waitForFunction(() => location.hash.includes('seed=9'), null, { timeout: STEP_MS });
+  assert(new URL(page.url()).search === '?compare=wo_in', `the page's link: ${page.url()}`);
+  await Promise.all([page.waitForURL((u) => !u.search.includes('compare=')), page.selectOption('[data-control="compare"]', '')]);
+  await page.waitForFunction(() => window.__studio?.ready, null, { timeout: READY_MS });
+  await settled(page);
+  assert((await page.evaluate(() => window.__studio.compare)) === null && (await page.evaluate(() => window.__studio.lastMotion().dims[0])) === 2, 'comparison still on after choosing nothing');
+  await context.close();
+});
+
+await check('a compared model that is not on the site leaves the first model running, with a notice', async () => {
+  const { context, page } = await open('?compare=wo_film', { expectError: true }); // its 404 is expected
+  await settled(page);
+  assert((await page.evaluate(() => window.__studio.error)) === null, 'the page failed');
+  assert((await page.evaluate(() => window.__studio.compare)) === null, 'a comparison without a model');
+  const text = await page.evaluate(() => document.body.textContent ?? '');
+  assert(/Compare: the model .*wo_film.* is not on this site.*showing one model/.test(text), 'no notice naming the absent compared model');
+  await context.close();
+});
+
 const failures = [
   ['an absent model names the command that builds it', '?model=wo_film', 'model-absent', /public\/models\/wo_film.*python -m umcvae\.export --row wo_film/],
   ['a damaged model gets the shipped model\u2019s precise error', '?model=wo_lr', 'file-truncated', /decoder\.onnx is shorter than the manifest's size \(1000 of \d+ bytes\)/],

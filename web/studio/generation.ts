@@ -20,6 +20,7 @@ import { clipFromMotion } from '../viewer/motionClip';
 import type { Viewer, ViewerSample } from '../viewer/viewer';
 import type { StudioHook } from './hook';
 import { concatMotions, sampleLabels } from './motions';
+import { compareRequests } from './compare';
 
 const REGENERATE_INTERVAL_MS = 90;
 /** Engine failures that leave nothing to retry: the error panel, not the status line. */
@@ -39,6 +40,29 @@ export interface GenerationOptions {
   readonly real?: (state: Readonly<StudioState>) => Promise<GeneratedMotions>;
   /** one more line per sample for its label (the recogniser's verdict), or null for none */
   readonly verdict?: (motions: GeneratedMotions) => Promise<string[] | null>;
+  /** a second model decoded beside the first (web/studio/compare), its samples after the first's */
+  readonly compare?: ComparedModel;
+}
+
+export interface ComparedModel {
+  readonly id: string;
+  readonly manifest: Manifest;
+  readonly generator: MotionGenerator;
+  /** the two models' names on the labels */
+  readonly labels: readonly [string, string];
+}
+
+const motionBody = (m: Manifest): MotionBody => ({
+  fps: m.fps,
+  skeleton: { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d },
+});
+
+/** The status line's word on the compared model: what it shows, what it lacks, which z. */
+function compareNote(missing: readonly string[], samples: number, sameZ: boolean): string {
+  const lacks = missing.length > 0 ? `has no ${missing.join(', ')}` : '';
+  if (samples === 0) return `${lacks || 'nothing to show'} (nothing shown)`;
+  const z = sameZ ? 'the same z' : 'its own z (another latent size)';
+  return [`${samples} sample(s), ${z}`, lacks].filter(Boolean).join('; ');
 }
 
 export class Generations {
@@ -52,16 +76,14 @@ export class Generations {
   private awaiting: GenerationTiming | null = null;
   private readonly hold = new FrameHold();
 
-  /** what the motion steps need of the model (web/motion/run) */
+  /** what the motion steps need of the model (web/motion/run), and of the compared one */
   private readonly body: MotionBody;
+  private readonly bodyB: MotionBody | null;
 
   constructor(private readonly o: GenerationOptions) {
     this.schedule = throttle(() => void this.regenerate(), REGENERATE_INTERVAL_MS);
-    const m = o.manifest;
-    this.body = {
-      fps: m.fps,
-      skeleton: { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d },
-    };
+    this.body = motionBody(o.manifest);
+    this.bodyB = o.compare ? motionBody(o.compare.manifest) : null;
   }
 
   /** No regeneration scheduled or running, and the latest motion is on screen. */
@@ -80,39 +102,56 @@ export class Generations {
       // every request goes to the worker at once; it decodes them in order
       const requests = state.source === 'real' && this.o.real ? [] : requestsFor(state, manifest);
       const pending = requests.length > 0 ? requests.map((r) => generator.generate(r)) : [this.o.real!(state)];
+      // the compared model decodes the same state in its own terms (not real clips: they are the data's)
+      const cmp = this.o.compare && requests.length > 0 ? this.o.compare : null;
+      const asked = cmp ? compareRequests(state, manifest, cmp.manifest) : null;
+      const pendingB = cmp && asked ? asked.requests.map((r) => cmp.generator.generate(r)) : [];
       timing.posted = performance.now();
       const size = requests.reduce((n, r) => n + r.count * r.length, 0);
       this.hold.requested(id, timing.posted, size);
-      const results = await Promise.all(pending).finally(() => this.hold.answered(id));
+      const [results, resultsB] = await Promise.all([Promise.all(pending), Promise.all(pendingB)]).finally(() => this.hold.answered(id));
       timing.received = performance.now();
       this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
       // the one place the page turns the decoder's output into the motion it draws and downloads
       // (real clips are drawn as captured: no foot lock)
       const footLock = state.footLock && state.source !== 'real';
-      const moved = results.map((r): GeneratedMotions => {
-        const segments = r.request.sequence ? r.request.sequence.segments.map((s) => s.frames) : null;
-        const steps = run(r, { segments, footLock }, manifest.motion_steps, this.body);
-        return steps.length > 0 ? { ...r, steps } : r;
-      });
-      const motions = concatMotions(moved);
-      if (!motions) return;
+      const moved = (list: readonly GeneratedMotions[], m: Manifest, body: MotionBody) =>
+        list.map((r): GeneratedMotions => {
+          const segments = r.request.sequence ? r.request.sequence.segments.map((s) => s.frames) : null;
+          const steps = run(r, { segments, footLock }, m.motion_steps, body);
+          return steps.length > 0 ? { ...r, steps } : r;
+        });
+      const motionsA = concatMotions(moved(results, manifest, this.body));
+      if (!motionsA) return;
+      const motionsB = cmp ? concatMotions(moved(resultsB, cmp.manifest, this.bodyB!)) : null;
+      const motions = motionsB ? concatMotions([motionsA, motionsB])! : motionsA;
       // the recogniser's verdict, when asked for, goes on the labels (it reads the motion as shown)
       const extra = this.o.verdict ? await this.o.verdict(motions) : null;
       if (id < this.shownSeq) return;
       this.shownSeq = id;
       this.current = motions;
-      const labels = sampleLabels(manifest, motions).map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
+      const named = (l: ViewerSample['label'], model: string) => ({ ...l, title: `${model} · ${l.title}` });
+      const labelsA = sampleLabels(manifest, motionsA);
+      const labels = (cmp && asked ? [...labelsA.map((l) => named(l, cmp.labels[0])), ...(motionsB ? sampleLabels(cmp.manifest, motionsB).map((l) => named(l, cmp.labels[1])) : [])] : labelsA)
+        .map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
       const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
       timing.clipsBuilt = performance.now();
-      viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.view === 'teach' || state.sequence ? 'row' : 'grid');
+      hook.compare = cmp && asked ? { model: cmp.id, samples: motionsB?.dims[0] ?? 0, sameZ: asked.sameZ, missing: [...asked.missing] } : null;
+      if (motionsB) {
+        // one row per model, the same seeds one above the other
+        viewer.setSamples(samples, manifest.fps, 'grid', Math.max(motionsA.dims[0], motionsB.dims[0]));
+      } else {
+        viewer.setSamples(samples, manifest.fps, state.view === 'samples' || state.view === 'teach' || state.sequence ? 'row' : 'grid');
+      }
       timing.setUp = performance.now();
       timing.workerPlanMs = motions.planMs;
       timing.decodeMs = motions.runMs;
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motions.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · ${runtimeLabel(generator.runtime.backend, generator.runtime.threads)}`);
+      const compared = cmp && asked ? ` · ${cmp.labels[1]}: ${compareNote(asked.missing, motionsB?.dims[0] ?? 0, asked.sameZ)}` : '';
+      this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motionsA.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · ${runtimeLabel(generator.runtime.backend, generator.runtime.threads)}${compared}`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);
       else this.o.setStatus(err instanceof Error ? err.message : String(err));

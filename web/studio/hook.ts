@@ -27,6 +27,9 @@ export interface StudioHook {
   userBody: boolean;
   /** the shown model's id in models/index.json (null: the index could not be read) */
   model: string | null;
+  /** the compared model (`?compare=ID`): its id, its samples on screen (after the first model's),
+   * whether it decoded the same z, and the actions of the view it lacks; null: no comparison */
+  compare: { model: string; samples: number; sameZ: boolean; missing: string[] } | null;
   /** the recogniser's verdict on the samples on screen (per sample, per segment); null: not asked for */
   verdict: { action: string; confidence: number; nearest: string; distance: number }[][] | null;
   /** true when no regeneration is scheduled or running and the latest motion is on screen */
@@ -60,6 +63,7 @@ export function installHook(): StudioHook {
     timings: {},
     userBody: false,
     model: null,
+    compare: null,
     verdict: null,
     settled: () => false,
     state: () => {

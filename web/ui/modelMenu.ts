@@ -2,7 +2,8 @@
  * The Model menu: every model of models/index.json; picking one opens the page on `?model=ID`
  * (its files load then, not before), keeping the settings after "#" that the model can take.
  * A model whose folder was not built when the index was written is listed, disabled, with the
- * command that builds it.
+ * command that builds it. "Compare with" opens the page on `?compare=ID` too: that model decoded
+ * beside the first (web/studio/compare).
  */
 import type { ModelEntry, ModelIndex } from '../generator/modelIndex';
 import type { GenerationError } from '../generator/errors';
@@ -15,6 +16,10 @@ export interface ModelMenuOptions {
   readonly current: ModelEntry | null;
   /** opens the page on this model (the page's navigation) */
   readonly open: (entry: ModelEntry) => void;
+  /** the compared model's id (null: none) */
+  readonly compared: string | null;
+  /** opens the page comparing with this model (null: no comparison) */
+  readonly compare: (entry: ModelEntry | null) => void;
 }
 
 function optionLabel(e: ModelEntry): string {
@@ -40,6 +45,14 @@ export function modelMenu(opts: ModelMenuOptions): HTMLElement {
     if (entry && entry.id !== opts.current?.id) opts.open(entry);
   });
   const detail = h('p', { class: 'hint', 'data-testid': 'model-detail' }, opts.current?.detail ?? opts.indexError?.message ?? '');
-  const wrap = h('div', { class: 'model-menu' }, field('Model', select), detail);
-  return wrap;
+  const versus = h('select', { class: 'select', 'data-control': 'compare', disabled: models.length < 2 });
+  versus.append(h('option', { value: '' }, 'nothing'));
+  for (const e of models) {
+    const opt = h('option', { value: e.id, disabled: e.built === false && e.id !== opts.compared }, optionLabel(e));
+    opt.title = e.detail;
+    versus.append(opt);
+  }
+  versus.value = opts.compared ?? '';
+  versus.addEventListener('change', () => opts.compare(models.find((m) => m.id === versus.value) ?? null));
+  return h('div', { class: 'model-menu' }, field('Model', select), detail, field('Compare with', versus));
 }

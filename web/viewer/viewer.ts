@@ -72,7 +72,7 @@ export class Viewer {
    * when the number of samples or the layout mode changed, not on every regeneration, so a
    * visitor's orbit survives slider drags.
    */
-  setSamples(samples: readonly ViewerSample[], fps: number, mode: LayoutMode): void {
+  setSamples(samples: readonly ViewerSample[], fps: number, mode: LayoutMode, columns?: number): void {
     const template = this.template;
     if (!template) return;
     // Performers (skinned mesh, skeleton, material, overlays) are kept across generations: fewer
@@ -97,7 +97,7 @@ export class Viewer {
     });
     this.applyVisibility();
     this.clock.setClip(Math.max(1, ...samples.map((s) => s.clip.frames)), fps);
-    this.layout(mode, `${mode}:${samples.length}`);
+    this.layout(mode, `${mode}:${samples.length}:${columns ?? ''}`, columns);
     this.update();
   }
 
@@ -196,9 +196,9 @@ export class Viewer {
     for (const p of this.performers) p.setVisibility(this.overlays.mesh, this.overlays.skeleton, this.overlays.trails);
   }
 
-  private layout(mode: LayoutMode, key: string): void {
+  private layout(mode: LayoutMode, key: string, columns?: number): void {
     const extents: Extent[] = this.performers.map((p) => extentOfPath(p.rootPathXZ(), BODY_HALF_WIDTH_M));
-    const placements = mode === 'grid' ? layoutGrid(extents, GRID_GAP_M) : layoutRow(extents, GAP_M);
+    const placements = mode === 'grid' ? layoutGrid(extents, GRID_GAP_M, columns) : layoutRow(extents, GAP_M);
     let minX = Infinity;
     let maxX = -Infinity;
     let minZ = Infinity;
