@@ -12,6 +12,7 @@ import { clipLengths, type Manifest } from './generator/manifest';
 import { QUALITY_LEVELS } from './viewer/renderQuality';
 import { modelFileUrl } from './generator/modelUrl';
 import { randomSeed } from './generator/prng';
+import { copyText } from './ui/clipboard';
 import { h, ICONS, section, toggle } from './ui/dom';
 import { ErrorPanel, type StudioErrorKind } from './ui/errorPanel';
 import { bindKeyboard } from './ui/keyboard';
@@ -34,7 +35,8 @@ import { ensureIsolation, pageIsolationEnv, SERVICE_WORKER_FILE } from './isolat
 import { Viewer } from './viewer/viewer';
 import { Generations } from './studio/generation';
 import { installHook } from './studio/hook';
-import { chooseCompared, chooseModelFrom, linkWithModel, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
+import { chooseCompared, chooseModelFrom, linkWithModel, LOCAL_ENTRY, modelParam, withoutModel, type ChosenModel } from './studio/modelChoice';
+import { droppedFiles } from './io/localModel';
 import { compareParam } from './studio/compare';
 import type { ComparedModel } from './studio/generation';
 import type { ModelEntry } from './generator/modelIndex';
@@ -76,22 +78,6 @@ window.addEventListener('unhandledrejection', (ev) => {
 function shapeSpecs(template: BodyTemplate): ShapeSpec[] {
   // The asset documents shapes in units where +-1 spans its parameter range (body.glb extras).
   return template.shapes.map((s) => ({ name: s.name, min: -1, max: 1, default: 0 }));
-}
-
-/** Clipboard write with the old execCommand fallback (older Safari, insecure origins). */
-async function copyText(text: string): Promise<boolean> {
-  try {
-    await navigator.clipboard.writeText(text);
-    return true;
-  } catch {
-    const area = h('textarea', { class: 'offscreen', readonly: true });
-    area.value = text;
-    document.body.append(area);
-    area.select();
-    const ok = document.execCommand('copy');
-    area.remove();
-    return ok;
-  }
 }
 
 async function start(): Promise<void> {
@@ -145,7 +131,7 @@ async function start(): Promise<void> {
         hook.timings.modelSession = g.timings.sessionMs;
         return g;
       }),
-      downloadFile(modelFileUrl(bodyFile, base), bodyFile, body.info, onProgress)
+      downloadFile(modelFileUrl(bodyFile, chosen.bodyBaseUrl), bodyFile, chosen.bodyChecked ? body.info : null, onProgress)
         .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
         .then((t) => {
           hook.timings.body = performance.now();
@@ -221,6 +207,13 @@ async function start(): Promise<void> {
     open: (e) => location.assign(linkWithModel(location.href, modelLink(e), compared?.id ?? null)),
     compared: compared?.id ?? null,
     compare: (e) => location.assign(linkWithModel(location.href, linkModel, e?.id ?? null)),
+    local: LOCAL_ENTRY,
+  });
+  // a model folder dropped anywhere on the view opens like one chosen in the menu
+  viewport.addEventListener('dragover', (ev) => ev.preventDefault());
+  viewport.addEventListener('drop', (ev) => {
+    ev.preventDefault();
+    if (ev.dataTransfer) void droppedFiles(ev.dataTransfer).then((files) => menu.openFolder(files));
   });
   // the recogniser's verdict on every label (web/studio/verdict): loaded when first switched on
   let verdictOn = false;
@@ -230,7 +223,7 @@ async function start(): Promise<void> {
     generations.schedule();
   });
   verdictSwitch.input.dataset.control = 'verdict';
-  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu, sourceMenu(store), verdictSwitch.el));
+  panel.el.querySelector('.panel-body')?.prepend(section('Model', menu.el, sourceMenu(store), verdictSwitch.el));
   const playbar = new Playbar(viewer.clock, store, manifest.fps);
   const spinner = h('span', { class: 'spinner', 'aria-hidden': 'true' });
   const generating = h('div', { class: 'pill generating', 'data-on': 'false', role: 'status' }, spinner, 'Generating');

@@ -29,7 +29,7 @@ ABLATIONS_DIR = "export/checkpoints/ablations"
 #: the evaluation's equal-budget rows, in the paper's words (umcvae.evaluate.table.ROW_TITLES)
 ROWS = ("umcvae_equal_budget", "shipped_equal_budget", "wo_in", "wo_film", "wo_lr")
 #: sub-folders of the models folder that are not models
-NOT_MODELS = ("real_clips", "recognizer", "user")
+NOT_MODELS = ("real_clips", "recognizer", "user", "local")  # "local": the page's id of a folder chosen in the browser
 #: what the page accepts as a model's id and folder (web/generator/modelIndex.ts)
 OWN_ID = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
 

@@ -209,6 +209,41 @@ await check('a compared model that is not on the site leaves the first model run
   await context.close();
 });
 
+await check('your own model folder: checked, kept in the browser, opened on ?model=local with no upload; a damaged one is named', async () => {
+  const { context, page, requests } = await open('#a=walk&seed=11');
+  await settled(page);
+  // a damaged folder: its precise error in the menu, the page stays as it was
+  await page.setInputFiles('[data-control="model-folder"]', join(MODELS, 'wo_lr'));
+  await page.waitForFunction(() => document.querySelector('[data-testid="model-detail"]')?.dataset.error === 'true', null, { timeout: STEP_MS });
+  const said = await page.$eval('[data-testid="model-detail"]', (el) => el.textContent);
+  assert(/^wo_lr\/decoder\.onnx is 1000 bytes; its manifest gives \d+ \(a partial copy/.test(said), `damaged folder: ${said}`);
+  assert(new URL(page.url()).search === '', `the page moved on a damaged folder: ${page.url()}`);
+  requests.length = 0;
+  await Promise.all([page.waitForURL(/\?model=local/), page.setInputFiles('[data-control="model-folder"]', join(MODELS, 'wo_in'))]);
+  await page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
+  const err = await page.evaluate(() => window.__studio.error);
+  assert(!err, `the chosen folder failed: ${JSON.stringify(err)}`);
+  await settled(page);
+  assert((await page.evaluate(() => window.__studio.model)) === 'local', 'hook.model is not local');
+  assert((await page.evaluate(() => window.__studio.state().seed)) === 11, 'the settings did not carry over');
+  const m = await page.evaluate(() => window.__studio.lastMotion());
+  assert(m && m.dims[0] === 1 && m.data.every(Number.isFinite), 'no finite motion from the chosen folder');
+  const fetched = requests.filter((p) => p.startsWith('/models/wo_in/') || p.includes('__local_model__'));
+  assert(fetched.length === 0, `the chosen folder's files were fetched from the server: ${fetched.join(', ')}`);
+  assert((await page.$eval('[data-control="model"]', (sel) => sel.value)) === 'local', 'the menu does not show the chosen folder');
+  const detail = await page.$eval('[data-testid="model-detail"]', (el) => el.textContent);
+  assert(detail.includes('never uploaded') && detail.includes('opens only here'), `detail: ${detail}`);
+  await page.reload();
+  await page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
+  assert((await page.evaluate(() => window.__studio.model)) === 'local' && !(await page.evaluate(() => window.__studio.error)), 'the kept folder did not reopen after a reload');
+  await context.close();
+  // another browser (a fresh context) has no folder kept: the link says so
+  const other = await open('?model=local', { expectError: true });
+  const e2 = await other.page.evaluate(() => window.__studio.error);
+  assert(e2 && e2.kind === 'model-absent' && /none is kept in this browser/.test(e2.message), `?model=local elsewhere: ${JSON.stringify(e2)}`);
+  await other.context.close();
+});
+
 const failures = [
   ['an absent model names the command that builds it', '?model=wo_film', 'model-absent', /public\/models\/wo_film.*python -m umcvae\.export --row wo_film/],
   ['a damaged model gets the shipped model\u2019s precise error', '?model=wo_lr', 'file-truncated', /decoder\.onnx is shorter than the manifest's size \(1000 of \d+ bytes\)/],

@@ -6,6 +6,7 @@
  */
 import { GenerationError, type GenerationErrorJSON } from './errors';
 import type { Manifest } from './manifest';
+import { localFilesOf } from './modelUrl';
 import type { MotionStep } from '../motion/run';
 import type { DecoderInputs, FromWorker, LoadTimings, RuntimeInfo, ToWorker } from './protocol';
 import { validateRequest, type GenerateRequest, type SampleInfo } from './request';
@@ -129,7 +130,7 @@ export class MotionGenerator {
         reject(new GenerationError('worker-crashed', `the generator worker failed to start: ${ev.message || 'script error'}`));
       };
       for (const p of pre?.progress.values() ?? []) options.onProgress?.(p);
-      const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl, threads: options.threads ?? null };
+      const init: ToWorker = { type: 'init', manifest: options.manifest, baseUrl: options.baseUrl, threads: options.threads ?? null, localFiles: localFilesOf(options.baseUrl) };
       worker.postMessage(init);
     });
   }

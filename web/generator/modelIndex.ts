@@ -13,6 +13,8 @@ export const INDEX_SCHEMA = 'umcvae-models/1';
 export const INDEX_FILE = 'index.json';
 const MAX_MODELS = 64;
 const ID = /^[a-z0-9][a-z0-9_-]{0,63}$/;
+/** `?model=local`: a folder chosen on this computer (web/io/localModel), never an index entry */
+const RESERVED_ID = 'local';
 
 export interface ModelEntry {
   /** what `?model=` names: lowercase letters, digits, "_" and "-" */
@@ -57,6 +59,7 @@ export function validateIndex(json: unknown): ModelIndex {
     const id = text(e, 'id', where, 64);
     if (!ID.test(id)) fail(`${where}.id`, `must be lowercase letters, digits, "_" or "-", got ${JSON.stringify(id)}`);
     if (ids.has(id)) fail(`${where}.id`, `"${id}" is listed twice`);
+    if (id === RESERVED_ID) fail(`${where}.id`, `"${RESERVED_ID}" is the page's name for a folder chosen in the browser`);
     ids.add(id);
     const folder = text(e, 'folder', where, 64);
     if (folder !== '' && !isPlainFileName(folder)) fail(`${where}.folder`, `must be "" or a plain folder name in the models folder, got ${JSON.stringify(folder)}`);

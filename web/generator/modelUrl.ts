@@ -3,7 +3,9 @@
  * The manifest's names are checked when it loads (manifest.ts); every fetch of a model file (the
  * worker's decoder and bank, the page's body) resolves its name here, then checks that the URL is
  * on the page's origin and under the models folder, so neither a backslash (which browsers read
- * as "/") nor a "..", a scheme or a host in a name can take a download elsewhere.
+ * as "/") nor a "..", a scheme or a host in a name can take a download elsewhere. A model folder
+ * chosen on the visitor's computer (web/io/localModel) has its files registered under its own base
+ * URL: its names resolve to their blob: URLs only, never to the server.
  */
 import { GenerationError } from './errors';
 
@@ -19,7 +21,30 @@ export function isPlainFileName(name: string): boolean {
  * joined by "/" (the build's own user/body.glb); anything else, or a URL that resolves off the
  * folder, throws GenerationError 'manifest-invalid' naming the file.
  */
+const localFolders = new Map<string, ReadonlyMap<string, string>>();
+
+/** The files of a folder chosen on this computer: name -> blob: URL of this origin, under `baseUrl`. */
+export function registerLocalFiles(baseUrl: string, urls: Readonly<Record<string, string>>): void {
+  const origin = new URL(baseUrl).origin;
+  for (const [name, url] of Object.entries(urls)) {
+    if (!isPlainFileName(name) || !url.startsWith(`blob:${origin}/`)) throw new GenerationError('manifest-invalid', `${JSON.stringify(name)}: a chosen folder's file must be a plain name read in this page`);
+  }
+  localFolders.set(baseUrl, new Map(Object.entries(urls)));
+}
+
+/** The registered files under `baseUrl` (what the worker is given), or null. */
+export function localFilesOf(baseUrl: string): Record<string, string> | null {
+  const files = localFolders.get(baseUrl);
+  return files ? Object.fromEntries(files) : null;
+}
+
 export function modelFileUrl(file: string, baseUrl: string): string {
+  const local = localFolders.get(baseUrl);
+  if (local) {
+    const url = local.get(file);
+    if (url === undefined) throw new GenerationError('file-missing', `${file} is not in the model folder you chose`);
+    return url;
+  }
   const base = new URL(baseUrl);
   const folder = base.pathname.endsWith('/') ? base.pathname : base.pathname.replace(/[^/]*$/, '');
   const refuse = (why: string): never => {

@@ -8,7 +8,8 @@ export type DecoderInputs = Omit<DecoderBatch, 'samples'>;
 
 export type ToWorker =
   /** `threads`: the count to ask the runtime for where the page is isolated (tests); absent: its default */
-  | { readonly type: 'init'; readonly manifest: Manifest; readonly baseUrl: string; readonly threads?: number | null }
+  /** `localFiles`: a folder chosen on this computer, name -> blob: URL (web/io/localModel) */
+  | { readonly type: 'init'; readonly manifest: Manifest; readonly baseUrl: string; readonly threads?: number | null; readonly localFiles?: Readonly<Record<string, string>> | null }
   | { readonly type: 'generate'; readonly id: number; readonly request: GenerateRequest }
   /** one decoder run of given inputs (the browser tests' parity check against the torch goldens) */
   | { readonly type: 'decode'; readonly id: number; readonly inputs: DecoderInputs };

@@ -13,7 +13,7 @@ import { Decoder } from './decoder';
 import { downloadFile } from './download';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
-import { modelFileUrl } from './modelUrl';
+import { modelFileUrl, registerLocalFiles } from './modelUrl';
 import type { DecoderInputs, FromWorker, ToWorker } from './protocol';
 import { planBatch } from './request';
 import { decodeSequence } from './sequenceDecode';
@@ -96,9 +96,14 @@ let queue: Promise<void> = Promise.resolve();
 scope.onmessage = (ev: MessageEvent<ToWorker>) => {
   const msg = ev.data;
   if (msg.type === 'init') {
-    loading ??= load(msg.manifest, msg.baseUrl, msg.threads).catch((err: unknown) => {
-      post({ type: 'error', id: null, error: errorJSON(err, 'worker-crashed') });
-    });
+    loading ??= Promise.resolve()
+      .then(() => {
+        if (msg.localFiles) registerLocalFiles(msg.baseUrl, msg.localFiles);
+        return load(msg.manifest, msg.baseUrl, msg.threads);
+      })
+      .catch((err: unknown) => {
+        post({ type: 'error', id: null, error: errorJSON(err, 'worker-crashed') });
+      });
     return;
   }
   if (msg.type === 'decode') {

@@ -9,6 +9,7 @@
 import { GenerationError } from '../generator/errors';
 import { fetchManifest, type Manifest } from '../generator/manifest';
 import { COMPARE_PARAM } from './compare';
+import { LOCAL_MODEL_ID, openKeptFolder } from '../io/localModel';
 import { absentModelMessage, chooseModel, fetchIndex, INDEX_FILE, modelFolderUrl, type ModelEntry, type ModelIndex } from '../generator/modelIndex';
 
 export const MODEL_PARAM = 'model';
@@ -21,7 +22,21 @@ export interface ChosenModel {
   /** null when index.json could not be read (the default model still runs) */
   readonly index: ModelIndex | null;
   readonly indexError: GenerationError | null;
+  /** where the body comes from: the model's folder, or the shipped models folder for a chosen
+   * folder without body.glb (then unchecked against its manifest) */
+  readonly bodyBaseUrl: string;
+  readonly bodyChecked: boolean;
 }
+
+/** The menu's entry of a folder chosen on this computer (web/io/localModel). */
+export const LOCAL_ENTRY: ModelEntry = {
+  id: LOCAL_MODEL_ID,
+  label: 'Your own model (this browser only)',
+  folder: LOCAL_MODEL_ID,
+  committed: false,
+  detail: 'read from the folder you chose; its files stay in this browser (never uploaded), and a link to it opens only here',
+  build: 'python -m umcvae.export --out FOLDER',
+};
 
 /** The `?model=` of a query string, or null. */
 export function modelParam(search: string): string | null {
@@ -62,17 +77,22 @@ async function entryManifest(entry: ModelEntry, modelsUrl: string): Promise<{ ma
 /** `modelsUrl`: the models folder ("…/models/"); `id`: the link's `?model=`. */
 export async function chooseModelFrom(modelsUrl: string, id: string | null): Promise<ChosenModel> {
   const indexed = fetchIndex(new URL(INDEX_FILE, modelsUrl).href);
+  const settled = indexed.then((index) => ({ index, error: null }), (error: unknown) => ({ index: null, error: GenerationError.wrap(error, 'index-invalid', INDEX_FILE) }));
+  if (id === LOCAL_MODEL_ID) {
+    const [local, idx] = await Promise.all([openKeptFolder(modelsUrl), settled]);
+    const bodyBaseUrl = local.hasBody ? local.baseUrl : new URL('./', modelsUrl).href;
+    return { manifest: local.manifest, baseUrl: local.baseUrl, entry: LOCAL_ENTRY, index: idx.index, indexError: idx.error, bodyBaseUrl, bodyChecked: local.hasBody };
+  }
   if (id !== null) {
     const index = await indexed;
     const entry = chooseModel(index, id);
-    return { ...(await entryManifest(entry, modelsUrl)), entry, index, indexError: null };
+    const chosen = await entryManifest(entry, modelsUrl);
+    return { ...chosen, entry, index, indexError: null, bodyBaseUrl: chosen.baseUrl, bodyChecked: true };
   }
-  const [shipped, idx] = await Promise.all([
-    fetchManifest(new URL('manifest.json', modelsUrl).href),
-    indexed.then((index) => ({ index, error: null }), (error: unknown) => ({ index: null, error: GenerationError.wrap(error, 'index-invalid', INDEX_FILE) })),
-  ]);
+  const [shipped, idx] = await Promise.all([fetchManifest(new URL('manifest.json', modelsUrl).href), settled]);
   const entry = idx.index?.models.find((m) => m.folder === '') ?? null;
-  return { manifest: shipped, baseUrl: new URL('./', modelsUrl).href, entry, index: idx.index, indexError: idx.error };
+  const baseUrl = new URL('./', modelsUrl).href;
+  return { manifest: shipped, baseUrl, entry, index: idx.index, indexError: idx.error, bodyBaseUrl: baseUrl, bodyChecked: true };
 }
 
 /** The model `?compare=ID` names, loaded like the one on screen ('model-unknown', 'model-absent', a manifest error). */

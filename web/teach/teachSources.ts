@@ -9,6 +9,7 @@ import { parseBankMap, type BankMap } from '../generator/bankMap';
 import { downloadFile } from '../generator/download';
 import { GenerationError } from '../generator/errors';
 import type { Manifest } from '../generator/manifest';
+import { modelFileUrl } from '../generator/modelUrl';
 
 export interface TeachSources {
   readonly map: Promise<BankMap>;
@@ -16,7 +17,7 @@ export interface TeachSources {
 }
 
 export function loadTeachSources(manifest: Manifest, baseUrl: string): TeachSources {
-  const get = (file: string) => downloadFile(new URL(file, baseUrl).href, file, manifest.files[file] ?? null);
+  const get = (file: string) => downloadFile(modelFileUrl(file, baseUrl), file, manifest.files[file] ?? null);
   const settings = manifest.bank_map;
   const map = settings
     ? get(settings.file).then((bytes) => parseBankMap(bytes, settings))

@@ -7,6 +7,7 @@
  */
 import type { ModelEntry, ModelIndex } from '../generator/modelIndex';
 import type { GenerationError } from '../generator/errors';
+import { keepFolder } from '../io/localModel';
 import { field, h } from './dom';
 
 export interface ModelMenuOptions {
@@ -20,22 +21,31 @@ export interface ModelMenuOptions {
   readonly compared: string | null;
   /** opens the page comparing with this model (null: no comparison) */
   readonly compare: (entry: ModelEntry | null) => void;
+  /** the entry of a folder chosen on this computer (listed when it is the one shown) */
+  readonly local: ModelEntry;
+}
+
+export interface ModelMenu {
+  readonly el: HTMLElement;
+  /** checks and keeps a chosen or dropped folder, then opens the page on it; an error stays in the menu */
+  openFolder(files: readonly File[]): Promise<void>;
 }
 
 function optionLabel(e: ModelEntry): string {
   return e.built === false ? `${e.label} (not built: ${e.build})` : e.label;
 }
 
-export function modelMenu(opts: ModelMenuOptions): HTMLElement {
+export function modelMenu(opts: ModelMenuOptions): ModelMenu {
   const select = h('select', { class: 'select', 'data-control': 'model' });
-  const models = opts.index?.models ?? [];
+  const listed = opts.index?.models ?? [];
+  const models = opts.current?.id === opts.local.id ? [...listed, opts.local] : listed;
   for (const e of models) {
     const opt = h('option', { value: e.id, disabled: e.built === false && e.id !== opts.current?.id }, optionLabel(e));
     opt.title = e.detail;
     select.append(opt);
   }
   if (opts.current) select.value = opts.current.id;
-  if (models.length === 0) {
+  if (listed.length === 0 && models.length === 0) {
     select.append(h('option', { value: '' }, 'the shipped model'));
     select.disabled = true;
     select.title = opts.indexError ? `No model menu: ${opts.indexError.message}` : 'No model menu';
@@ -54,5 +64,19 @@ export function modelMenu(opts: ModelMenuOptions): HTMLElement {
   }
   versus.value = opts.compared ?? '';
   versus.addEventListener('change', () => opts.compare(models.find((m) => m.id === versus.value) ?? null));
-  return h('div', { class: 'model-menu' }, field('Model', select), detail, field('Compare with', versus));
+  // your own export: a folder picked here or dropped on the page (web/io/localModel)
+  const picker = h('input', { type: 'file', multiple: true, webkitdirectory: true, class: 'offscreen', 'data-control': 'model-folder' });
+  const pick = h('button', { type: 'button', class: 'button', title: 'A folder written by python -m umcvae.export: it is read here and never uploaded' }, 'Your own model folder…');
+  pick.addEventListener('click', () => picker.click());
+  const openFolder = async (files: readonly File[]) => {
+    try {
+      await keepFolder(files);
+      opts.open(opts.local);
+    } catch (err) {
+      detail.textContent = err instanceof Error ? err.message : String(err);
+      detail.dataset.error = 'true';
+    }
+  };
+  picker.addEventListener('change', () => void openFolder([...(picker.files ?? [])]));
+  return { el: h('div', { class: 'model-menu' }, field('Model', select), detail, field('Compare with', versus), pick, picker), openFolder };
 }

@@ -29,6 +29,7 @@ describe('validateIndex', () => {
     ['an entry that is not an object', (o) => (o.models[1] = ['bandai18']), /^index-invalid: index\.json: models\[1\] must be an object$/],
     ['no models', (o) => (o.models = []), /models must be a list of 1 to 64 entries/],
     ['an id with capitals', (o) => (o.models[1].id = 'Wo_IN'), /models\[1\]\.id must be lowercase letters, digits, "_" or "-", got "Wo_IN"/],
+    ['the id of a folder chosen in the browser', (o) => (o.models[1].id = 'local'), /models\[1\]\.id "local" is the page's name for a folder chosen in the browser/],
     ['an id twice', (o) => (o.models[2].id = 'bandai10'), /models\[2\]\.id "bandai10" is listed twice/],
     ['a folder that climbs', (o) => (o.models[3].folder = '..'), /models\[3\]\.folder must be "" or a plain folder name in the models folder, got "\.\."/],
     ['a folder with a slash', (o) => (o.models[3].folder = 'a/b'), /models\[3\]\.folder must be/],
