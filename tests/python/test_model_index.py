@@ -40,9 +40,9 @@ def test_a_sub_folder_export_writes_the_index_of_its_models_folder():
 def test_your_own_export_is_listed_by_its_folder(tmp_path):
     (tmp_path / "manifest.json").write_text("{}")
     write_index(str(tmp_path))
-    for name in ("mine", "real_clips", "Bad Name", "empty"):
+    for name in ("mine", "real_clips", "Bad Name", "empty", "local"):
         (tmp_path / name).mkdir()
-    for name in ("mine", "real_clips", "Bad Name"):
+    for name in ("mine", "real_clips", "Bad Name", "local"):  # "local": the page's id of a chosen folder
         (tmp_path / name / "manifest.json").write_text("{}")
     index = build_index(str(tmp_path))
     own = [e for e in index["models"] if e["id"] not in {k["id"] for k in model_index.known_entries()}]
