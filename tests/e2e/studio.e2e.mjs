@@ -336,7 +336,7 @@ test('the preview server sends the CSP as a header, to the page and to the infer
   for (const path of ['', `assets/${worker}`]) {
     const res = await fetch(new URL(path, BASE));
     const csp = res.headers.get('content-security-policy');
-    assert(csp && /default-src 'self'/.test(csp) && /connect-src 'self';/.test(csp) && !/unsafe-inline/.test(csp), `${path || 'index.html'}: Content-Security-Policy header ${csp}`);
+    assert(csp && /default-src 'self'/.test(csp) && /connect-src 'self' blob:;/.test(csp) && !/unsafe-inline/.test(csp), `${path || 'index.html'}: Content-Security-Policy header ${csp}`);
     assert(res.headers.get('x-content-type-options') === 'nosniff', `${path || 'index.html'}: no X-Content-Type-Options`);
   }
   return `index.html and assets/${worker} carry the policy`;

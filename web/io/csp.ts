@@ -8,8 +8,10 @@
  *                                         the default `onnxruntime-web` bundle's JSEP glue has one)
  *   worker-src 'self' blob:               the inference module worker is a same-origin file; blob:
  *                                         covers onnxruntime-web's fallback of wrapping its worker
- *   connect-src 'self'                    fetch of manifest.json, decoder.onnx, film_bank.bin,
- *                                         body.glb, metrics.json and the .wasm, all same-origin
+ *   connect-src 'self' blob:              fetch of manifest.json, decoder.onnx, film_bank.bin,
+ *                                         body.glb, metrics.json and the .wasm, all same-origin; blob:
+ *                                         for the files of a model folder chosen on the visitor's own
+ *                                         computer (io/localModel.ts): data in the page, no network
  *   img-src 'self' data: blob:            three.js GLTFLoader turns embedded glTF images into blob:
  *                                         URLs; data: for small inline icons
  *   style-src 'self'                      Vite's build emits CSS files; CSSOM writes (el.style.x = ..)
@@ -29,7 +31,7 @@ export const CSP_DIRECTIVES: Readonly<Record<string, readonly string[]>> = {
   'default-src': ["'self'"],
   'script-src': ["'self'", "'wasm-unsafe-eval'"],
   'worker-src': ["'self'", 'blob:'],
-  'connect-src': ["'self'"],
+  'connect-src': ["'self'", 'blob:'],
   'img-src': ["'self'", 'data:', 'blob:'],
   'style-src': ["'self'"],
   'font-src': ["'self'"],

@@ -4,7 +4,7 @@ import { CONTENT_SECURITY_POLICY, CSP_DIRECTIVES, DEV_HEADERS, PAGE_HEADERS } fr
 describe('csp', () => {
   it('allows WASM compilation but never eval, and nothing outside the origin', () => {
     expect(CONTENT_SECURITY_POLICY).toBe(
-      "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:; connect-src 'self'; " +
+      "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self' blob:; connect-src 'self' blob:; " +
         "img-src 'self' data: blob:; style-src 'self'; font-src 'self'; object-src 'none'; base-uri 'self'; form-action 'self'",
     );
     expect(CONTENT_SECURITY_POLICY).not.toMatch(/'unsafe-eval'|'unsafe-inline'|https?:|\*/);
