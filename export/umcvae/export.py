@@ -193,8 +193,12 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
     }
 
 
-def export(checkpoint: str, bank_path: str | None, out: str, body_file: str = "body.glb") -> dict:
-    """bank_path None: a model without FiLM, its action biases as the bank (umcvae.rows)."""
+def export(checkpoint: str, bank_path: str | None, out: str, body_file: str = "body.glb",
+           long_clips: str | None = None) -> dict:
+    """bank_path None: a model without FiLM, its action biases as the bank (umcvae.rows).
+    long_clips: a `python -m umcvae.evaluate.long_clips --json` result; when it is of this decoder
+    (its sha256), the manifest's decoder.held_frames says how long its clips hold (the page offers
+    clips up to the longer of that and its training windows)."""
     from umcvae.motion_joints import JointsFromPoses
     from umcvae.rows import action_bias_bank
     model, ckpt = model_from_checkpoint(checkpoint)
@@ -219,6 +223,11 @@ def export(checkpoint: str, bank_path: str | None, out: str, body_file: str = "b
         p = os.path.join(out, name)
         files[name] = {"bytes": os.path.getsize(p), "sha256": sha256_file(p)}
     manifest = build_manifest(ckpt, cfg, bank, bank_dtype, joints_fn.rest_joints, body_file, metrics, files)
+    if long_clips and os.path.exists(long_clips):
+        from umcvae.evaluate.long_clips import held_frames
+        held = held_frames(json.load(open(long_clips)), files[DECODER_FILE]["sha256"])
+        if held is not None:
+            manifest["decoder"]["held_frames"] = held
     # the bank as a map for the page's "see inside" view, of the rows as the page reads them
     manifest = with_bank_map(manifest, *write_bank_map(out, bank_bytes_rows(bank_bytes, bank_dtype, bank["film"].shape)))
     atomic_write_json(os.path.join(out, MANIFEST_FILE), manifest)
@@ -233,6 +242,8 @@ def main(argv=None) -> int:
     p.add_argument("--bank", default="export/checkpoints/film_bank_bandai10.npz")
     p.add_argument("--out", default=MODELS_DIR, help="the models folder (a row goes into its sub-folder NAME)")
     p.add_argument("--row", choices=ROWS, help="export an equal-budget row of the evaluation instead of the shipped model")
+    p.add_argument("--long-clips", default="docs/long_clips.json",
+                   help="the shipped model's long-clip result: decoder.held_frames when it is of this decoder")
     args = p.parse_args(argv)
     if args.row:
         from umcvae.rows import row_sources
@@ -253,7 +264,7 @@ def main(argv=None) -> int:
     if os.path.normpath(out) != os.path.normpath(models_dir):
         from umcvae.rows import prepare_sub_folder
         prepare_sub_folder(out, models_dir, with_metrics=bool(args.row))
-    report = export(checkpoint, bank, out)
+    report = export(checkpoint, bank, out, long_clips=None if args.row else args.long_clips)
     report["index"] = write_index(models_dir)
     print(json.dumps(report, indent=1))
     return 0

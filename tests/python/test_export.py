@@ -126,7 +126,7 @@ def test_reexport_gives_identical_files(tmp_path):
     shutil.copy(os.path.join(MODELS, "body.glb"), tmp_path / "body.glb")
     ckpt = os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt")
     bank = os.path.join(ROOT, "export", "checkpoints", "film_bank_bandai10.npz")
-    report = export(ckpt, bank, str(tmp_path))
+    report = export(ckpt, bank, str(tmp_path), long_clips=os.path.join(ROOT, "docs", "long_clips.json"))
     assert report["parity_max_abs"] <= 1e-4
     for name in ("decoder.onnx", "film_bank.bin", "bank_map.bin"):
         assert sha256_file(tmp_path / name) == sha256_file(os.path.join(MODELS, name)), name

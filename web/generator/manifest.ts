@@ -56,6 +56,8 @@ export interface Manifest {
     readonly train_length?: number;
     /** the shortest and longest windows it was trained to decode (frames) */
     readonly train_lengths?: readonly [number, number];
+    /** how long its clips hold their action, as the long-clip evaluation measured it (frames; absent: not measured) */
+    readonly held_frames?: number;
   };
   readonly film_bank: {
     readonly file: string;
@@ -110,12 +112,13 @@ export const PAGE_LENGTHS: readonly [number, number] = [40, 120];
 
 /**
  * The clip lengths the page offers for this decoder: PAGE_LENGTHS inside its length_range, and no
- * longer than the longest window it was trained to decode (a decoder trained on 64-frame windows
- * loses its course past them), but never below the page's shortest length.
+ * longer than the longest window it was trained to decode or, where longer, the length its clips
+ * were measured to hold (held_frames: a decoder can lose its course past its windows), but never
+ * below the page's shortest length.
  */
 export function clipLengths(m: Manifest): [number, number] {
   const [lo, hi] = m.decoder.length_range;
-  const trained = m.decoder.train_lengths?.[1] ?? m.decoder.train_length ?? hi;
+  const trained = Math.max(m.decoder.train_lengths?.[1] ?? m.decoder.train_length ?? hi, m.decoder.held_frames ?? 0);
   const min = Math.max(lo, PAGE_LENGTHS[0]);
   return [min, Math.max(min, Math.min(hi, PAGE_LENGTHS[1], trained))];
 }
@@ -203,6 +206,7 @@ export function validateManifest(json: unknown): Manifest {
     const b = bounded(t[1], 'decoder.train_lengths[1]', ...LIMITS.frames, true);
     if (b < a) fail('decoder.train_lengths', `must have shortest <= longest, got [${a}, ${b}]`);
   }
+  if (dec.held_frames !== undefined) bounded(dec.held_frames, 'decoder.held_frames', ...LIMITS.frames, true);
 
   const bank = obj(m.film_bank, 'film_bank');
   relativeFile(bank.file, 'film_bank.file');

@@ -43,6 +43,21 @@ def windows_of(frames: int) -> list[tuple[int, int]]:
     return out
 
 
+def held_frames(result: dict, decoder_sha256: str, keep: float = 0.95) -> int | None:
+    """How long a clip of this decoder holds its action, as measured: the end of the last 64-frame
+    window, counted from frame 0 without a gap, recognised at least `keep` x as often as the first.
+    None when the result is of another decoder (its sha256) or has no windows."""
+    if result.get("protocol", {}).get("decoder_sha256") != decoder_sha256 or not result.get("windows"):
+        return None
+    first = result["windows"][0]["accuracy"]
+    held = None
+    for w in result["windows"]:
+        if w["accuracy"] < keep * first:
+            break
+        held = int(w["frames"][1])
+    return held
+
+
 def root_speed(poses: np.ndarray, fps: float = 20.0) -> np.ndarray:
     """[N, T, 147] -> [N]: the root's mean horizontal speed (m/s)."""
     from umcvae.evaluate.root_steps import steps

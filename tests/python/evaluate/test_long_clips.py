@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 
-from umcvae.evaluate.long_clips import main_table, path_checks, windows_of
+from umcvae.evaluate.long_clips import held_frames, main_table, path_checks, windows_of
 
 
 def test_windows_are_back_to_back_and_the_last_ends_with_the_clip():
@@ -72,3 +72,15 @@ def test_render_writes_the_table_and_the_figure_and_names_a_bad_file(tmp_path, c
     saved.write_text("{}")
     assert main(["--render", str(saved)]) == 2
     assert "not a long-clips result" in capsys.readouterr().err
+
+
+def test_held_frames_is_the_end_of_the_windows_that_keep_the_first_ones_accuracy():
+    def result(accs, sha="abc"):
+        frames = [(0, 64), (64, 128), (128, 192), (192, 256), (236, 300)]
+        return {"protocol": {"decoder_sha256": sha},
+                "windows": [{"frames": list(f), "accuracy": a} for f, a in zip(frames, accs)]}
+    assert held_frames(result([0.99, 0.97, 0.96, 0.95, 0.95]), "abc") == 300
+    assert held_frames(result([0.99, 0.97, 0.90, 0.99, 0.99]), "abc") == 128  # a gap ends it
+    assert held_frames(result([0.99, 0.42, 0.38, 0.40, 0.42]), "abc") == 64
+    assert held_frames(result([0.99, 0.99, 0.99, 0.99, 0.99]), "another decoder") is None
+    assert held_frames({"protocol": {"decoder_sha256": "abc"}, "windows": []}, "abc") is None

@@ -142,6 +142,12 @@ describe('clipLengths', () => {
     // a decoder trained on short windows still gets the page's shortest length
     expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [16, 32] }))).toEqual([40, 40]);
   });
+  it('offers up to the length its clips were measured to hold, where that is longer than its windows', () => {
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [64, 64], held_frames: 300 }))).toEqual([40, 120]);
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [64, 64], held_frames: 100 }))).toEqual([40, 100]);
+    expect(clipLengths(withDecoder({ length_range: [16, 200], train_lengths: [64, 64], held_frames: 64 }))).toEqual([40, 64]);
+    expect(() => withDecoder({ held_frames: 0 })).toThrow(/decoder\.held_frames must be a whole number from 1 to 1200, got 0/);
+  });
   it('refuses training lengths that are not [shortest, longest]', () => {
     expect(() => withDecoder({ train_lengths: [64] })).toThrow(/decoder\.train_lengths must be \[shortest, longest\]/);
     expect(() => withDecoder({ train_lengths: [160, 32] })).toThrow(/decoder\.train_lengths must have shortest <= longest, got \[160, 32\]/);
