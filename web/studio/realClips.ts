@@ -112,7 +112,7 @@ export function realMotions(set: RealClipSet, state: Readonly<StudioState>, mani
   const clips = chooseRealClips(set, state, manifest);
   if (clips.length === 0) {
     const style = state.style === 'any' ? '' : ` in the style "${state.style}"`;
-    throw new GenerationError('unknown-action', `no real clip of "${state.action}"${style} in ${REAL_CLIPS_FOLDER} (its clips are of bandai10's actions)`);
+    throw new GenerationError('unknown-action', `no real clip of "${state.action}"${style} in ${REAL_CLIPS_FOLDER} (its clips are of the shipped model's actions)`);
   }
   const C = set.channels;
   const T = Math.min(...clips.map((c) => c.frames));

@@ -43,7 +43,8 @@ class UMCVAE(nn.Module):
         return self.action_bias(action)
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, frames: int | None = None) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, frames: int | None = None,
+                prior_time_offset: int = 0) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -64,14 +65,18 @@ class UMCVAE(nn.Module):
         if self.training and prior_z_rate > 0:
             from_prior = torch.rand(z.shape[0]) < prior_z_rate
             z = torch.where(from_prior[:, None], torch.randn_like(z), z)
+        t0 = None  # prior_time_offset (training only): half the prior-z windows' clocks start at a random frame
+        if from_prior is not None and prior_time_offset > 0:
+            later = from_prior & (torch.rand(z.shape[0]) < 0.5)
+            t0 = torch.where(later, torch.randint(1, int(prior_time_offset) + 1, (z.shape[0],)), 0)
         gamma, beta = self.modulation(motion, action)
         state = None
         if carried is None:
-            recon = self.decoder(z, gamma, beta, length_tensor(length))
+            recon = self.decoder(z, gamma, beta, length_tensor(length), t0)
         else:
-            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(length), *carried)
+            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(length), *carried, t0)
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
-                "from_prior": from_prior, "state": state}
+                "from_prior": from_prior, "state": state, "t0": t0}
 
     @torch.no_grad()
     def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,

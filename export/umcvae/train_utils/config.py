@@ -57,6 +57,12 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
+    # Ours, for length: half the prior-z windows' clocks start at a random frame in 1..N (their loss
+    # is blind to phase, so where their clock starts costs them nothing), the others at 0, so the
+    # decoder meets the time encoding of frames past its 64-frame windows on the path the page runs
+    # (a prior z carries no phase: the decoder takes its cycle from the time encoding, and stopped
+    # where the encoding left its training range; docs/experiments.md, "Any length"). 0 (paper): off.
+    prior_time_offset: int = 0
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
@@ -91,7 +97,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_time_offset", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):

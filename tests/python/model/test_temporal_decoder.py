@@ -113,3 +113,19 @@ def test_velocity_root_sums_its_steps_and_starts_still():
     assert torch.allclose(out[0, :, 144], 0.05 * torch.arange(1, 41, dtype=torch.float32), atol=1e-5)
     with pytest.raises(ValueError, match="decoder_root"):
         ModelConfig(decoder_root="speed")
+
+
+def test_a_clock_from_t0_reads_the_time_encoding_of_frames_t0_on():
+    """train.prior_time_offset: a window decoded from t0 gets TE(t0 + t); t0 = 0 is the plain clock."""
+    torch.manual_seed(0)
+    cfg = ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True, decoder_gru_layers=2)
+    dec = TemporalDecoder(cfg).eval()
+    z, gamma, beta = torch.randn(3, 256), 1 + 0.1 * torch.randn(3, 256), 0.1 * torch.randn(3, 256)
+    length = length_tensor(24)
+    with torch.no_grad():
+        plain = dec(z, gamma, beta, length)
+        zero = dec(z, gamma, beta, length, torch.zeros(3, dtype=torch.int64))
+        later = dec(z, gamma, beta, length, torch.tensor([0, 40, 200]))
+    assert torch.allclose(plain, zero, atol=1e-6)
+    assert torch.allclose(later[0], plain[0], atol=1e-6)
+    assert not torch.allclose(later[1], plain[1], atol=1e-3) and not torch.allclose(later[2], plain[2], atol=1e-3)
