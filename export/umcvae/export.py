@@ -170,8 +170,7 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
             "output": {"name": "motion", "dtype": "float32", "shape": ["B", "T", skeleton.POSE_CHANNELS],
                        "detail": "every frame on one clock t = 0..T-1, the root's X/Z relative to frame 0"},
             "latent_dim": cfg.latent_dim, "length_range": [16, 200], "train_length": int(cfg.window_frames),
-            "train_lengths": list(((ckpt.get("config") or {}).get("train") or {}).get("decode_frames")
-                                  or [int(cfg.window_frames)] * 2),
+            "train_lengths": [int(cfg.window_frames)] * 2,
         },
         "film_bank": {
             "file": BANK_FILE, "dtype": bank_dtype, "count": int(len(bank["film"])),

@@ -71,7 +71,7 @@ class Trainer:
         self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
-                                     repeats=repeats, decode_frames=tc.decode_frames)
+                                     repeats=repeats)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
@@ -157,9 +157,9 @@ class Trainer:
     def next_batch(self):
         if self.batch_index >= self.batches.batches_per_epoch:
             self.epoch, self.batch_index = self.epoch + 1, 0
-        motion, action, _, valid, frames = self.batches.batch(self.epoch, self.batch_index)
+        motion, action, _, valid = self.batches.batch(self.epoch, self.batch_index)
         self.batch_index += 1
-        return motion, action, valid, frames
+        return motion, action, valid
 
     def carried_batch(self, batch: int) -> tuple[torch.Tensor, torch.Tensor]:
         """(state, weight) for train.carried_state_rate: the previous batch's final GRU states,
@@ -176,7 +176,7 @@ class Trainer:
     def train_step(self) -> dict:
         tc = self.cfg.train
         self.net.train()
-        motion, action, valid, frames = self.next_batch()
+        motion, action, valid = self.next_batch()
         lr = learning_rate(self.step, self.planned_steps or tc.max_steps, tc)
         optimizers = [o for o in (self.optimizer, self.adversary_optimizer) if o is not None]
         for o in optimizers:
@@ -187,7 +187,7 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
-                       frames if tc.decode_frames is not None else None, tc.prior_time_offset)
+                       prior_time_offset=tc.prior_time_offset)
         if carried is not None:
             self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,

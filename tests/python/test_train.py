@@ -138,34 +138,17 @@ def test_lr_hold_keeps_the_lr_then_decays_over_the_rest():
 def test_windows_pad_short_clips_and_start_canonical(dataset):
     clips = load_clips(dataset, "train", mirror=True)
     batches = WindowBatches(clips, 64, 4, seed=0, mirror=True)
-    motion, action, clip, valid, frames = batches.batch(0, 0)
-    assert motion.shape == (4, 64, 147) and frames == 64
+    motion, action, clip, valid = batches.batch(0, 0)
+    assert motion.shape == (4, 64, 147) and valid.shape == (4, 64)
     assert torch.allclose(motion[:, 0, [144, 146]], torch.zeros(4, 2), atol=1e-6)
     m2 = batches.batch(0, 0)[0]
     assert torch.equal(motion, m2)  # a batch is a function of (epoch, index)
     # a clip shorter than the window ends with copies of its last frame
     short = WindowBatches(clips, 200, 4, seed=0, canonical=False)
-    m, _, idx, valid, _ = short.batch(0, 0)
+    m, _, idx, valid = short.batch(0, 0)
     n = int(clips.length[idx[0]])
     assert torch.equal(m[0, n:], m[0, n - 1:n].expand(200 - n, -1))
     assert valid[0, :n].all() and not valid[0, n:].any()  # the padding is marked
-
-
-def test_decode_frames_draw_a_length_per_batch_and_mark_the_padding(dataset):
-    clips = load_clips(dataset, "train", mirror=False)
-    batches = WindowBatches(clips, 64, 4, seed=0, decode_frames=(32, 160))
-    lengths = []
-    for i in range(12):
-        motion, _, idx, valid, frames = batches.batch(i // batches.batches_per_epoch, i % batches.batches_per_epoch)
-        lengths.append(frames)
-        assert 32 <= frames <= 160 and motion.shape == (4, max(frames, 64), 147) and valid.shape == motion.shape[:2]
-        # every clip at least `frames` long is whole inside the window's first `frames`; shorter ones are padded
-        room = torch.from_numpy(clips.length[idx.numpy()]) >= frames
-        assert valid[room, :frames].all() and (valid[~room].sum(1) == torch.from_numpy(clips.length[idx.numpy()])[~room]).all()
-    assert len(set(lengths)) > 3  # lengths vary from batch to batch
-    assert batches.batch(0, 3)[4] == batches.batch(0, 3)[4]  # deterministic
-    with pytest.raises(ValueError, match="decode_frames"):
-        WindowBatches(clips, 64, 8, seed=0, decode_frames=(40, 20))
 
 
 def test_action_repeats_put_each_clip_of_an_action_that_many_times_in_an_epoch(dataset):

@@ -43,8 +43,7 @@ class UMCVAE(nn.Module):
         return self.action_bias(action)
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, frames: int | None = None,
-                prior_time_offset: int = 0) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -53,12 +52,10 @@ class UMCVAE(nn.Module):
         carried (training only): (state [layers, B, H], weight [B]): the GRUs start from
         weight * state + (1 - weight) * their start state (train.carried_state_rate); the dict then
         has "state", the GRUs' final state.
-        frames (training only, train.decode_frames): the decoder reconstructs this many frames of
-        the window while the encoders read its first cfg.window_frames (default: the whole window).
+        prior_time_offset (training only, train.prior_time_offset): half the prior-z windows are
+        decoded on a clock that starts at a random frame in 1..prior_time_offset ("t0" in the dict).
         """
-        length = motion.shape[1] if frames is None else int(frames)
-        if frames is not None:
-            motion = motion[:, :self.cfg.window_frames]
+        length = motion.shape[1]
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
         from_prior = None

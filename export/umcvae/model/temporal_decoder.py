@@ -115,12 +115,12 @@ class TemporalDecoder(nn.Module):
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
         te = self.time_encoding(z_mod.shape[1] if length is None else length)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
+        z_in = per_frame(self.z_to_input(z_mod))  # first: the exported graph's node order (umcvae.export)
         if t0 is None:
-            time_in = self.time_to_input(te)[None, :, :]
+            h = z_in + self.time_to_input(te)[None, :, :]
         else:  # each window's clock from its own t0
             t = torch.arange(te.shape[0], device=te.device)[None, :] + t0[:, None]
-            time_in = self.time_to_input(self.encode_time(t.reshape(-1)).reshape(len(t0), te.shape[0], -1))
-        h = per_frame(self.z_to_input(z_mod)) + time_in
+            h = z_in + self.time_to_input(self.encode_time(t.reshape(-1)).reshape(len(t0), te.shape[0], -1))
         if self.input_mlp is not None:
             h = self.input_mlp(h)
         last = []

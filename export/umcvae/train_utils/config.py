@@ -70,10 +70,6 @@ class TrainConfig:
     # of the shipped model: 67.7% -> 88.0% per segment in one pass, seam jerk +30%;
     # docs/experiments.md, "Why do a sequence's later segments lose their action?"). 0: off.
     carried_state_rate: float = 0.0
-    # Ours, for any length: [lo, hi] draws each batch's decoded length L in lo..hi (whole clips up
-    # to hi frames, shorter clips padded and the padding masked in every loss); the encoders still
-    # read the window's first model.window_frames. null (paper): every window model.window_frames.
-    decode_frames: list | None = None
     # The first N steps train a plain autoencoder: pose L2 only (no KL, vertex loss, prior-z windows
     # or adversary), in which the decoder learns to read the steps' phase from z (the KL term from
     # step 0 keeps it from ever doing so; docs/experiments.md). The full loss from step N on. 0: off.
@@ -111,12 +107,6 @@ class TrainConfig:
                 isinstance(k, str) and isinstance(v, int) and not isinstance(v, bool) and v >= 1
                 for k, v in self.action_repeats.items()):
             raise ValueError(f"train.action_repeats must map action names to whole numbers >= 1, got {self.action_repeats!r}")
-        if self.decode_frames is not None and not (
-                isinstance(self.decode_frames, (list, tuple)) and len(self.decode_frames) == 2
-                and all(isinstance(v, int) and not isinstance(v, bool) for v in self.decode_frames)
-                and 1 <= self.decode_frames[0] <= self.decode_frames[1]):
-            raise ValueError(f"train.decode_frames must be [lo, hi], whole numbers with 1 <= lo <= hi, or null, "
-                             f"got {self.decode_frames!r}")
         if self.minutes is not None and not self.minutes > 0:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
 

@@ -22,7 +22,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     the frames inside their clips; the others (padding) count as reconstructed exactly."""
     recon = out["recon"]
     motion = motion[:, :recon.shape[1]]
-    if valid is not None:  # padding past a clip's end (train.decode_frames): the target itself, no loss
+    if valid is not None:  # padding past a clip's end: the target itself, no loss
         recon = torch.where(valid[:, :recon.shape[1], None], recon, motion)
     row_pose = ((recon - motion) ** 2).mean((1, 2))
     keep = None  # rows under the pose loss and vertex L2 (None: all)

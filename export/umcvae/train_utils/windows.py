@@ -1,9 +1,7 @@
 """Training windows: random crops of clips, padded, optionally mirrored, canonicalised.
 
-Paper: fixed 64-frame crops. With `decode_frames` (lo, hi) (ours, train.decode_frames), each batch
-draws its own length L in [lo, hi] and its windows are max(L, window_frames) frames: the encoders
-read the first window_frames of them, the decoder reconstructs the first L; frames past a clip's end
-are padding, marked False in the batch's `valid` mask (the losses ignore them).
+Paper: fixed 64-frame crops. A clip shorter than the window is padded with its last frame; the
+padding is marked False in the batch's `valid` mask (the losses ignore it).
 
 A batch is a pure function of (seed, epoch, rank, batch index), so a resumed run draws exactly
 the batches it would have drawn (the sampler position is just (epoch, batch index)).
@@ -66,19 +64,15 @@ def canonicalize(windows: torch.Tensor) -> torch.Tensor:
 class WindowBatches:
     """Batches of random windows from a set of clips, per epoch a DistributedSampler permutation.
 
-    batch(epoch, index) -> (motion [B, W, 147], action [B], clip [B], valid [B, W] bool, L); deterministic.
-    W = L = window_frames without decode_frames.
+    batch(epoch, index) -> (motion [B, W, 147], action [B], clip [B], valid [B, W] bool); deterministic.
+    W = window_frames.
     repeats [A] (per action, default 1): each clip of action a is in the permutation repeats[a] times.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
                  mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
-                 fixed_windows: int = 0, repeats: np.ndarray | None = None,
-                 decode_frames: tuple[int, int] | None = None):
+                 fixed_windows: int = 0, repeats: np.ndarray | None = None):
         self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
-        if decode_frames is not None and not 1 <= int(decode_frames[0]) <= int(decode_frames[1]):
-            raise ValueError(f"decode_frames must be [lo, hi] with 1 <= lo <= hi, got {list(decode_frames)}")
-        self.decode_frames = None if decode_frames is None else (int(decode_frames[0]), int(decode_frames[1]))
         self.seed, self.rank, self.canonical = seed, rank, canonical
         self.mirror = mirror and clips.mirrored_frames is not None
         per_clip = np.ones(len(clips), np.int64) if repeats is None else np.asarray(repeats, np.int64)[clips.action]
@@ -90,7 +84,7 @@ class WindowBatches:
         if fixed_windows:  # overfitting tests: the same few windows every step
             rng = np.random.default_rng((seed, 999))
             idx = rng.choice(len(clips), size=fixed_windows, replace=len(clips) < fixed_windows)
-            self.fixed = self._windows(idx, rng, self._length(rng))
+            self.fixed = self._windows(idx, rng)
         if len(self.sampler) < batch_size and self.fixed is None:
             raise ValueError(f"{len(self.sampler)} clips per process, fewer than batch_size={batch_size}")
 
@@ -98,20 +92,13 @@ class WindowBatches:
     def batches_per_epoch(self) -> int:
         return 1 if self.fixed is not None else len(self.sampler) // self.batch_size
 
-    def _length(self, rng: np.random.Generator) -> int:
-        """The batch's decoded length L (window_frames without decode_frames)."""
-        if self.decode_frames is None:
-            return self.window_frames
-        lo, hi = self.decode_frames
-        return int(rng.integers(lo, hi + 1))
-
-    def _windows(self, idx: np.ndarray, rng: np.random.Generator, frames: int):
+    def _windows(self, idx: np.ndarray, rng: np.random.Generator):
         c = self.clips
         length = c.length[idx]
-        span = max(frames, self.window_frames)
-        # a window starts where `frames` decoded frames fit in the clip (at 0 in shorter clips)
+        frames = self.window_frames
+        # a window starts where it fits in the clip (at 0 in shorter clips)
         offset = (rng.random(len(idx)) * np.maximum(length - frames + 1, 1)).astype(np.int64)
-        t = offset[:, None] + np.arange(span)[None, :]
+        t = offset[:, None] + np.arange(frames)[None, :]
         valid = torch.from_numpy(t < length[:, None])
         t = np.minimum(t, length[:, None] - 1)  # past the clip's end: its last frame, as padding
         rows = torch.from_numpy(c.start[idx][:, None] + t)
@@ -124,7 +111,7 @@ class WindowBatches:
                 action[flip] = c.mirror_action[action[flip]]
         if self.canonical:
             motion = canonicalize(motion)
-        return motion, torch.from_numpy(action).long(), torch.from_numpy(idx), valid, frames
+        return motion, torch.from_numpy(action).long(), torch.from_numpy(idx), valid
 
     def batch(self, epoch: int, index: int):
         if self.fixed is not None:
@@ -134,4 +121,4 @@ class WindowBatches:
             self._order_epoch, self._order = epoch, list(iter(self.sampler))
         idx = self.pool[np.asarray(self._order[index * self.batch_size:(index + 1) * self.batch_size], dtype=np.int64)]
         rng = np.random.default_rng((self.seed, epoch, self.rank, index))
-        return self._windows(idx, rng, self._length(rng))
+        return self._windows(idx, rng)

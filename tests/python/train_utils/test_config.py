@@ -73,7 +73,7 @@ def test_shipped_configs_parse():
     # plain-autoencoder phase and constant-LR hold scaled to it (the change term pinned: the rows were
     # trained without it)
     budget = ("max_steps", "minutes", "release_checkpoint", "autoencoder_steps", "lr_hold_steps", "lambda_velocity",
-              "decode_frames", "carried_state_rate")
+              "carried_state_rate")
     assert all(cfgs[n].train.lambda_velocity == 0 for n in rows)
     same = lambda t: {k: v for k, v in dataclasses.asdict(t).items() if k not in budget}  # noqa: E731
     assert all(same(cfgs[n].train) == same(cfgs["bandai10.json"].train) for n in rows)

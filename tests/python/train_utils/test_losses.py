@@ -48,7 +48,7 @@ def test_only_the_rows_under_the_pose_loss_count():
 
 
 def test_padding_past_a_clip_is_in_no_loss():
-    """train.decode_frames: frames marked invalid (past a clip's end) cost nothing in any term."""
+    """Frames marked invalid (a short clip's padding) cost nothing in any term."""
     torch.manual_seed(0)
     motion = torch.randn(2, 40, 147)
     recon = motion.clone()
