@@ -1,6 +1,7 @@
 /** A small synthetic manifest and bank for the engine's unit tests (latent_dim 4). */
 import { createHash } from 'node:crypto';
 import { FilmBank } from '../../../web/generator/bank';
+import { GenerationError } from '../../../web/generator/errors';
 import type { Manifest } from '../../../web/generator/manifest';
 
 export const LATENT = 4;
@@ -70,4 +71,15 @@ export function makeBank(m: Manifest = makeManifest()): FilmBank {
 /** Deep-copies a manifest as plain JSON so a test can break one field. */
 export function mutable(m: Manifest): Record<string, any> {
   return JSON.parse(JSON.stringify(m)) as Record<string, any>;
+}
+
+/** "code: message" of the GenerationError a promise rejects with ("no error" when it resolves). */
+export async function errorOf(p: Promise<unknown>): Promise<string> {
+  try {
+    await p;
+  } catch (e) {
+    if (!(e instanceof GenerationError)) throw e;
+    return `${(e as GenerationError).code}: ${(e as GenerationError).message}`;
+  }
+  return 'no error';
 }

@@ -1,7 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { GenerationError } from '../../../web/generator/errors';
 import { checkFolder, folderName } from '../../../web/io/localModel';
-import { makeManifest } from '../generator/helpers';
+import { errorOf, makeManifest } from '../generator/helpers';
 
 const m = makeManifest();
 /** The files of an export folder "mine/" as a picker gives them (sizes from the manifest). */
@@ -12,16 +11,6 @@ function folder(patch: (files: Record<string, number>) => void = () => {}, manif
   const all = [new File([manifestText], 'manifest.json'), ...files];
   for (const f of all) Object.defineProperty(f, 'webkitRelativePath', { value: `mine/${f.name}` });
   return all;
-}
-
-async function errorOf(p: Promise<unknown>): Promise<string> {
-  try {
-    await p;
-  } catch (e) {
-    expect(e).toBeInstanceOf(GenerationError);
-    return `${(e as GenerationError).code}: ${(e as GenerationError).message}`;
-  }
-  return 'no error';
 }
 
 describe('checkFolder', () => {

@@ -1,8 +1,7 @@
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { GenerationError } from '../../../web/generator/errors';
 import { chooseModelFrom, linkWithModel, modelParam, withoutModel } from '../../../web/studio/modelChoice';
-import { makeManifest } from '../generator/helpers';
+import { errorOf, makeManifest } from '../generator/helpers';
 
 const MODELS = 'http://127.0.0.1:9/models/';
 const indexText = readFileSync('public/models/index.json', 'utf8');
@@ -18,16 +17,6 @@ function site(files: Record<string, string>): string[] {
     return body === undefined ? new Response('not found', { status: 404, statusText: 'Not Found' }) : new Response(body, { status: 200 });
   });
   return asked;
-}
-
-async function errorOf(p: Promise<unknown>): Promise<string> {
-  try {
-    await p;
-  } catch (e) {
-    expect(e).toBeInstanceOf(GenerationError);
-    return `${(e as GenerationError).code}: ${(e as GenerationError).message}`;
-  }
-  return 'no error';
 }
 
 afterEach(() => vi.unstubAllGlobals());
