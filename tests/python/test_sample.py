@@ -31,8 +31,8 @@ def test_a_sequence_is_drawn_as_the_page_decodes_it(tmp_path, monkeypatch):
             "action_names": np.array(["walk", "run"])}
     pieces = []
     decode = model.decoder.decode_from_state
-    monkeypatch.setattr(model.decoder, "decode_from_state", lambda zm, z, n, h: pieces.append(tuple(zm.shape))
-                        or decode(zm, z, n, h))
+    monkeypatch.setattr(model.decoder, "decode_from_state", lambda zm, *rest: pieces.append(tuple(zm.shape))
+                        or decode(zm, *rest))
     out = tmp_path / "seq.png"
     render_sequence(model, bank, "walk:30,run:20", 2, 8, 0, str(out), BODY)
     assert pieces == [(2, 50, 256)]  # one pass over the 50 frames, a row per frame
