@@ -213,13 +213,13 @@ await check('your own model folder: checked, kept in the browser, opened on ?mod
   const { context, page, requests } = await open('#a=walk&seed=11');
   await settled(page);
   // a damaged folder: its precise error in the menu, the page stays as it was
-  await page.setInputFiles('[data-control="model-folder"]', join(MODELS, 'wo_lr'));
+  await page.setInputFiles('[data-testid="model-folder-input"]', join(MODELS, 'wo_lr'));
   await page.waitForFunction(() => document.querySelector('[data-testid="model-detail"]')?.dataset.error === 'true', null, { timeout: STEP_MS });
   const said = await page.$eval('[data-testid="model-detail"]', (el) => el.textContent);
   assert(/^wo_lr\/decoder\.onnx is 1000 bytes; its manifest gives \d+ \(a partial copy/.test(said), `damaged folder: ${said}`);
   assert(new URL(page.url()).search === '', `the page moved on a damaged folder: ${page.url()}`);
   requests.length = 0;
-  await Promise.all([page.waitForURL(/\?model=local/), page.setInputFiles('[data-control="model-folder"]', join(MODELS, 'wo_in'))]);
+  await Promise.all([page.waitForURL(/\?model=local/), page.setInputFiles('[data-testid="model-folder-input"]', join(MODELS, 'wo_in'))]);
   await page.waitForFunction(() => window.__studio?.ready || window.__studio?.error, null, { timeout: READY_MS });
   const err = await page.evaluate(() => window.__studio.error);
   assert(!err, `the chosen folder failed: ${JSON.stringify(err)}`);

@@ -65,8 +65,8 @@ export function modelMenu(opts: ModelMenuOptions): ModelMenu {
   versus.value = opts.compared ?? '';
   versus.addEventListener('change', () => opts.compare(models.find((m) => m.id === versus.value) ?? null));
   // your own export: a folder picked here or dropped on the page (web/io/localModel)
-  const picker = h('input', { type: 'file', multiple: true, webkitdirectory: true, class: 'offscreen', 'data-control': 'model-folder' });
-  const pick = h('button', { type: 'button', class: 'button', title: 'A folder written by python -m umcvae.export: it is read here and never uploaded' }, 'Your own model folder…');
+  const picker = h('input', { type: 'file', multiple: true, webkitdirectory: true, class: 'offscreen', tabindex: '-1', 'aria-hidden': 'true', 'data-testid': 'model-folder-input' });
+  const pick = h('button', { type: 'button', class: 'button', 'data-control': 'model-folder', title: 'A folder written by python -m umcvae.export: it is read here and never uploaded' }, 'Your own model folder…');
   pick.addEventListener('click', () => picker.click());
   const openFolder = async (files: readonly File[]) => {
     try {
