@@ -118,6 +118,16 @@ async function start(): Promise<void> {
   // The browser tests ask for a thread count (the parity checks at 1 and 2) with an init script.
   const testThreads = (window as unknown as { __studioTestThreads?: number }).__studioTestThreads ?? null;
 
+  // the model decoded beside it (?compare=ID) loads beside the first: a failure leaves the page on the first model alone
+  const compareId = compareParam(location.search);
+  const loadCompared = async (id: string): Promise<ComparedModel> => {
+    const c = await chooseCompared(MODELS_URL, id, chosen.index);
+    const g = await MotionGenerator.load({ manifest: c.manifest, baseUrl: c.baseUrl, threads: testThreads });
+    return { id: c.entry.id, manifest: c.manifest, generator: g, labels: [chosen.entry?.id ?? 'shown', c.entry.id] };
+  };
+  const comparing: Promise<ComparedModel | string | undefined> =
+    compareId === null ? Promise.resolve(undefined) : loadCompared(compareId).catch((err: unknown) => `Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`);
+
   // The view is built once the model is ready: building it (the WebGL context, the stage) while
   // the worker loads competes with it for the CPU and made the first frame later (bench:page).
   let generator: MotionGenerator;
@@ -142,19 +152,9 @@ async function start(): Promise<void> {
     failWith(err, 'unexpected');
     return;
   }
-  // the model decoded beside it (?compare=ID): a failure leaves the page on the first model alone
-  const compareId = compareParam(location.search);
-  let compared: ComparedModel | undefined;
-  let compareNotice: Notice[] = [];
-  if (compareId !== null) {
-    try {
-      const c = await chooseCompared(MODELS_URL, compareId);
-      const g = await MotionGenerator.load({ manifest: c.manifest, baseUrl: c.baseUrl, threads: testThreads });
-      compared = { id: c.entry.id, manifest: c.manifest, generator: g, labels: [chosen.entry?.id ?? 'shown', c.entry.id] };
-    } catch (err) {
-      compareNotice = [`Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`];
-    }
-  }
+  const comparedOrError = await comparing;
+  const compared = typeof comparedOrError === 'string' ? undefined : comparedOrError;
+  const compareNotice: Notice[] = typeof comparedOrError === 'string' ? [comparedOrError] : [];
   loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------

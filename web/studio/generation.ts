@@ -57,6 +57,12 @@ const motionBody = (m: Manifest): MotionBody => ({
   skeleton: { joints: m.skeleton.joints, parents: m.skeleton.parents, restJoints: m.skeleton.rest_joints_m.flat(), rot6d: m.pose.rot6d },
 });
 
+/** The labels of both models' samples, each title led by its model's name (`b`: none when the compared model had nothing to show). */
+function comparedLabels(manifest: Manifest, a: GeneratedMotions, cmp: ComparedModel, b: GeneratedMotions | null): ViewerSample['label'][] {
+  const named = (l: ViewerSample['label'], model: string) => ({ ...l, title: `${model} · ${l.title}` });
+  return [...sampleLabels(manifest, a).map((l) => named(l, cmp.labels[0])), ...(b ? sampleLabels(cmp.manifest, b).map((l) => named(l, cmp.labels[1])) : [])];
+}
+
 /** The status line's word on the compared model: what it shows, what it lacks, which z. */
 function compareNote(missing: readonly string[], samples: number, sameZ: boolean): string {
   const lacks = missing.length > 0 ? `has no ${missing.join(', ')}` : '';
@@ -103,9 +109,8 @@ export class Generations {
       const requests = state.source === 'real' && this.o.real ? [] : requestsFor(state, manifest);
       const pending = requests.length > 0 ? requests.map((r) => generator.generate(r)) : [this.o.real!(state)];
       // the compared model decodes the same state in its own terms (not real clips: they are the data's)
-      const cmp = this.o.compare && requests.length > 0 ? this.o.compare : null;
-      const asked = cmp ? compareRequests(state, manifest, cmp.manifest) : null;
-      const pendingB = cmp && asked ? asked.requests.map((r) => cmp.generator.generate(r)) : [];
+      const cmp = this.o.compare && requests.length > 0 ? { ...this.o.compare, asked: compareRequests(state, manifest, this.o.compare.manifest) } : null;
+      const pendingB = cmp ? cmp.asked.requests.map((r) => cmp.generator.generate(r)) : [];
       timing.posted = performance.now();
       const size = requests.reduce((n, r) => n + r.count * r.length, 0);
       this.hold.requested(id, timing.posted, size);
@@ -131,13 +136,10 @@ export class Generations {
       if (id < this.shownSeq) return;
       this.shownSeq = id;
       this.current = motions;
-      const named = (l: ViewerSample['label'], model: string) => ({ ...l, title: `${model} · ${l.title}` });
-      const labelsA = sampleLabels(manifest, motionsA);
-      const labels = (cmp && asked ? [...labelsA.map((l) => named(l, cmp.labels[0])), ...(motionsB ? sampleLabels(cmp.manifest, motionsB).map((l) => named(l, cmp.labels[1])) : [])] : labelsA)
-        .map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
+      const labels = (cmp ? comparedLabels(manifest, motionsA, cmp, motionsB) : sampleLabels(manifest, motionsA)).map((l, i) => (extra?.[i] ? { ...l, verdict: extra[i] } : l));
       const samples: ViewerSample[] = labels.map((label, i) => ({ clip: clipFromMotion(motions.data, motions.dims, i, manifest.pose.rot6d), label }));
       timing.clipsBuilt = performance.now();
-      hook.compare = cmp && asked ? { model: cmp.id, samples: motionsB?.dims[0] ?? 0, sameZ: asked.sameZ, missing: [...asked.missing] } : null;
+      hook.compare = cmp ? { model: cmp.id, samples: motionsB?.dims[0] ?? 0, sameZ: cmp.asked.sameZ, missing: [...cmp.asked.missing] } : null;
       if (motionsB) {
         // one row per model, the same seeds one above the other
         viewer.setSamples(samples, manifest.fps, 'grid', Math.max(motionsA.dims[0], motionsB.dims[0]));
@@ -150,7 +152,7 @@ export class Generations {
       timing.samples = motions.dims[0];
       hook.lastDecodeMs = motions.decodeMs;
       this.awaiting = timing;
-      const compared = cmp && asked ? ` · ${cmp.labels[1]}: ${compareNote(asked.missing, motionsB?.dims[0] ?? 0, asked.sameZ)}` : '';
+      const compared = cmp ? ` · ${cmp.labels[1]}: ${compareNote(cmp.asked.missing, motionsB?.dims[0] ?? 0, cmp.asked.sameZ)}` : '';
       this.o.setStatus(state.source === 'real' ? `${motions.dims[0]} real clip(s) × ${motions.dims[1]} frames (test split, CC BY-NC 4.0)` : `${motionsA.dims[0]} × ${motions.dims[1]} frames decoded in ${motions.decodeMs.toFixed(0)} ms · ${runtimeLabel(generator.runtime.backend, generator.runtime.threads)}${compared}`);
     } catch (err) {
       if (err instanceof GenerationError && FATAL.includes(err.code)) this.o.fail(err);

@@ -95,8 +95,9 @@ export async function chooseModelFrom(modelsUrl: string, id: string | null): Pro
   return { manifest: shipped, baseUrl, entry, index: idx.index, indexError: idx.error, bodyBaseUrl: baseUrl, bodyChecked: true };
 }
 
-/** The model `?compare=ID` names, loaded like the one on screen ('model-unknown', 'model-absent', a manifest error). */
-export async function chooseCompared(modelsUrl: string, id: string): Promise<{ entry: ModelEntry; manifest: Manifest; baseUrl: string }> {
-  const entry = chooseModel(await fetchIndex(new URL(INDEX_FILE, modelsUrl).href), id);
+/** The model `?compare=ID` names, loaded like the one on screen ('model-unknown', 'model-absent', a manifest error);
+ * `index`: the index the first model was chosen from (null: fetched here). */
+export async function chooseCompared(modelsUrl: string, id: string, index: ModelIndex | null = null): Promise<{ entry: ModelEntry; manifest: Manifest; baseUrl: string }> {
+  const entry = chooseModel(index ?? (await fetchIndex(new URL(INDEX_FILE, modelsUrl).href)), id);
   return { entry, ...(await entryManifest(entry, modelsUrl)) };
 }
