@@ -39,6 +39,12 @@ def small_config(dataset, **train):
                              "train": base})
 
 
+def test_a_config_without_a_dataset_is_refused_by_name(tmp_path):
+    cfg = small_config(None)
+    with pytest.raises(ValueError, match=r"config 't': train.dataset is required.*umcvae.data.prepare"):
+        Trainer(cfg, str(tmp_path / "run"), quiet=True)
+
+
 class ToyBody(torch.nn.Module):
     """Stands in for the body issue's BodyModel: vertices = root translation + rotated offsets."""
 
@@ -302,7 +308,7 @@ def test_resume_refuses_another_train_config_or_dataset_unless_allowed(dataset, 
         Trainer(small_config(dataset, max_steps=9, lr=1e-3), run, resume=True, quiet=True)
     other = str(tmp_path / "other.npz")
     make_synthetic_dataset(other, seed=5)
-    with pytest.raises(ValueError, match=r"\(train.dataset .* -> .*other.npz\"; dataset_sha256 [0-9a-f]{12}\.\.\. ->"):
+    with pytest.raises(ValueError, match=r"\(train.dataset .* -> .*other.npz\"; train.dataset_name \"synthetic\" -> \"other\"; dataset_sha256 [0-9a-f]{12}\.\.\. ->"):
         Trainer(small_config(other, max_steps=4), run, resume=True, quiet=True)
     resumed = Trainer(small_config(dataset, max_steps=9), run, resume=True, quiet=True, allow_config_change=True)
     resumed.fit()

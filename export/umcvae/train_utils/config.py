@@ -16,8 +16,11 @@ REPO_ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", 
 class TrainConfig:
     """Every training hyper-parameter with its default (paths relative to the repo root)."""
 
-    dataset: str = "data/bandai10.npz"
-    dataset_name: str = "bandai10"
+    # The prepared dataset (python -m umcvae.data.prepare): every config names it; null only where
+    # no data is read (unit tests of the losses). Its name (the manifest's data.name): the file's
+    # name without .npz unless given.
+    dataset: str | None = None
+    dataset_name: str | None = None
     body: str | None = "public/models/body.glb"  # null: no vertex loss
     seed: int = 0
     batch_size: int = 32
@@ -86,6 +89,8 @@ class TrainConfig:
     release_checkpoint: str | None = None  # weights-only checkpoint written at the end
 
     def __post_init__(self):
+        if self.dataset_name is None and self.dataset:
+            self.dataset_name = os.path.splitext(os.path.basename(self.dataset))[0]
         for name in ("batch_size", "max_steps", "log_every", "calibration_steps", "replan_every"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")

@@ -56,6 +56,11 @@ def test_shipped_configs_parse():
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
+    # every config names its dataset (none is assumed); the name comes from the file
+    assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
+        {"bandai18.json": ("data/bandai18.npz", "bandai18")}
+    assert all(c.train.dataset == "data/bandai10.npz" and c.train.dataset_name == "bandai10"
+               for n, c in cfgs.items() if n != "bandai18.json")
     # the ablations are of the shipped model's switches: its model block with one part taken away
     # (the equal-budget rows were trained before the any-length recipe: the root as a position,
     # windows of 64 frames; docs/experiments.md "Any length")
