@@ -4,8 +4,9 @@
 `python -m umcvae.export` (the shipped model, bandai18, or `--row NAME`) rewrites it after every export.
 
 Each model is a folder that `python -m umcvae.export` writes (manifest.json, decoder.onnx,
-film_bank.bin, bank_map.bin, body.glb, metrics.json): the shipped bandai10 is the models folder
-itself (folder ""), bandai18 and each equal-budget row of the evaluation a sub-folder, git-ignored
+film_bank.bin, bank_map.bin, body.glb, metrics.json), listed in export/models.json: the shipped
+model is the models folder itself (folder ""), the others and each equal-budget row of the
+evaluation a sub-folder, git-ignored
 (not committed: the tree's size limit) and built by the command its entry names. `built` says
 whether the folder's manifest.json was there when the index was written; the page lists an
 unbuilt model with its command instead of offering it. Any other sub-folder holding a manifest.json
@@ -22,7 +23,7 @@ from umcvae.io_utils import atomic_write_json
 
 INDEX_FILE = "index.json"
 SCHEMA = "umcvae-models/1"
-SHIPPED = "bandai10"
+REGISTRY = os.path.join(os.path.dirname(__file__), "..", "models.json")
 MODELS_DIR = "public/models"
 ABLATIONS_DIR = "export/checkpoints/ablations"
 
@@ -34,18 +35,11 @@ NOT_MODELS = ("real_clips", "recognizer", "user", "local")  # "local": the page'
 OWN_ID = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
 
 
-def shipped_entry() -> dict:
-    return {"id": SHIPPED, "label": "UM-CVAE, bandai10 (shipped)", "folder": "", "committed": True,
-            "detail": "the shipped model: 10 actions, 7 styles, trained from scratch on bandai10",
-            "build": "python -m umcvae.export"}
-
-
-def bandai18_entry() -> dict:
-    return {"id": "bandai18", "label": "UM-CVAE, bandai18 (18 actions)", "folder": "bandai18", "committed": False,
-            "detail": "18 actions (bandai10's ten and eight with 15 clips each), trained like the shipped model "
-                      "(export/configs/bandai18.json)",
-            "build": "python -m umcvae.export --checkpoint export/checkpoints/umcvae_bandai18.pt "
-                     "--bank export/checkpoints/film_bank_bandai18.npz --out public/models/bandai18"}
+def project_models() -> dict:
+    """export/models.json: the default model's id and the entries of the models the project makes
+    (the rows aside), in the menu's order."""
+    with open(REGISTRY, encoding="utf-8") as f:
+        return json.load(f)
 
 
 def row_entry(name: str) -> dict:
@@ -59,7 +53,7 @@ def row_entry(name: str) -> dict:
 
 def known_entries() -> list[dict]:
     """Every model the project makes, the shipped one first, the rows in the table's order."""
-    return [shipped_entry(), bandai18_entry()] + [row_entry(n) for n in ROWS]
+    return [dict(e) for e in project_models()["models"]] + [row_entry(n) for n in ROWS]
 
 
 def sub_folders() -> set[str]:
@@ -97,7 +91,7 @@ def build_index(models_dir: str) -> dict:
         built = os.path.exists(os.path.join(models_dir, e["folder"], "manifest.json"))
         entries.append({**e, "built": built})
     entries += [{**own_entry(n), "built": True} for n in own_folders(models_dir)]
-    return {"schema": SCHEMA, "default": SHIPPED, "models": entries}
+    return {"schema": SCHEMA, "default": project_models()["default"], "models": entries}
 
 
 def write_index(models_dir: str) -> str:

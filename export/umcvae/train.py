@@ -59,8 +59,8 @@ class Trainer:
         seed_everything(tc.seed + self.rank)
 
         if not tc.dataset:
-            raise ValueError(f"config {cfg.name!r}: train.dataset is required: the prepared dataset's path "
-                             "(e.g. \"data/bandai10.npz\", made by python -m umcvae.data.prepare)")
+            raise ValueError(f"config {cfg.name!r}: train.dataset is required: the path of a prepared dataset "
+                             "(data/NAME.npz, made by python -m umcvae.data.prepare)")
         self.clips = load_clips(repo_path(tc.dataset), "train", mirror=tc.mirror)
         self.dataset_sha256 = sha256_file(repo_path(tc.dataset)) if self.rank == 0 else None
         if len(self.clips.action_names) != cfg.model.num_actions:

@@ -31,3 +31,22 @@ def test_no_source_file_is_over_400_lines():
 
 def test_the_readme_is_at_most_16_kb():
     assert os.path.getsize(os.path.join(REPO, "README.md")) <= README_BYTES
+
+
+def test_no_code_outside_data_names_a_dataset():
+    """Action sets and datasets come from the data, the configs and the manifest: outside
+    umcvae/data only command-line defaults and usage lines name the shipped dataset."""
+    named = []
+    for path in source_files():
+        rel = os.path.relpath(path, REPO)
+        if not (rel.startswith("web" + os.sep) or rel.startswith(os.path.join("export", "umcvae"))):
+            continue
+        if rel.startswith(os.path.join("export", "umcvae", "data")):
+            continue
+        with open(path, encoding="utf-8") as f:
+            for i, line in enumerate(f, 1):
+                text = line.strip().strip("`")
+                usage = text.startswith(("python -m", "[--", "Retrain: `python -m")) or "add_argument(" in text
+                if "bandai10" in line and not usage:
+                    named.append(f"{rel}:{i}: {text}")
+    assert not named, "a dataset named in code (move it to the data, a config or export/models.json):\n" + "\n".join(named)
