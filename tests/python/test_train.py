@@ -141,6 +141,16 @@ def test_lr_hold_keeps_the_lr_then_decays_over_the_rest():
         small_config("x", lr_hold_steps=-1)
 
 
+def test_lr_after_hold_starts_the_decay_lower():
+    tc = small_config("x", warmup_steps=0, lr_hold_steps=40, lr=1e-3, lr_after_hold=3e-4).train
+    lrs = [learning_rate(s, 100, tc) for s in range(101)]
+    assert all(lr == 1e-3 for lr in lrs[:40])  # the plain autoencoder's steps
+    assert lrs[40] == pytest.approx(3e-4) and all(a > b for a, b in zip(lrs[40:], lrs[41:]))
+    assert lrs[100] == pytest.approx(3e-4 * tc.min_lr_ratio)
+    with pytest.raises(ValueError, match="lr_after_hold"):
+        small_config("x", lr_after_hold=0.0)
+
+
 def test_windows_pad_short_clips_and_start_canonical(dataset):
     clips = load_clips(dataset, "train", mirror=True)
     batches = WindowBatches(clips, 64, 4, seed=0, mirror=True)

@@ -41,6 +41,10 @@ class TrainConfig:
     # rest: a plain-autoencoder phase at a constant LR learns the waves by ~3,000 steps, under a
     # cosine already decaying it did not (docs/experiments.md). 0: decay from the warm-up's end.
     lr_hold_steps: int = 0
+    # Ours: the LR the decay starts from after the hold (null: lr). At the switch from the plain
+    # autoencoder to the full loss, the summed-root decoder at 1e-3 lost every reconstruction within
+    # 130 steps and its waves for good; at 3e-4 it kept them (docs/experiments.md, "Any length").
+    lr_after_hold: float | None = None
     weight_decay: float = 0.01
     grad_clip: float = 1.0
     lambda_pose: float = 1.0
@@ -94,6 +98,8 @@ class TrainConfig:
         for name in ("batch_size", "max_steps", "log_every", "calibration_steps", "replan_every"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")
+        if self.lr_after_hold is not None and not self.lr_after_hold > 0:
+            raise ValueError(f"train.lr_after_hold must be > 0 or null, got {self.lr_after_hold}")
         for name in ("lr", "checkpoint_minutes"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")

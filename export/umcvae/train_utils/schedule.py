@@ -7,12 +7,16 @@ from umcvae.train_utils.config import TrainConfig
 
 
 def learning_rate(step: int, planned_steps: int, tc: TrainConfig) -> float:
-    """Linear warm-up, `lr` held for lr_hold_steps, then cosine decay to lr * min_lr_ratio at planned_steps."""
+    """Linear warm-up, `lr` held for lr_hold_steps, then cosine decay from `lr_after_hold` (null: lr)
+    to that times min_lr_ratio at planned_steps."""
     if step < tc.warmup_steps:
         return tc.lr * (step + 1) / tc.warmup_steps
     start = tc.warmup_steps + tc.lr_hold_steps
-    progress = min(1.0, max(0, step - start) / max(1, planned_steps - start))
-    return tc.lr * (tc.min_lr_ratio + (1 - tc.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress)))
+    if step < start:
+        return tc.lr
+    peak = tc.lr if tc.lr_after_hold is None else tc.lr_after_hold
+    progress = min(1.0, (step - start) / max(1, planned_steps - start))
+    return peak * (tc.min_lr_ratio + (1 - tc.min_lr_ratio) * 0.5 * (1 + math.cos(math.pi * progress)))
 
 
 def plan_steps(tc: TrainConfig, seconds_per_step: float | None, step: int = 0, elapsed_s: float = 0.0) -> int:
