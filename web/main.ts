@@ -125,8 +125,13 @@ async function start(): Promise<void> {
     const g = await MotionGenerator.load({ manifest: c.manifest, baseUrl: c.baseUrl, threads: testThreads });
     return { id: c.entry.id, manifest: c.manifest, generator: g, labels: [chosen.entry?.id ?? 'shown', c.entry.id] };
   };
-  const comparing: Promise<ComparedModel | string | undefined> =
-    compareId === null ? Promise.resolve(undefined) : loadCompared(compareId).catch((err: unknown) => `Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`);
+  const comparing: Promise<{ compared?: ComparedModel; compareNotice: Notice[] }> =
+    compareId === null
+      ? Promise.resolve({ compareNotice: [] })
+      : loadCompared(compareId).then(
+          (compared) => ({ compared, compareNotice: [] }),
+          (err: unknown) => ({ compareNotice: [`Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`] }),
+        );
 
   // The view is built once the model is ready: building it (the WebGL context, the stage) while
   // the worker loads competes with it for the CPU and made the first frame later (bench:page).
@@ -152,9 +157,7 @@ async function start(): Promise<void> {
     failWith(err, 'unexpected');
     return;
   }
-  const comparedOrError = await comparing;
-  const compared = typeof comparedOrError === 'string' ? undefined : comparedOrError;
-  const compareNotice: Notice[] = typeof comparedOrError === 'string' ? [comparedOrError] : [];
+  const { compared, compareNotice } = await comparing;
   loading.setMessage('Generating the first motion…');
 
   // --- state -----------------------------------------------------------------------------

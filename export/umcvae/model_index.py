@@ -14,6 +14,7 @@ unbuilt model with its command instead of offering it. Any other sub-folder hold
 Same folders, same bytes.
 """
 import argparse
+import functools
 import json
 import os
 import re
@@ -35,9 +36,10 @@ NOT_MODELS = ("real_clips", "recognizer", "user", "local")  # "local": the page'
 OWN_ID = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
 
 
+@functools.lru_cache(maxsize=1)
 def project_models() -> dict:
-    """export/models.json: the default model's id and the entries of the models the project makes
-    (the rows aside), in the menu's order."""
+    """export/models.json (read once): the default model's id and the entries of the models the
+    project makes (the rows aside), in the menu's order."""
     with open(REGISTRY, encoding="utf-8") as f:
         return json.load(f)
 
