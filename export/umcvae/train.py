@@ -305,11 +305,13 @@ def main(argv=None) -> int:
     p.add_argument("--runs", default=os.path.join(REPO_ROOT, "runs"), help="folder of runs")
     p.add_argument("--release", metavar="RUN_DIR", help="write a weights-only float16 checkpoint of RUN_DIR (or of an older release file)")
     p.add_argument("--out", help="with --release: output .pt path")
+    p.add_argument("--decoder-only", action="store_true",
+                   help="with --release: keep only what an evaluation row decodes with (no encoders: build its bank first)")
     args = p.parse_args(argv)
     if args.release:
         if not args.out:
             p.error("--release needs --out")
-        rel = write_release(args.release, args.out)
+        rel = write_release(args.release, args.out, decoder=args.decoder_only)
         print(json.dumps({k: rel[k] for k in ("steps", "train_minutes", "final_losses", "dataset")}))
         return 0
     if not args.config:

@@ -31,7 +31,7 @@ class UMCVAE(nn.Module):
         if not self.cfg.uses_aawe:
             onehot = F.one_hot(action, self.cfg.num_actions).to(motion.dtype)
             x = torch.cat((motion, onehot[:, None, :].expand(-1, motion.shape[1], -1)), dim=2)
-        mu, logvar = self.action_agnostic_encoder(x)
+        mu, logvar = self.part("action_agnostic_encoder")(x)
         if self.cfg.logvar_max is not None:  # soft: the gradient never vanishes above the bound
             logvar = self.cfg.logvar_max - F.softplus(self.cfg.logvar_max - logvar)
         return mu, logvar
@@ -39,8 +39,17 @@ class UMCVAE(nn.Module):
     def modulation(self, motion: torch.Tensor | None, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """FiLM parameters gamma, beta [B, D] (motion is unused in the bias ablation)."""
         if self.cfg.uses_aawe:
-            return self.film_generator(self.action_aware_encoder(motion, action))
+            features = self.part("action_aware_encoder")(motion, action)
+            return self.part("film_generator")(features)
         return self.action_bias(action)
+
+    def part(self, name: str) -> nn.Module:
+        """A sub-network; a clear error where a decoder-only release (an evaluation row) left it out."""
+        module = getattr(self, name)
+        if module is None:
+            raise ValueError(f"this model was loaded from a decoder-only release (an evaluation row): it has no "
+                             f"{name}; build banks and encode with the run's full release")
+        return module
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
                 carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0) -> dict:
@@ -83,6 +92,21 @@ class UMCVAE(nn.Module):
         return self.decoder(z, gamma, beta, length_tensor(frames))
 
 
+def load_parts(model: UMCVAE, weights: dict, parts: list[str] | None) -> None:
+    """Load every sub-network (parts None), or only `parts` (a decoder-only release,
+    umcvae.train_utils.run_state.decoder_only): the others are set to None."""
+    if parts is None:
+        model.load_state_dict(weights)
+        return
+    missing, unexpected = model.load_state_dict(weights, strict=False)
+    wrong = list(unexpected) + [k for k in missing if k.split(".")[0] in parts]
+    if wrong:
+        raise KeyError(f"a release of parts {parts} does not fit the model: {wrong[:3]}")
+    for name in list(model._modules):
+        if name not in parts:
+            setattr(model, name, None)
+
+
 def count_parameters(module: nn.Module) -> int:
     return sum(p.numel() for p in module.parameters())
 
@@ -114,7 +138,7 @@ def model_from_checkpoint(path, map_location="cpu") -> tuple[UMCVAE, dict]:
     ckpt = load_checkpoint(path, "a UM-CVAE model checkpoint", map_location=map_location)
     try:
         model = UMCVAE(model_config_of(ckpt))
-        model.load_state_dict(ckpt["model"])
+        load_parts(model, ckpt["model"], ckpt.get("parts"))
     except (AttributeError, KeyError, TypeError, ValueError, RuntimeError) as e:
         raise CheckpointError(path, f"is not a UM-CVAE model checkpoint ({type(e).__name__}: {first_line(e)})") from e
     model.eval()

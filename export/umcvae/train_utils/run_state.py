@@ -45,8 +45,21 @@ def release_dict(state: dict) -> dict:
             "dataset_sha256": state.get("dataset_sha256"), "train_clips": state.get("train_clips")}
 
 
-def write_release(run_dir: str, out: str) -> dict:
-    """The release of a run folder, or of an older release file (its weights stored as float16)."""
+# What an evaluation row needs to decode from its committed bank: the decoder (and the bias
+# ablation's per-action bias, its only "bank").
+DECODER_PARTS = ("decoder", "action_bias")
+
+
+def decoder_only(rel: dict) -> dict:
+    """A release without the encoders and the FiLM generator (about a sixth of the file): what an
+    evaluation row keeps once its bank is built; its decoder's weights are unchanged."""
+    kept = {k: v for k, v in rel["model"].items() if k.split(".")[0] in DECODER_PARTS}
+    return {**rel, "model": kept, "parts": sorted({k.split(".")[0] for k in kept})}
+
+
+def write_release(run_dir: str, out: str, decoder: bool = False) -> dict:
+    """The release of a run folder, or of an older release file (its weights stored as float16);
+    decoder: only the parts an evaluation row needs (decoder_only)."""
     if os.path.isfile(run_dir):
         rel = load_checkpoint(run_dir, "a release checkpoint (--release FILE) or a run folder (--release RUN_DIR)",
                               keys=("config", "model", "steps", "phases"))
@@ -56,5 +69,7 @@ def write_release(run_dir: str, out: str) -> dict:
         state = load_checkpoint(os.path.join(run_dir, "checkpoint.pt"), "a training run checkpoint (--release RUN_DIR)",
                                 keys=("config", "model", "step", "elapsed_s"))
         rel = release_dict(state)
+    if decoder:
+        rel = decoder_only(rel)
     atomic_torch_save(rel, out)
     return rel
