@@ -98,11 +98,16 @@ def evaluate_rep(generator, real: RealData, recognizer, joints_fn, rep: int, len
             joints = joints_fn(generator.generate(labels, length, rng))
         logits, feats = extract(recognizer, joints)
         dyn = dynamics(joints, labels, real.names)
-    return {"dynamics": dyn, "fid_tr": metrics.frechet_distance(feats, feats_real["train"][1]),
+    return {"dynamics": dyn, "acc_by_action": accuracy_by_action(logits, labels, real.names), "fid_tr": metrics.frechet_distance(feats, feats_real["train"][1]),
             "fid_te": metrics.frechet_distance(feats, feats_real["test"][1]),
             "acc": metrics.accuracy(logits, labels),
             "div": metrics.diversity(feats, rng, div_pairs),
             "mm": metrics.multimodality(feats, labels, rng, mm_pairs)}
+
+
+def accuracy_by_action(logits: np.ndarray, labels: np.ndarray, names) -> dict:
+    """{action name: the recognizer's accuracy on that action's samples} (the actions present)."""
+    return {str(names[a]): metrics.accuracy(logits[labels == a], labels[labels == a]) for a in np.unique(labels)}
 
 
 def summarise(per_rep: list[dict]) -> dict:
@@ -111,6 +116,9 @@ def summarise(per_rep: list[dict]) -> dict:
     out = {k: metrics.mean_ci95([r[k] for r in per_rep]) for k in METRICS}
     if all("dynamics" in r for r in per_rep):
         out["dynamics"] = mean_over_reps([r["dynamics"] for r in per_rep])
+    if all("acc_by_action" in r for r in per_rep):  # mean over the repetitions
+        out["acc_by_action"] = {a: float(np.mean([r["acc_by_action"][a] for r in per_rep]))
+                                for a in per_rep[0]["acc_by_action"]}
     return out
 
 
