@@ -263,7 +263,7 @@ async function start(): Promise<void> {
       hook.verdict = null;
       if (!verdictOn) return null;
       try {
-        recognizer ??= Recognizer.load(MODELS_URL).catch((err: unknown) => {
+        recognizer ??= Recognizer.load(MODELS_URL, chosen.entry?.folder ?? '', manifest.actions.map((a) => a.name)).catch((err: unknown) => {
           recognizer = null; // the next motion tries again
           throw err;
         });

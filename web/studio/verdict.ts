@@ -62,6 +62,12 @@ export function validateRecognizerMeta(json: unknown): RecognizerMeta {
   return { classes: classes as string[], featureDim: dim as number, channels: Number(o.channels), clips: w.clips as string[], realToReal: rr as RecognizerMeta['realToReal'], files: { onnx, windows } };
 }
 
+/** A recogniser judges a model only in the model's own actions, in its order (else a clear error). */
+export function checkRecognizerActions(meta: RecognizerMeta, actions: readonly string[], where: string, modelFolder: string): void {
+  if (meta.classes.length === actions.length && meta.classes.every((c, i) => c === actions[i])) return;
+  throw new GenerationError('recognizer-invalid', `${where}: the recogniser's ${meta.classes.length} actions are not this model's ${actions.length} (in its order); export the model's own with \`python -m umcvae.evaluate.export_recognizer --recognizer R --data D --out public/models/${modelFolder || 'FOLDER'}/recognizer\``);
+}
+
 /** The frames each verdict covers: [start, frames] per segment of a sequence, else the whole clip. */
 export function segmentsOf(motions: GeneratedMotions): [number, number][] {
   const seq = motions.samples[0]?.sequence;
@@ -124,12 +130,24 @@ export class Recognizer {
     };
   }
 
-  /** Downloads and checks the recogniser under the models folder, and starts its worker. */
-  static async load(modelsUrl: string): Promise<Recognizer> {
-    const folder = `${modelFileUrl(RECOGNIZER_FOLDER, modelsUrl)}/`;
-    const res = await fetch(new URL('recognizer.json', folder).href);
-    if (!res.ok) throw new GenerationError('recognizer-invalid', `${RECOGNIZER_FOLDER}/recognizer.json: the server answered ${res.status}; build it with \`python -m umcvae.evaluate.export_recognizer\``);
+  /**
+   * Downloads and checks the recogniser of the shown model, and starts its worker: the one in the
+   * model's own folder (`models/FOLDER/recognizer/`, a model of other actions), else the models
+   * folder's, which must know exactly the model's actions (a verdict in another action set would
+   * name actions the model does not have).
+   */
+  static async load(modelsUrl: string, modelFolder = '', actions?: readonly string[]): Promise<Recognizer> {
+    let res: Response | null = null;
+    let where = RECOGNIZER_FOLDER;
+    if (modelFolder) {
+      const own = await fetch(new URL(`${modelFolder}/${RECOGNIZER_FOLDER}/recognizer.json`, modelsUrl).href).catch(() => null);
+      if (own?.ok) [res, where] = [own, `${modelFolder}/${RECOGNIZER_FOLDER}`];
+    }
+    const folder = `${modelFileUrl(where, modelsUrl)}/`;
+    res ??= await fetch(new URL('recognizer.json', folder).href);
+    if (!res.ok) throw new GenerationError('recognizer-invalid', `${where}/recognizer.json: the server answered ${res.status}; build it with \`python -m umcvae.evaluate.export_recognizer\``);
     const meta = validateRecognizerMeta(await res.json().catch(() => fail('is not valid JSON')));
+    if (actions) checkRecognizerActions(meta, actions, where, modelFolder);
     const [model, table] = await Promise.all([
       downloadFile(new URL('recognizer.onnx', folder).href, `${RECOGNIZER_FOLDER}/recognizer.onnx`, meta.files.onnx),
       downloadFile(new URL('windows.bin', folder).href, `${RECOGNIZER_FOLDER}/windows.bin`, meta.files.windows),

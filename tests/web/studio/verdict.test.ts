@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import type { GeneratedMotions } from '../../../web/generator/client';
-import { cutWindows, nearestRow, segmentsOf, validateRecognizerMeta, verdictText } from '../../../web/studio/verdict';
+import { checkRecognizerActions, cutWindows, nearestRow, segmentsOf, validateRecognizerMeta, verdictText } from '../../../web/studio/verdict';
 
 const metaJson = JSON.parse(readFileSync('public/models/recognizer/recognizer.json', 'utf8'));
 const meta = validateRecognizerMeta(metaJson);
@@ -19,6 +19,14 @@ describe('the recogniser for the page', () => {
     expect(meta.featureDim).toBe(30);
     expect(meta.clips.length).toBe(meta.files.windows.bytes / 60);
     expect(meta.realToReal.median).toBeGreaterThan(0);
+  });
+
+  it('judges a model only in its own actions', () => {
+    expect(() => checkRecognizerActions(meta, meta.classes, 'recognizer', '')).not.toThrow();
+    const eighteen = [...meta.classes, 'bow', 'bye', 'byebye', 'dash', 'guide', 'walk-back', 'walk-left', 'walk-right'];
+    expect(() => checkRecognizerActions(meta, eighteen, 'recognizer', 'bandai18')).toThrow(
+      /recognizer: the recogniser's 10 actions are not this model's 18 \(in its order\); export the model's own with .*--out public\/models\/bandai18\/recognizer/);
+    expect(() => checkRecognizerActions(meta, [...meta.classes].reverse(), 'recognizer', '')).toThrow(/10 actions are not this model's 10/);
   });
 
   it('refuses a damaged description, naming the field', () => {
