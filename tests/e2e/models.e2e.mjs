@@ -27,14 +27,17 @@ mkdirSync(SITE, { recursive: true });
 cpSync(DIST, SITE, { recursive: true });
 const MODELS = join(SITE, 'models');
 const index = JSON.parse(readFileSync(join(MODELS, 'index.json'), 'utf8'));
-for (const e of index.models) if (e.folder) rmSync(join(MODELS, e.folder), { recursive: true, force: true });
+// committed models (bandai18) stay as deployed; the git-ignored folders are replaced by the fixtures
+for (const e of index.models) if (e.folder && !e.committed) rmSync(join(MODELS, e.folder), { recursive: true, force: true });
+const B18 = index.models.find((e) => e.id === 'bandai18');
+if (B18.committed) assert(existsSync(join(MODELS, 'bandai18', 'manifest.json')), 'bandai18 is listed as committed but dist/models/bandai18 is missing');
 const SHIPPED_FILES = ['manifest.json', 'decoder.onnx', 'film_bank.bin', 'bank_map.bin', 'body.glb', 'metrics.json'];
 for (const folder of ['wo_in', 'wo_lr']) {
   mkdirSync(join(MODELS, folder));
   for (const f of SHIPPED_FILES) if (existsSync(join(MODELS, f))) cpSync(join(MODELS, f), join(MODELS, folder, f));
 }
 truncateSync(join(MODELS, 'wo_lr', 'decoder.onnx'), 1000);
-for (const e of index.models) e.built = e.folder === '' || ['wo_in', 'wo_lr', 'wo_film'].includes(e.folder);
+for (const e of index.models) e.built = e.folder === '' || e.committed || ['wo_in', 'wo_lr', 'wo_film'].includes(e.folder);
 writeFileSync(join(MODELS, 'index.json'), JSON.stringify(index));
 
 const { server, origin: ORIGIN } = await serveDist(SITE);
@@ -78,7 +81,8 @@ await check('the first visit fetches the index and the shipped model only, and t
   assert(options.map((o) => o.value).join() === index.models.map((m) => m.id).join(), `menu: ${options.map((o) => o.value).join()}`);
   assert((await first.page.$eval('[data-control="model"]', (s) => s.value)) === 'bandai10', 'the shipped model is not the one selected');
   const b18 = options.find((o) => o.value === 'bandai18');
-  assert(b18.disabled && b18.text.includes('python -m umcvae.export'), `bandai18 (not built) should be disabled with its command: ${JSON.stringify(b18)}`);
+  if (B18.committed) assert(!b18.disabled, `bandai18 is committed but disabled in the menu: ${JSON.stringify(b18)}`);
+  else assert(b18.disabled && b18.text.includes('python -m umcvae.export'), `bandai18 (not built) should be disabled with its command: ${JSON.stringify(b18)}`);
   assert((await first.page.evaluate(() => window.__studio.model)) === 'bandai10', 'hook.model is not bandai10');
 });
 
@@ -143,6 +147,24 @@ await check('the verdict of a sequence is one per segment', async () => {
   assert(v && v.length === 1 && v[0].length === 2, `sequence verdict: ${JSON.stringify(v)}`);
   const label = await page.evaluate(() => document.querySelector('.label3d')?.textContent ?? '');
   assert(/recogniser: [a-z-]+ \d+% → [a-z-]+ \d+%/.test(label), `label: ${label}`);
+  await context.close();
+});
+
+await check('bandai18: its 18 actions, and the verdict from its own recogniser', async () => {
+  if (!B18.committed) return console.log('  (bandai18 is not committed: nothing to open)');
+  const meta = JSON.parse(readFileSync(join(MODELS, 'bandai18', 'recognizer', 'recognizer.json'), 'utf8'));
+  assert(meta.classes.length === 18, `bandai18's recogniser knows ${meta.classes.length} actions`);
+  const { context, page, requests } = await open('?model=bandai18#a=bow&n=1&seed=3');
+  await settled(page);
+  const actions = await page.$$eval('[data-control="action"] option', (os) => os.map((o) => o.value));
+  assert(actions.length === 18 && actions.includes('bow'), `bandai18's actions: ${actions.join()}`);
+  await newMotion(page, () => page.$eval('[data-control="verdict"]', (el) => el.click()));
+  const v = await page.evaluate(() => window.__studio.verdict);
+  assert(v && v.length === 1 && meta.classes.includes(v[0][0].action), `verdict: ${JSON.stringify(v)}`);
+  const asked = modelRequests(requests);
+  assert(asked.includes('/models/bandai18/recognizer/recognizer.onnx') && !asked.includes('/models/recognizer/recognizer.onnx'),
+    `the verdict did not use bandai18's own recogniser: ${asked.filter((p) => p.includes('recogn')).join(', ')}`);
+  console.log(`  (bandai18's bow read as ${v[0][0].action} ${(v[0][0].confidence * 100).toFixed(0)}%)`);
   await context.close();
 });
 
