@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rebuilds every artifact of the project from the raw motion capture, in order (about 4 hours on
+# Rebuilds every artifact of the project from the raw motion capture, in order (about 6 hours on
 # a 2-core CPU; each step can also be run alone, see the README).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,3 +27,4 @@ step $py -m umcvae.sample --sequence walk:60,wave-right-hand:60,run:40 --n 2 --o
 step $py -m umcvae.evaluate.sequences --readme docs/results.md     # docs/sequences.md and the results table
 step $py -m umcvae.evaluate.long_clips --json docs/long_clips.json --figure docs/long_clips.png --readme docs/results.md  # 300-frame clips, window by window
 step $py -m umcvae.bench
+step bash scripts/rebuild-bandai18.sh                             # the second model, bandai18

@@ -21,6 +21,10 @@ ACTIONS = {
     "wave-right-hand": ("waves", "waves"),
     "raise-up-both-hands": ("raise-ups", "raise-ups"), "raise-up-left-hand": ("raise-ups", "raise-ups"),
     "raise-up-right-hand": ("raise-ups", "raise-ups"),
+    # bandai18's walks and dash: legs like the walk and the run (its bow, bye, byebye and guide are
+    # gestures of no kind listed here, scored on the wrists)
+    "dash": ("locomotion", "walk, run"), "walk-back": ("locomotion", "walk, run"),
+    "walk-left": ("locomotion", "walk, run"), "walk-right": ("locomotion", "walk, run"),
 }
 
 # the diagnostic ladder's probes (umcvae.diagnose): one action of the legs and one of the hands
