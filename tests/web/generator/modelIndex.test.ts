@@ -21,7 +21,8 @@ describe('validateIndex', () => {
     expect(index.default).toBe('bandai10');
     expect(index.models.map((m) => m.id)).toEqual(['bandai10', 'bandai18', 'umcvae_equal_budget', 'shipped_equal_budget', 'wo_in', 'wo_film', 'wo_lr']);
     expect(index.models[0]).toMatchObject({ folder: '', committed: true, built: true });
-    expect(index.models.slice(1).every((m) => !m.committed && m.build.startsWith('python -m umcvae.export'))).toBe(true);
+    expect(index.models[1]).toMatchObject({ id: 'bandai18', folder: 'bandai18', committed: true, built: true });
+    expect(index.models.slice(2).every((m) => !m.committed && m.build.startsWith('python -m umcvae.export'))).toBe(true);
   });
 
   const breakers: [string, (o: Record<string, any>) => void, RegExp][] = [
