@@ -2,7 +2,7 @@
 # The second shipped model, bandai18 (public/models/bandai18/, docs/results_bandai18.md), from
 # data/bandai18.npz (python -m umcvae.data.prepare): train (95 min on one thread of a 2-core CPU),
 # bank, export, its own recognizer (evaluation and the page's verdict), evaluate, export again
-# (embeds the metrics), the per-action table. About two hours.
+# (embeds the metrics), the per-action table, its real clips for the page. About two hours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 py=.venv/bin/python
@@ -18,3 +18,4 @@ step $py -m umcvae.evaluate --data data/bandai18.npz --models $out --recognizer 
 step $py -m umcvae.export --checkpoint $ck --bank $bank --out $out
 step $py -m umcvae.evaluate.export_recognizer --recognizer $rec --data data/bandai18.npz --out $out/recognizer
 step $py -m umcvae.evaluate.per_action --metrics $out/metrics.json --readme docs/results_bandai18.md
+step $py -m umcvae.data.real_clips --data data/bandai18.npz --out $out/real_clips

@@ -253,7 +253,7 @@ async function start(): Promise<void> {
     fail: (err) => failWith(err, 'unexpected'),
     ...(compared ? { compare: compared } : {}),
     real: (s) => {
-      realSet ??= loadRealClips(MODELS_URL, manifest).catch((err: unknown) => {
+      realSet ??= loadRealClips(MODELS_URL, manifest, chosen.entry?.folder ?? '').catch((err: unknown) => {
         realSet = null; // the next change tries again
         throw err;
       });

@@ -150,7 +150,7 @@ await check('the verdict of a sequence is one per segment', async () => {
   await context.close();
 });
 
-await check('bandai18: its 18 actions, and the verdict from its own recogniser', async () => {
+await check('bandai18: its 18 actions, the verdict from its own recogniser, its own real clips', async () => {
   if (!B18.committed) return console.log('  (bandai18 is not committed: nothing to open)');
   const meta = JSON.parse(readFileSync(join(MODELS, 'bandai18', 'recognizer', 'recognizer.json'), 'utf8'));
   assert(meta.classes.length === 18, `bandai18's recogniser knows ${meta.classes.length} actions`);
@@ -165,6 +165,11 @@ await check('bandai18: its 18 actions, and the verdict from its own recogniser',
   assert(asked.includes('/models/bandai18/recognizer/recognizer.onnx') && !asked.includes('/models/recognizer/recognizer.onnx'),
     `the verdict did not use bandai18's own recogniser: ${asked.filter((p) => p.includes('recogn')).join(', ')}`);
   console.log(`  (bandai18's bow read as ${v[0][0].action} ${(v[0][0].confidence * 100).toFixed(0)}%)`);
+  // its own real clips: a real bow (an action the shipped set does not have)
+  await newMotion(page, () => page.selectOption('[data-control="source"]', 'real'));
+  const label = await page.evaluate(() => document.querySelector('.label3d')?.textContent ?? '');
+  assert(label.includes('Real') && /bow/i.test(label), `bandai18's real bow: ${label}`);
+  assert(modelRequests(requests).includes('/models/bandai18/real_clips/clips.bin'), 'bandai18 did not use its own real clips');
   await context.close();
 });
 

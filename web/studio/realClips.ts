@@ -81,13 +81,22 @@ export function validateRealClips(json: unknown, manifest: Manifest): RealClipMe
   return { fps: o.fps as number, channels: o.channels as number, license: o.license, credit: o.credit, split: String(o.split ?? ''), clips, bin: { bytes: bin.bytes as number, sha256: bin.sha256 as string } };
 }
 
-/** Downloads and checks the set under the models folder `modelsUrl` (size and sha256 of clips.bin too). */
-export async function loadRealClips(modelsUrl: string, manifest: Manifest): Promise<RealClipSet> {
-  const folder = `${modelFileUrl(REAL_CLIPS_FOLDER, modelsUrl)}/`;
-  const res = await fetch(new URL(META, folder).href).catch((err: unknown) => {
-    throw GenerationError.wrap(err, 'real-clips-invalid', `${REAL_CLIPS_FOLDER}/${META} could not be downloaded`);
+/**
+ * Downloads and checks the set of the shown model (size and sha256 of clips.bin too): its own
+ * folder's (`models/FOLDER/real_clips/`, a model of other actions), else the models folder's.
+ */
+export async function loadRealClips(modelsUrl: string, manifest: Manifest, modelFolder = ''): Promise<RealClipSet> {
+  let res: Response | null = null;
+  let where = REAL_CLIPS_FOLDER;
+  if (modelFolder) {
+    const own = await fetch(new URL(`${modelFolder}/${REAL_CLIPS_FOLDER}/${META}`, modelsUrl).href).catch(() => null);
+    if (own?.ok) [res, where] = [own, `${modelFolder}/${REAL_CLIPS_FOLDER}`];
+  }
+  const folder = `${modelFileUrl(where, modelsUrl)}/`;
+  res ??= await fetch(new URL(META, folder).href).catch((err: unknown) => {
+    throw GenerationError.wrap(err, 'real-clips-invalid', `${where}/${META} could not be downloaded`);
   });
-  if (!res.ok) throw new GenerationError('real-clips-invalid', `${REAL_CLIPS_FOLDER}/${META}: the server answered ${res.status}; build it with \`python -m umcvae.data.real_clips\``);
+  if (!res.ok) throw new GenerationError('real-clips-invalid', `${where}/${META}: the server answered ${res.status}; build it with \`python -m umcvae.data.real_clips\``);
   let json: unknown;
   try {
     json = await res.json();
@@ -95,7 +104,7 @@ export async function loadRealClips(modelsUrl: string, manifest: Manifest): Prom
     fail('is not valid JSON');
   }
   const meta = validateRealClips(json, manifest);
-  const bytes = await downloadFile(new URL(BIN, folder).href, `${REAL_CLIPS_FOLDER}/${BIN}`, meta.bin);
+  const bytes = await downloadFile(new URL(BIN, folder).href, `${where}/${BIN}`, meta.bin);
   return { ...meta, poses: decodeFloat16(bytes, bytes.byteLength / 2) };
 }
 

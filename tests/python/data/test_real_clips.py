@@ -12,6 +12,9 @@ from umcvae.skeleton import POSE_CHANNELS, TRANSLATION_SLICE
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 COMMITTED = os.path.join(REPO, "public", "models", "real_clips")
 DATA = os.path.join(REPO, "data", "bandai10.npz")
+# bandai18's own set, in its model folder (the page prefers a model's own)
+COMMITTED_18 = os.path.join(REPO, "public", "models", "bandai18", "real_clips")
+DATA_18 = os.path.join(REPO, "data", "bandai18.npz")
 
 
 def test_the_window_is_the_middle_with_the_path_from_its_first_frame():
@@ -24,10 +27,11 @@ def test_the_window_is_the_middle_with_the_path_from_its_first_frame():
     assert start == 0 and len(short) == 30
 
 
-def test_the_committed_clips_match_their_index():
-    with open(os.path.join(COMMITTED, "clips.json")) as f:
+@pytest.mark.parametrize("committed", [COMMITTED, COMMITTED_18])
+def test_the_committed_clips_match_their_index(committed):
+    with open(os.path.join(committed, "clips.json")) as f:
         index = json.load(f)
-    path = os.path.join(COMMITTED, "clips.bin")
+    path = os.path.join(committed, "clips.bin")
     assert index["license"] == "CC BY-NC 4.0" and "Bandai Namco" in index["credit"]
     assert index["files"]["clips.bin"] == {"bytes": os.path.getsize(path), "sha256": sha256_file(path)}
     frames = sum(c["frames"] for c in index["clips"])
@@ -37,11 +41,13 @@ def test_the_committed_clips_match_their_index():
     assert len(pairs) == len(index["clips"])  # one per action and style
 
 
-@pytest.mark.skipif(not os.path.exists(DATA), reason="data/bandai10.npz is not prepared here")
-def test_the_command_remakes_the_committed_bytes(tmp_path):
-    write_real_clips(DATA, str(tmp_path))
+@pytest.mark.parametrize("data, committed", [(DATA, COMMITTED), (DATA_18, COMMITTED_18)])
+def test_the_command_remakes_the_committed_bytes(tmp_path, data, committed):
+    if not os.path.exists(data):
+        pytest.skip(f"{data} is not prepared here")
+    write_real_clips(data, str(tmp_path))
     for name in ("clips.bin", "clips.json"):
-        assert open(tmp_path / name, "rb").read() == open(os.path.join(COMMITTED, name), "rb").read(), name
+        assert open(tmp_path / name, "rb").read() == open(os.path.join(committed, name), "rb").read(), name
 
 
 def test_bad_arguments_are_refused(capsys):
