@@ -55,3 +55,18 @@ export function modelFileUrl(file: string, baseUrl: string): string {
   if (url.origin !== base.origin || !url.pathname.startsWith(folder) || url.search || url.hash) refuse(`resolves to ${url.href}`);
   return url.href;
 }
+
+/**
+ * The folder of a shared asset (the recogniser, the real clips) for the shown model: the one in the
+ * model's own folder (`FOLDER/asset/`, a model of other actions) when its `file` is there, else the
+ * models folder's. -> its name for messages, its URL, and `file`'s response where already fetched.
+ */
+export async function modelAssetFolder(modelsUrl: string, modelFolder: string, asset: string, file: string): Promise<{ where: string; url: string; first: Response | null }> {
+  if (modelFolder) {
+    const where = `${modelFolder}/${asset}`;
+    const url = `${modelFileUrl(where, modelsUrl)}/`;
+    const own = await fetch(new URL(file, url).href).catch(() => null);
+    if (own?.ok) return { where, url, first: own };
+  }
+  return { where: asset, url: `${modelFileUrl(asset, modelsUrl)}/`, first: null };
+}

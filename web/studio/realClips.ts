@@ -14,7 +14,7 @@ import { downloadFile } from '../generator/download';
 import { GenerationError } from '../generator/errors';
 import { decodeFloat16 } from '../generator/float16';
 import type { Manifest } from '../generator/manifest';
-import { modelFileUrl } from '../generator/modelUrl';
+import { modelAssetFolder } from '../generator/modelUrl';
 import type { SampleInfo } from '../generator/request';
 import { REVIEW_SAMPLES } from '../ui/requests';
 import type { StudioState } from '../ui/urlState';
@@ -86,14 +86,8 @@ export function validateRealClips(json: unknown, manifest: Manifest): RealClipMe
  * folder's (`models/FOLDER/real_clips/`, a model of other actions), else the models folder's.
  */
 export async function loadRealClips(modelsUrl: string, manifest: Manifest, modelFolder = ''): Promise<RealClipSet> {
-  let res: Response | null = null;
-  let where = REAL_CLIPS_FOLDER;
-  if (modelFolder) {
-    const own = await fetch(new URL(`${modelFolder}/${REAL_CLIPS_FOLDER}/${META}`, modelsUrl).href).catch(() => null);
-    if (own?.ok) [res, where] = [own, `${modelFolder}/${REAL_CLIPS_FOLDER}`];
-  }
-  const folder = `${modelFileUrl(where, modelsUrl)}/`;
-  res ??= await fetch(new URL(META, folder).href).catch((err: unknown) => {
+  const { where, url: folder, first } = await modelAssetFolder(modelsUrl, modelFolder, REAL_CLIPS_FOLDER, META);
+  const res = first ?? await fetch(new URL(META, folder).href).catch((err: unknown) => {
     throw GenerationError.wrap(err, 'real-clips-invalid', `${where}/${META} could not be downloaded`);
   });
   if (!res.ok) throw new GenerationError('real-clips-invalid', `${where}/${META}: the server answered ${res.status}; build it with \`python -m umcvae.data.real_clips\``);

@@ -10,7 +10,7 @@ import type { GeneratedMotions } from '../generator/client';
 import { downloadFile } from '../generator/download';
 import { GenerationError } from '../generator/errors';
 import { decodeFloat16 } from '../generator/float16';
-import { modelFileUrl } from '../generator/modelUrl';
+import { modelAssetFolder } from '../generator/modelUrl';
 import type { FromVerdictWorker, ToVerdictWorker } from './verdictWorker';
 
 export const RECOGNIZER_SCHEMA = 'umcvae-recognizer/1';
@@ -137,20 +137,14 @@ export class Recognizer {
    * name actions the model does not have).
    */
   static async load(modelsUrl: string, modelFolder = '', actions?: readonly string[]): Promise<Recognizer> {
-    let res: Response | null = null;
-    let where = RECOGNIZER_FOLDER;
-    if (modelFolder) {
-      const own = await fetch(new URL(`${modelFolder}/${RECOGNIZER_FOLDER}/recognizer.json`, modelsUrl).href).catch(() => null);
-      if (own?.ok) [res, where] = [own, `${modelFolder}/${RECOGNIZER_FOLDER}`];
-    }
-    const folder = `${modelFileUrl(where, modelsUrl)}/`;
-    res ??= await fetch(new URL('recognizer.json', folder).href);
+    const { where, url: folder, first } = await modelAssetFolder(modelsUrl, modelFolder, RECOGNIZER_FOLDER, 'recognizer.json');
+    const res = first ?? (await fetch(new URL('recognizer.json', folder).href));
     if (!res.ok) throw new GenerationError('recognizer-invalid', `${where}/recognizer.json: the server answered ${res.status}; build it with \`python -m umcvae.evaluate.export_recognizer\``);
     const meta = validateRecognizerMeta(await res.json().catch(() => fail('is not valid JSON')));
     if (actions) checkRecognizerActions(meta, actions, where, modelFolder);
     const [model, table] = await Promise.all([
-      downloadFile(new URL('recognizer.onnx', folder).href, `${RECOGNIZER_FOLDER}/recognizer.onnx`, meta.files.onnx),
-      downloadFile(new URL('windows.bin', folder).href, `${RECOGNIZER_FOLDER}/windows.bin`, meta.files.windows),
+      downloadFile(new URL('recognizer.onnx', folder).href, `${where}/recognizer.onnx`, meta.files.onnx),
+      downloadFile(new URL('windows.bin', folder).href, `${where}/windows.bin`, meta.files.windows),
     ]);
     const worker = new Worker(new URL('./verdictWorker.ts', import.meta.url), { type: 'module', name: 'umcvae-recognizer' });
     await new Promise<void>((resolve, reject) => {
