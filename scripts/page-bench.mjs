@@ -17,7 +17,7 @@ import { chromium } from 'playwright-core';
 import { execFileSync, spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { generationRows, percentile, threadEvents, unionMs } from './page-bench/trace.mjs';
 import { dragTable, latencyTable, startupTable } from './page-bench/report.mjs';
 import { hasTeach, TEACH_DRAGS } from './page-bench/teachDrags.mjs';
@@ -295,6 +295,7 @@ function writeReport(roundsDone) {
     '',
   ].join('\n');
   writeFileSync(join(OUT, 'result.json'), JSON.stringify({ sites: sites.map(({ cwd, server, ...s }) => s), load: [load0, load1] }, null, 1));
+  mkdirSync(dirname(REPORT), { recursive: true });
   writeFileSync(REPORT, `${REPORT_HEADER}${md}\n`);
   return md;
 }

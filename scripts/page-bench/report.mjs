@@ -49,6 +49,8 @@ const STARTUP = [
   ['modelDownload', 'model files downloaded (worker, span)'],
   ['modelSession', 'onnxruntime session created (span)'],
   ['model', 'model ready'],
+  ['view', 'stage and controls built'],
+  ['firstMotion', 'first motion back from the worker'],
   ['firstFrame', '**first animated frame**'],
   ['kbDownloaded', 'kB downloaded (response bodies)'],
   ['requests', 'requests (of which 304 Not Modified)'],

@@ -26,6 +26,9 @@ let manifest: Manifest | null = null;
 let bank: FilmBank | null = null;
 let decoder: Decoder | null = null;
 let loading: Promise<void> | null = null;
+// Requests are decoded one after another (one session; its threads share each run).
+let queue: Promise<void> = Promise.resolve();
+const WARM_UP_FRAMES = 8;
 
 function post(msg: FromWorker, transfer: Transferable[] = []): void {
   scope.postMessage(msg, transfer);
@@ -71,6 +74,15 @@ async function load(m: Manifest, baseUrl: string, threads: number | null | undef
   const runtime = { backend: 'wasm', threads: ort.env.wasm.numThreads ?? 1, isolated } as const;
   const timings = { downloadMs: Math.max(downloaded, sessionStart) - started, sessionMs: created - sessionStart };
   post({ type: 'ready', timings, runtime });
+  // The session's first run is several times slower than the next ones (the runtime's first
+  // allocations and thread start-up): one tiny run now, while the page builds its stage, keeps
+  // that out of the first motion the visitor waits for.
+  queue = queue.then(() => warmUp(d, m.decoder.latent_dim));
+}
+
+async function warmUp(d: Decoder, latent: number): Promise<void> {
+  const zeros = new Float32Array(latent);
+  await d.run({ batch: 1, length: WARM_UP_FRAMES, z: zeros, gamma: new Float32Array(latent).fill(1), beta: zeros, samples: [] }).catch(() => undefined);
 }
 
 /** One decoder run of given inputs, answered like a generate request with no samples. */
@@ -90,8 +102,6 @@ function errorJSON(err: unknown, fallback: 'inference-failed' | 'worker-crashed'
   return GenerationError.wrap(err, fallback, 'unexpected failure in the generator').toJSON();
 }
 
-// Requests are decoded one after another (one session; its threads share each run).
-let queue: Promise<void> = Promise.resolve();
 
 scope.onmessage = (ev: MessageEvent<ToWorker>) => {
   const msg = ev.data;

@@ -116,6 +116,7 @@ export class Generations {
       this.hold.requested(id, timing.posted, size);
       const [results, resultsB] = await Promise.all([Promise.all(pending), Promise.all(pendingB)]).finally(() => this.hold.answered(id));
       timing.received = performance.now();
+      hook.timings.firstMotion ??= timing.received;
       this.hold.worked(results.reduce((s, r) => s + r.decodeMs, 0), size);
       if (id < this.shownSeq) return; // a newer result is already on screen
       // the one place the page turns the decoder's output into the motion it draws and downloads
