@@ -70,9 +70,13 @@ function feeds(B, T, row = () => 1) {
   };
 }
 
-/** Median, min and p90 of `reps` timed calls of `fn` after 3 warm-up calls. */
+/**
+ * Median, min and p90 of `reps` timed calls of `fn` after a warm-up of 3 calls and at least 1 s
+ * (the runtime's wasm starts on V8's baseline code; the optimised code arrives in the background).
+ */
 async function time(fn) {
-  for (let i = 0; i < 3; i++) await fn(); // warm-up
+  const warm = performance.now();
+  for (let i = 0; i < 3 || performance.now() - warm < 1000; i++) await fn();
   const times = [];
   for (let i = 0; i < reps; i++) {
     const s = performance.now();

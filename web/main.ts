@@ -133,20 +133,13 @@ async function start(): Promise<void> {
           (err: unknown) => ({ compareNotice: [`Compare: ${err instanceof Error ? err.message : String(err)}; showing one model.`] }),
         );
 
-  // Tests read pixels back; they set this flag with an init script before the page loads.
-  // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
-  // __studioTestQuality (a QUALITY_LEVELS index) forces that render quality: downloads must not depend on it.
-  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean; __studioTestQuality?: number };
-  const testing = flags.__studioTest === true;
-  // The stage is built as soon as the body is in, and its shaders compile (off the main thread
-  // where the browser can) while the worker still creates its session: compiling them at the
-  // first frame held the first motion back by most of a second (bench:page, SwiftShader).
+  // The view is built once the model is ready: building it (the WebGL context, the stage) while
+  // the worker loads competes with it for the CPU and made the first frame later (bench:page).
   let generator: MotionGenerator;
   let template: BodyTemplate;
-  let viewer: Viewer;
   try {
     const bodyFile = body.file;
-    [generator, [template, viewer]] = await Promise.all([
+    [generator, template] = await Promise.all([
       MotionGenerator.load({ manifest, baseUrl: base, onProgress, threads: testThreads }).then((g) => {
         hook.timings.model = performance.now();
         hook.timings.modelDownload = g.timings.downloadMs;
@@ -155,13 +148,9 @@ async function start(): Promise<void> {
       }),
       downloadFile(modelFileUrl(bodyFile, chosen.bodyBaseUrl), bodyFile, chosen.bodyChecked ? body.info : null, onProgress)
         .then((bytes) => BodyTemplate.parse(bytes, manifest.skeleton.joints, manifest.skeleton.parents))
-        .then((t): [BodyTemplate, Viewer] => {
+        .then((t) => {
           hook.timings.body = performance.now();
-          // Tests also keep the resolution fixed (their pixels and screenshots are compared).
-          const v = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true, adaptiveResolution: false } : {});
-          v.setTemplate(t);
-          void v.prewarm();
-          return [t, v];
+          return t;
         }),
     ]);
   } catch (err) {
@@ -189,6 +178,14 @@ async function start(): Promise<void> {
   const store = new StateStore(parsed.state);
 
   // --- view and controls ------------------------------------------------------------------
+  // Tests read pixels back; they set this flag with an init script before the page loads.
+  // __studioTestFast also drops MSAA: SwiftShader renders on the CPU the tests share.
+  // __studioTestQuality (a QUALITY_LEVELS index) forces that render quality: downloads must not depend on it.
+  const flags = window as unknown as { __studioTest?: boolean; __studioTestFast?: boolean; __studioTestQuality?: number };
+  const testing = flags.__studioTest === true;
+  // Tests also keep the resolution fixed (their pixels and screenshots are compared).
+  const viewer = new Viewer(viewport, testing ? { preserveDrawingBuffer: true, maxPixelRatio: 1, shadowMapSize: 1024, antialias: flags.__studioTestFast !== true, adaptiveResolution: false } : {});
+  viewer.setTemplate(template);
   const forced = testing && flags.__studioTestQuality !== undefined ? QUALITY_LEVELS[flags.__studioTestQuality] : undefined;
   if (forced) viewer.applyQuality(forced);
   const dice = () => store.set({ seed: randomSeed() });
@@ -351,9 +348,7 @@ async function start(): Promise<void> {
   let lastDrawn = NaN;
   let loadingHidden = false;
   const frame = (now: number) => {
-    // nothing to draw before the first motion (the loading screen covers the stage): an empty
-    // frame would only hold the worker's answer back while the GPU draws it
-    if (generations.holdFrame(now) || viewer.sampleCount === 0) {
+    if (generations.holdFrame(now)) {
       lastDrawn = NaN; // the next interval includes the hold: not a frame time
       requestAnimationFrame(frame);
       return;

@@ -68,32 +68,6 @@ export class Viewer {
   }
 
   /**
-   * Readies the GPU for the first motion while the page still loads (behind its loading screen):
-   * the stage's and a performer's shaders compile (compileAsync: off the main thread where the
-   * browser has KHR_parallel_shader_compile), then one frame with the performer in its rest pose
-   * is drawn, which is when a renderer builds its draw pipelines (SwiftShader took most of a
-   * second for each of the first two frames). The performer waits among the spares for the
-   * first sample.
-   */
-  async prewarm(): Promise<void> {
-    const template = this.template;
-    if (!template || this.performers.length > 0) return;
-    const p = this.spare.pop() ?? new Performer(template, new Color(SAMPLE_COLORS[0]));
-    this.stage.content.add(p.group);
-    try {
-      await this.stage.renderer.compileAsync(this.stage.scene, this.stage.camera);
-      if (this.performers.length === 0) this.stage.render();
-    } catch {
-      // the first frame compiles what is missing
-    } finally {
-      if (!this.performers.includes(p)) {
-        p.detach();
-        this.spare.push(p);
-      }
-    }
-  }
-
-  /**
    * Shows these samples (replacing the previous ones) on the shared clock. Re-frames the camera
    * when the number of samples or the layout mode changed, not on every regeneration, so a
    * visitor's orbit survives slider drags.
