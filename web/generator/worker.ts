@@ -74,9 +74,9 @@ async function load(m: Manifest, baseUrl: string, threads: number | null | undef
   const runtime = { backend: 'wasm', threads: ort.env.wasm.numThreads ?? 1, isolated } as const;
   const timings = { downloadMs: Math.max(downloaded, sessionStart) - started, sessionMs: created - sessionStart };
   post({ type: 'ready', timings, runtime });
-  // The session's first run is several times slower than the next ones (the runtime's first
-  // allocations and thread start-up): one tiny run now, while the page builds its stage, keeps
-  // that out of the first motion the visitor waits for.
+  // The session's first run is several times slower than the next ones (in Node, 1 x 60 frames:
+  // 707 ms, then 150-210 on a busy core): one tiny run now, while the page builds its stage,
+  // keeps that out of the first motion the visitor waits for (docs/results.md, "Start-up").
   queue = queue.then(() => warmUp(d, m.decoder.latent_dim));
 }
 
@@ -101,7 +101,6 @@ async function decodeInputs(id: number, inputs: DecoderInputs): Promise<void> {
 function errorJSON(err: unknown, fallback: 'inference-failed' | 'worker-crashed') {
   return GenerationError.wrap(err, fallback, 'unexpected failure in the generator').toJSON();
 }
-
 
 scope.onmessage = (ev: MessageEvent<ToWorker>) => {
   const msg = ev.data;
