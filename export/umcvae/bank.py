@@ -59,17 +59,22 @@ def cut_windows(clips: Clips, frames: int, stride: int) -> tuple[np.ndarray, np.
     return np.concatenate(idx).astype(np.int64), np.concatenate(start)
 
 
+def window_batches(clips: Clips, clip_idx: np.ndarray, starts: np.ndarray, frames: int, batch: int = 256):
+    """The windows (clip, start) in batches of canonical motion [b, frames, 147] and their actions [b];
+    a window past its clip's end repeats the last frame."""
+    for i in range(0, len(clip_idx), batch):
+        ci, st = clip_idx[i:i + batch], starts[i:i + batch]
+        t = np.minimum(st[:, None] + np.arange(frames)[None, :], clips.length[ci][:, None] - 1)
+        yield canonicalize(clips.frames[torch.from_numpy(clips.start[ci][:, None] + t)]), torch.from_numpy(clips.action[ci])
+
+
 @torch.no_grad()
 def film_parameters(model: UMCVAE, clips: Clips, clip_idx: np.ndarray, starts: np.ndarray,
                     batch: int = 256) -> np.ndarray:
     """AAWE + FiLM generator on each window -> [W, 2*D] float32 (gamma then beta)."""
-    frames = model.cfg.window_frames
     out = []
-    for i in range(0, len(clip_idx), batch):
-        ci, st = clip_idx[i:i + batch], starts[i:i + batch]
-        t = np.minimum(st[:, None] + np.arange(frames)[None, :], clips.length[ci][:, None] - 1)
-        motion = canonicalize(clips.frames[torch.from_numpy(clips.start[ci][:, None] + t)])
-        gamma, beta = model.modulation(motion, torch.from_numpy(clips.action[ci]))
+    for motion, action in window_batches(clips, clip_idx, starts, model.cfg.window_frames, batch):
+        gamma, beta = model.modulation(motion, action)
         out.append(torch.cat((gamma, beta), dim=1).numpy())
     return np.concatenate(out).astype(np.float32)
 

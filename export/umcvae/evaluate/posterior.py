@@ -17,11 +17,11 @@ import sys
 import numpy as np
 import torch
 
-from umcvae.bank import cut_windows
+from umcvae.bank import cut_windows, window_batches
 from umcvae.cli import command
 from umcvae.model import UMCVAE, model_from_checkpoint
 from umcvae.train_utils.data import load_clips
-from umcvae.train_utils.windows import Clips, canonicalize
+from umcvae.train_utils.windows import Clips
 
 
 @torch.no_grad()
@@ -29,11 +29,8 @@ def posterior_spread(model: UMCVAE, clips: Clips, stride: int = 16, batch: int =
     frames = model.cfg.window_frames
     clip_idx, starts = cut_windows(clips, frames, stride)
     mus, variances = [], []
-    for i in range(0, len(clip_idx), batch):
-        ci, st = clip_idx[i:i + batch], starts[i:i + batch]
-        t = np.minimum(st[:, None] + np.arange(frames)[None, :], clips.length[ci][:, None] - 1)
-        motion = canonicalize(clips.frames[torch.from_numpy(clips.start[ci][:, None] + t)])
-        mu, logvar = model.encode(motion, torch.from_numpy(clips.action[ci]))
+    for motion, action in window_batches(clips, clip_idx, starts, frames, batch):
+        mu, logvar = model.encode(motion, action)
         mus.append(mu.double().numpy())
         variances.append(logvar.double().exp().numpy())
     mu, var = np.concatenate(mus), np.concatenate(variances)
