@@ -62,4 +62,6 @@ if (one && two) {
   const w = two.results.find((r) => r.B === 8 && r.T === 60)?.median_ms;
   if (ref && w) console.log(`8 x 60 at two threads / torch eager: ${(w / ref.torch_ms).toFixed(2)}x (target <= 1.0: ${w <= ref.torch_ms ? 'met' : 'not met'})`);
 }
+// the cold start before those medians: the session, the page's 8-frame warm-up run, three 1 x 60 runs, and how long the runtime's optimised code took to arrive
+console.log(`\nCold start (ms): ${runs.map((r) => `${label(r.threads)}: session ${f(r.cold?.session_ms)}, first run (1 x 8) ${f(r.cold?.first_run_ms)}, then 1 x 60 ${(r.cold?.next_runs_ms ?? []).map(f).join(', ')}, settled after ${f(r.cold?.settle_s)} s`).join('; ')}`);
 console.log(JSON.stringify({ bench: 'decoder-threads', cores, runs, reference, results: (one ?? runs[0]).results, sequence: (one ?? runs[0]).sequence }));

@@ -9,7 +9,7 @@
 // (python -m umcvae.bench) merges into its table:
 //   {"bench":"decoder","runtime":"onnxruntime-web","backend":"wasm","threads":N,"node":"v20...",
 //    "ort_version":"1.30.0","model":"public/models/decoder.onnx","model_sha256":"...",
-//    "session_ms":..,"results":[{"B":1,"T":60,"median_ms":..,"min_ms":..,"p90_ms":..,"reps":..},...],
+//    "session_ms":..,"cold":{"session_ms":..,"first_run_ms":..,"next_runs_ms":[..],"settle_s":..},"results":[{"B":1,"T":60,"median_ms":..,"min_ms":..,"p90_ms":..,"reps":..},...],
 //    "sequence":{"B":1,"T":600,"segments":3,"mode":"schedule","runs":1,"median_ms":..,...,"goal_ms":200}}
 import { createHash } from 'node:crypto';
 import { readFileSync, existsSync } from 'node:fs';
@@ -88,6 +88,45 @@ async function time(fn) {
   return { median_ms: +q(0.5).toFixed(3), min_ms: +times[0].toFixed(3), p90_ms: +q(0.9).toFixed(3), reps };
 }
 
+// The cold start as the page meets it: the worker's 8-frame warm-up run, then three 1 x 60 runs,
+// before any other call (V8 runs the runtime's wasm on its baseline code first and compiles the
+// optimised code in the background, on the same cores: `node --liftoff-only` or `--no-liftoff`
+// runs this bench with one tier only).
+const cold = { session_ms: +sessionMs.toFixed(1), first_run_ms: 0, next_runs_ms: [] };
+{
+  let s = performance.now();
+  await session.run(feeds(1, 8));
+  cold.first_run_ms = +(performance.now() - s).toFixed(1);
+  const f = feeds(1, 60);
+  for (let i = 0; i < 3; i++) {
+    s = performance.now();
+    await session.run(f);
+    cold.next_runs_ms.push(+(performance.now() - s).toFixed(1));
+  }
+}
+console.error(`${label} cold: session ${cold.session_ms} ms, first run (1 x 8) ${cold.first_run_ms} ms, then 1 x 60 ${cold.next_runs_ms.join(', ')} ms`);
+
+// Settle: the optimised code takes seconds of background compiling (6-7 s on one busy core), and a
+// case timed before it is done measures the baseline code. Every case in turn until the 1 x 60 run's
+// median over the last five rounds is within 5% of the five before (at least 3 s, at most 30 s).
+const settleCases = [[1, 60], [8, 60], [1, 120], [8, 120]].map(([B, T]) => feeds(B, T));
+const settleStart = performance.now();
+const firstCase = [];
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+for (;;) {
+  for (const [i, f] of settleCases.entries()) {
+    const s = performance.now();
+    await session.run(f);
+    if (i === 0) firstCase.push(performance.now() - s);
+  }
+  const elapsed = performance.now() - settleStart;
+  const n = firstCase.length;
+  const steady = n >= 10 && Math.abs(median(firstCase.slice(n - 5)) / median(firstCase.slice(n - 10, n - 5)) - 1) <= 0.05;
+  if (elapsed > 30000 || (elapsed > 3000 && steady)) break;
+}
+cold.settle_s = +((performance.now() - settleStart) / 1000).toFixed(1);
+console.error(`${label} settled after ${cold.settle_s} s`);
+
 const results = [];
 for (const T of [60, 120]) {
   for (const B of [1, 8]) {
@@ -117,6 +156,7 @@ console.log(
     model: modelPath,
     model_sha256: createHash('sha256').update(bytes).digest('hex'),
     session_ms: +sessionMs.toFixed(1),
+    cold,
     results,
     sequence,
   }),
