@@ -80,10 +80,69 @@ def score(poses: np.ndarray, actions: np.ndarray, names, joints_fn, recognizer, 
         speed = root_speed(w)
         for i in np.unique(actions):
             ratios[names[i]]["root_speed"] = float(speed[actions == i].mean() / max(real["root_speed"][names[i]], 1e-9))
-        hit = logits.argmax(1) == actions
+        pred = logits.argmax(1)
+        hit = pred == actions
         out.append({"frames": [a, b], "accuracy": float(hit.mean()), "ratios": ratios,
-                    "accuracy_by_action": {names[i]: float(hit[actions == i].mean()) for i in np.unique(actions)}})
+                    "accuracy_by_action": {names[i]: float(hit[actions == i].mean()) for i in np.unique(actions)},
+                    "read_as": {names[i]: read_as(pred[actions == i], names) for i in np.unique(actions)}})
     return out
+
+
+def read_as(pred: np.ndarray, names) -> list:
+    """The label the recognizer gives a group of windows most often, and its share."""
+    counts = np.bincount(pred, minlength=len(names))
+    return [names[int(counts.argmax())], round(float(counts.max() / max(len(pred), 1)), 3)]
+
+
+def real_by_window(data: str, names, joints_fn, recognizer, frames: int) -> list[dict]:
+    """The real test clips on the generated clips' windows: per window and action, the recognizer's
+    accuracy over the clips long enough to hold that window, and how many there are. A real clip
+    ends where its action ends (a turn after its turn, a raise-up after the raise): what a window
+    past the real clips' lengths should be recognised as, the data does not say."""
+    import torch
+
+    from umcvae.evaluate.data import load_real
+    from umcvae.evaluate.recognizer import extract
+    from umcvae.train_utils.windows import canonicalize
+    real, _ = load_real(data)
+    out = []
+    for a, b in windows_of(frames):
+        clips = [c for c in real.test if int(real.clip_length[c]) >= b]
+        row = {"frames": [a, b], "by_action": {}}
+        if clips:
+            idx = np.stack([real.clip_start[c] + np.arange(a, b) for c in clips])
+            w = canonicalize(torch.from_numpy(np.ascontiguousarray(real.frames[idx]))).numpy()
+            logits, _ = extract(recognizer, joints_fn(w))
+            pred = logits.argmax(1)
+            labels = real.action[clips]
+            for i in np.unique(labels):
+                hit = pred[labels == i] == i
+                row["by_action"][names[i]] = {"accuracy": round(float(hit.mean()), 3), "clips": int(hit.size),
+                                              "read_as": read_as(pred[labels == i], names)}
+        out.append(row)
+    return out
+
+
+def action_table(result: dict) -> str:
+    """Markdown: per action and window, the generated clips' accuracy (and what they are read as
+    where they are not) beside the real test clips' that reach that window."""
+    names, windows = result["names"], result["windows"]
+    real = {tuple(r["frames"]): r["by_action"] for r in result.get("real_windows", [])}
+    lines = ["| action | " + " | ".join(f"{w['frames'][0]}-{w['frames'][1]}" for w in windows) + " |",
+             "|---" * (1 + len(windows)) + "|"]
+    for n in names:
+        cells = []
+        for w in windows:
+            acc = w["accuracy_by_action"][n]
+            label, share = w.get("read_as", {}).get(n, [n, acc])
+            cell = f"{100 * acc:.0f}%" + (f" ({label} {100 * share:.0f}%)" if label != n else "")
+            r = real.get(tuple(w["frames"]), {}).get(n)
+            cell += f"; real {100 * r['accuracy']:.0f}% of {r['clips']}" if r else "; real: none this long"
+            cells.append(cell)
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    lines += ["", "Per action: the generated clips' accuracy (in brackets what most are read as, where it is "
+              "another action), then the real test clips long enough to reach that window."]
+    return "\n".join(lines)
 
 
 def path_checks(poses: np.ndarray, actions: np.ndarray, names, real_steps: dict) -> dict:
@@ -122,6 +181,8 @@ def main_table(result: dict) -> str:
     for n in names:
         p = result["path"][n]
         lines.append(f"| {n} | {p['largest_step_cm']:.1f} | {p['over_real_p99']:.2f} | {p['least_heading_move_cm']:.1f} |")
+    if "real_windows" in result:
+        lines += ["", action_table(result)]
     p = result["protocol"]
     lines += ["", f"{p['n']} clips of {p['frames']} frames per action (seed {p['seed']}), the page's decoder and foot "
               f"lock; ratios to real test windows. `python -m umcvae.evaluate.long_clips`."]
@@ -242,6 +303,7 @@ def main(argv=None) -> int:
               "names": names, "train_frames_max": gen.manifest["decoder"].get("train_lengths", [WINDOW, WINDOW])[1],
               "windows": score(poses, actions, names, joints_fn, recognizer, real),
               "path": path_checks(poses, actions, names, real_root_steps(a.data)),
+              "real_windows": real_by_window(a.data, names, joints_fn, recognizer, a.frames),
               "real_root_speed": real["root_speed"]}
     return write_outputs(result, a.json, a.figure, a.readme)
 

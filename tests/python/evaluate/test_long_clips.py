@@ -84,3 +84,29 @@ def test_held_frames_is_the_end_of_the_windows_that_keep_the_first_ones_accuracy
     assert held_frames(result([0.99, 0.42, 0.38, 0.40, 0.42]), "abc") == 64
     assert held_frames(result([0.99, 0.99, 0.99, 0.99, 0.99]), "another decoder") is None
     assert held_frames({"protocol": {"decoder_sha256": "abc"}, "windows": []}, "abc") is None
+
+
+def test_read_as_is_the_most_given_label_and_its_share():
+    from umcvae.evaluate.long_clips import read_as
+    assert read_as(np.array([1, 1, 0, 1]), ["walk", "run"]) == ["run", 0.75]
+    assert read_as(np.array([0]), ["walk", "run"]) == ["walk", 1.0]
+
+
+def test_the_action_table_sets_each_window_beside_the_real_clips_that_reach_it():
+    from umcvae.evaluate.long_clips import action_table
+    names = ["walk", "walk-turn-left"]
+    windows = [{"frames": [0, 64], "accuracy_by_action": {"walk": 1.0, "walk-turn-left": 0.9},
+                "read_as": {"walk": ["walk", 1.0], "walk-turn-left": ["walk-turn-left", 0.9]}},
+               {"frames": [64, 128], "accuracy_by_action": {"walk": 0.96, "walk-turn-left": 0.0},
+                "read_as": {"walk": ["walk", 0.96], "walk-turn-left": ["walk", 0.83]}}]
+    real = [{"frames": [0, 64], "by_action": {"walk": {"accuracy": 1.0, "clips": 35, "read_as": ["walk", 1.0]},
+                                               "walk-turn-left": {"accuracy": 0.94, "clips": 47, "read_as": ["walk-turn-left", 0.94]}}},
+            {"frames": [64, 128], "by_action": {"walk": {"accuracy": 1.0, "clips": 34, "read_as": ["walk", 1.0]}}}]
+    lines = action_table({"names": names, "windows": windows, "real_windows": real}).splitlines()
+    assert lines[0] == "| action | 0-64 | 64-128 |"
+    assert lines[2] == "| walk | 100%; real 100% of 35 | 96%; real 100% of 34 |"
+    assert lines[3] == "| walk-turn-left | 90%; real 94% of 47 | 0% (walk 83%); real: none this long |"
+    # main_table carries it when the result has the real windows
+    full = result_of(names, [dict(w, accuracy=0.5, ratios={n: {"ankles": 1.0, "steps_per_s": 1.0, "root_speed": 1.0} for n in names})
+                             for w in windows])
+    assert "| walk-turn-left | 90%" in main_table(dict(full, real_windows=real))
