@@ -82,10 +82,20 @@ def score(poses: np.ndarray, actions: np.ndarray, names, joints_fn, recognizer, 
             ratios[names[i]]["root_speed"] = float(speed[actions == i].mean() / max(real["root_speed"][names[i]], 1e-9))
         pred = logits.argmax(1)
         hit = pred == actions
+        turned = heading(poses[:, :b])[:, -1]
         out.append({"frames": [a, b], "accuracy": float(hit.mean()), "ratios": ratios,
                     "accuracy_by_action": {names[i]: float(hit[actions == i].mean()) for i in np.unique(actions)},
-                    "read_as": {names[i]: read_as(pred[actions == i], names) for i in np.unique(actions)}})
+                    "read_as": {names[i]: read_as(pred[actions == i], names) for i in np.unique(actions)},
+                    "heading_deg": {names[i]: round(float(np.median(turned[actions == i])), 1) for i in np.unique(actions)}})
     return out
+
+
+def heading(poses: np.ndarray) -> np.ndarray:
+    """[N, T, 147] -> [N, T]: the root's heading (degrees about the vertical, unwrapped) from frame 0."""
+    from umcvae.body.rotation import rot6d_to_matrix_np
+    forward = rot6d_to_matrix_np(poses[..., :6])[..., :, 2]
+    yaw = np.degrees(np.unwrap(np.arctan2(forward[..., 0], forward[..., 2]), axis=-1))
+    return yaw - yaw[:, :1]
 
 
 def read_as(pred: np.ndarray, names) -> list:
@@ -140,8 +150,14 @@ def action_table(result: dict) -> str:
             cell += f"; real {100 * r['accuracy']:.0f}% of {r['clips']}" if r else "; real: none this long"
             cells.append(cell)
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    turns = [n for n in names if "turn" in n and all("heading_deg" in w for w in windows)]
+    if turns:
+        lines += ["", "| heading at the window's end (degrees from frame 0, median) | "
+                  + " | ".join(str(w["frames"][1]) for w in windows) + " |", "|---" * (1 + len(windows)) + "|"]
+        lines += [f"| {n} | " + " | ".join(f"{w['heading_deg'][n]:.0f}" for w in windows) + " |" for n in turns]
     lines += ["", "Per action: the generated clips' accuracy (in brackets what most are read as, where it is "
-              "another action), then the real test clips long enough to reach that window."]
+              "another action), then the real test clips long enough to reach that window; the turns' "
+              "heading (a real turn turns about 90 degrees over its clip)."]
     return "\n".join(lines)
 
 

@@ -110,3 +110,13 @@ def test_the_action_table_sets_each_window_beside_the_real_clips_that_reach_it()
     full = result_of(names, [dict(w, accuracy=0.5, ratios={n: {"ankles": 1.0, "steps_per_s": 1.0, "root_speed": 1.0} for n in names})
                              for w in windows])
     assert "| walk-turn-left | 90%" in main_table(dict(full, real_windows=real))
+
+
+def test_heading_follows_the_root_about_the_vertical_from_frame_0():
+    from umcvae.evaluate.long_clips import heading
+    pose = walker(5, 0.05)[None].repeat(1, 0)
+    angles = np.radians([0, 30, 90, 170, 200])  # past 180: unwrapped, not folded back
+    c, s = np.cos(angles), np.sin(angles)
+    # rot6d holds the rotation matrix's first two columns: Ry's are (c, 0, -s) and (0, 1, 0)
+    pose[0, :, 0:6] = np.stack([c, 0 * c, -s, 0 * c, 1 + 0 * c, 0 * c], axis=1)
+    assert np.allclose(heading(pose)[0], [0, 30, 90, 170, 200], atol=1e-4)
