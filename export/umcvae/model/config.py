@@ -10,7 +10,7 @@ from umcvae.skeleton import NUM_JOINTS, POSE_CHANNELS
 MODULATIONS = ("film", "bias")
 AAGE_READOUTS = ("first_step", "all_steps")
 DECODER_INPUTS = ("linear", "mlp")
-DECODER_ROOTS = ("position", "velocity")
+DECODER_ROOTS = ("position", "velocity", "heading")
 
 
 @dataclass
@@ -87,6 +87,10 @@ class ModelConfig:
     # to frame 0, so a motion can only go as far as the training windows went (a walk decoded for 700
     # frames stopped 7 m out, after frame 160: docs/experiments.md, "Any length"). "velocity" (ours):
     # the decoder outputs each frame's X/Z step and sums them (its output is still the position).
+    # "heading" (ours): as "velocity", and the decoder also outputs the root's turn about the vertical
+    # each frame, summed into a heading that turns the root's rotation and its steps, so that a turn
+    # goes on from where it is instead of returning to the headings of the training windows (the
+    # absolute root swung back about 25-60 degrees after frame 64: docs/experiments.md, "Any length").
     decoder_root: str = "position"
 
     def __post_init__(self):

@@ -52,8 +52,13 @@ class TemporalDecoder(nn.Module):
             for _ in range(cfg.decoder_gru_layers)
         )
         self.to_pose = nn.Linear(cfg.decoder_hidden, cfg.pose_channels)
-        self.root_steps = cfg.decoder_root == "velocity"
+        self.root_steps = cfg.decoder_root in ("velocity", "heading")
         self.root_xz = (cfg.num_joints * 6, cfg.num_joints * 6 + 2)  # the root translation's X and Z channels
+        # decoder_root "heading": the root's turn per frame (radians about +Y), zero at first (no turn)
+        self.to_turn = nn.Linear(cfg.decoder_hidden, 1) if cfg.decoder_root == "heading" else None
+        if self.to_turn is not None:
+            nn.init.zeros_(self.to_turn.weight)
+            nn.init.zeros_(self.to_turn.bias)
         if self.root_steps:  # start from standing still: a random step bias, summed, drifts metres per clip
             with torch.no_grad():
                 for c in self.root_xz:
@@ -132,11 +137,28 @@ class TemporalDecoder(nn.Module):
             last.append(h_n)
             h = h + y if self.residual else y
         pose = self.to_pose(h)
-        if self.root_steps:  # decoder_root "velocity": X/Z are per-frame steps, summed into the position
+        if self.to_turn is not None:
+            pose = turned(pose, self.to_turn(h)[..., 0].cumsum(1), self.root_xz)
+        if self.root_steps:  # decoder_root "velocity" / "heading": X/Z are per-frame steps, summed into the position
             x, z_ = self.root_xz
             pose = torch.cat((pose[..., :x], pose[..., x:x + 1].cumsum(1), pose[..., x + 1:z_],
                               pose[..., z_:z_ + 1].cumsum(1), pose[..., z_ + 1:]), dim=-1)
         return pose, torch.cat(last, 0)
+
+
+def turned(pose: torch.Tensor, heading: torch.Tensor, root_xz: tuple[int, int]) -> torch.Tensor:
+    """decoder_root "heading": pose [B, T, 147] (the root's 6D rotation first, its X/Z steps at
+    root_xz) and heading [B, T] (radians about +Y) -> the pose with the root's rotation and its steps
+    turned by the heading (the rotation's two 6D columns and the step are vectors in world axes)."""
+    c, s = torch.cos(heading)[..., None], torch.sin(heading)[..., None]
+
+    def about_y(v: torch.Tensor) -> torch.Tensor:  # [..., 3] vectors
+        return torch.cat((c * v[..., 0:1] + s * v[..., 2:3], v[..., 1:2], -s * v[..., 0:1] + c * v[..., 2:3]), -1)
+    x, z = root_xz
+    step = about_y(torch.cat((pose[..., x:x + 1], torch.zeros_like(pose[..., x:x + 1]), pose[..., z:z + 1]), -1))
+    return torch.cat((about_y(pose[..., 0:3]), about_y(pose[..., 3:6]), pose[..., 6:x], step[..., 0:1],
+                      pose[..., x + 1:z], step[..., 2:3], pose[..., z + 1:]), dim=-1)
+
 
 def constant_schedule(film_rows: torch.Tensor, frames: int) -> torch.Tensor:
     """gamma or beta [B, D] -> the per-frame schedule [B, T, D] of one clip (the same row every frame)."""
