@@ -137,13 +137,19 @@ class TemporalDecoder(nn.Module):
             last.append(h_n)
             h = h + y if self.residual else y
         pose = self.to_pose(h)
-        if self.to_turn is not None:
-            pose = turned(pose, self.to_turn(h)[..., 0].cumsum(1), self.root_xz)
+        if self.to_turn is not None:  # each frame's turn bounded to +-MAX_TURN (unbounded, a run diverged at step 2,400)
+            turn = MAX_TURN * torch.tanh(self.to_turn(h)[..., 0] / MAX_TURN)
+            pose = turned(pose, turn.cumsum(1), self.root_xz)
         if self.root_steps:  # decoder_root "velocity" / "heading": X/Z are per-frame steps, summed into the position
             x, z_ = self.root_xz
             pose = torch.cat((pose[..., :x], pose[..., x:x + 1].cumsum(1), pose[..., x + 1:z_],
                               pose[..., z_:z_ + 1].cumsum(1), pose[..., z_ + 1:]), dim=-1)
         return pose, torch.cat(last, 0)
+
+
+# decoder_root "heading": the largest turn a frame (radians; 5.7 degrees, 115 degrees a second at 20 fps;
+# a real 90-degree turn takes 40-60 frames)
+MAX_TURN = 0.1
 
 
 def turned(pose: torch.Tensor, heading: torch.Tensor, root_xz: tuple[int, int]) -> torch.Tensor:

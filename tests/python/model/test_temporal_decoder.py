@@ -1,4 +1,5 @@
 """umcvae.model.temporal_decoder: any length, latent reinforcement, FiLM identity, ONNX export, FiLM schedules."""
+import math
 import numpy as np
 import pytest
 import torch
@@ -116,9 +117,11 @@ def test_velocity_root_sums_its_steps_and_starts_still():
 
 
 def test_heading_root_turns_the_root_and_its_steps_by_the_summed_turn():
-    """decoder_root "heading": zero-initialised it is the velocity root; a turn of 0.1 rad a frame
-    turns the root's rotation by 0.1 (t + 1) and each step by the same, its length unchanged."""
+    """decoder_root "heading": zero-initialised it is the velocity root; a turn of r rad a frame
+    (bounded: MAX_TURN tanh(x / MAX_TURN)) turns the root's rotation by r (t + 1) and each step by
+    the same, its length unchanged."""
     from umcvae.body.rotation import rot6d_to_matrix
+    from umcvae.model.temporal_decoder import MAX_TURN
     torch.manual_seed(0)
     kw = dict(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True)
     plain = TemporalDecoder(ModelConfig(decoder_root="velocity", **kw)).eval()
@@ -130,16 +133,33 @@ def test_heading_root_turns_the_root_and_its_steps_by_the_summed_turn():
         for d in (plain, dec):
             d.to_pose.bias[144] = 0.05  # a step of 5 cm along X every frame
         assert torch.allclose(dec(z, gamma, beta, length_tensor(20)), plain(z, gamma, beta, length_tensor(20)), atol=1e-6)
-        dec.to_turn.bias.fill_(0.1)
+        dec.to_turn.bias.fill_(0.05)
         a, b = plain(z, gamma, beta, length_tensor(20)), dec(z, gamma, beta, length_tensor(20))
     yaw = lambda p: torch.atan2(*rot6d_to_matrix(p[..., 0:6])[..., [0, 2], 2].unbind(-1))  # noqa: E731
     wrap = lambda x: torch.remainder(x + torch.pi, 2 * torch.pi) - torch.pi  # noqa: E731
-    want = 0.1 * torch.arange(1, 21, dtype=torch.float32).expand(2, 20)
+    rate = MAX_TURN * math.tanh(0.05 / MAX_TURN)
+    want = rate * torch.arange(1, 21, dtype=torch.float32).expand(2, 20)
     assert torch.allclose(wrap(yaw(b) - yaw(a)), want, atol=1e-4)
     step = lambda p: torch.diff(p[..., [144, 146]], dim=1, prepend=torch.zeros_like(p[:, :1, [144, 146]]))  # noqa: E731
     assert torch.allclose(step(b).norm(dim=-1), step(a).norm(dim=-1), atol=1e-5)
     assert torch.allclose(wrap(torch.atan2(*step(b).unbind(-1)) - torch.atan2(*step(a).unbind(-1))), wrap(want), atol=1e-3)
     assert torch.allclose(b[..., 6:144], a[..., 6:144]) and torch.allclose(b[..., 145], a[..., 145])
+
+
+def test_heading_root_turns_at_most_max_turn_a_frame():
+    from umcvae.body.rotation import rot6d_to_matrix
+    from umcvae.model.temporal_decoder import MAX_TURN
+    torch.manual_seed(0)
+    dec = TemporalDecoder(ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True,
+                                      decoder_root="heading")).eval()
+    z = torch.randn(1, D)
+    yaw = lambda p: torch.atan2(*rot6d_to_matrix(p[..., 0:6])[0, :, [0, 2], 2].unbind(-1))  # noqa: E731
+    with torch.no_grad():
+        still = yaw(dec(z, torch.ones(1, D), torch.zeros(1, D), length_tensor(30)))
+        dec.to_turn.bias.fill_(50.0)  # far past the bound
+        fast = yaw(dec(z, torch.ones(1, D), torch.zeros(1, D), length_tensor(30)))
+    per_frame = torch.remainder(torch.diff(fast - still) + torch.pi, 2 * torch.pi) - torch.pi
+    assert torch.allclose(per_frame, torch.full_like(per_frame, MAX_TURN), atol=1e-4)
 
 
 def test_a_clock_from_t0_reads_the_time_encoding_of_frames_t0_on():
