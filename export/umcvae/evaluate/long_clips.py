@@ -17,7 +17,9 @@ speed (ankles for locomotion, wrists for the hand actions) and the steps or swin
 real test windows' (umcvae.evaluate.dynamics); the root's speed over the real windows' of that
 action. Per action over the whole clips: the largest one-frame root step against 1.5x the real
 clips' 99th percentile (umcvae.evaluate.root_steps), and the least move along the heading over 4
-frames (a slide back).
+frames (a slide back). Per action and window: what the recognizer reads the clips as, the real test
+clips that reach that window scored the same way (none, past the real clips' lengths), and the
+turns' heading at the window's end.
 """
 from __future__ import annotations
 
