@@ -106,17 +106,15 @@ def read_as(pred: np.ndarray, names) -> list:
     return [names[int(counts.argmax())], round(float(counts.max() / max(len(pred), 1)), 3)]
 
 
-def real_by_window(data: str, names, joints_fn, recognizer, frames: int) -> list[dict]:
+def real_by_window(real, names, joints_fn, recognizer, frames: int) -> list[dict]:
     """The real test clips on the generated clips' windows: per window and action, the recognizer's
     accuracy over the clips long enough to hold that window, and how many there are. A real clip
     ends where its action ends (a turn after its turn, a raise-up after the raise): what a window
     past the real clips' lengths should be recognised as, the data does not say."""
     import torch
 
-    from umcvae.evaluate.data import load_real
     from umcvae.evaluate.recognizer import extract
     from umcvae.train_utils.windows import canonicalize
-    real, _ = load_real(data)
     out = []
     for a, b in windows_of(frames):
         clips = [c for c in real.test if int(real.clip_length[c]) >= b]
@@ -237,12 +235,10 @@ def plot(result: dict, out_png: str) -> None:
     os.replace(tmp, out_png)
 
 
-def real_reference(data: str, names, joints_fn, seed: int) -> dict:
+def real_reference(real, names, joints_fn, seed: int) -> dict:
     """Real test windows of 64 frames: their dynamics and each action's root speed."""
-    from umcvae.evaluate.data import load_real
     from umcvae.evaluate.dynamics import dynamics
     from umcvae.evaluate.windows import real_windows
-    real, _ = load_real(data)
     clips = real.test
     poses = real_windows(real.frames, real.clip_start, real.clip_length, clips, WINDOW, np.random.default_rng(seed))
     labels = real.action[clips]
@@ -312,7 +308,9 @@ def main(argv=None) -> int:
     joints_fn = JointsFromPoses(os.path.join(a.models, gen.manifest["body"]["file"]))
     steps = gen.manifest.get("motion_steps", [])
     page = PageMotion(gen, joints_fn, steps, gen.manifest["fps"])
-    real = real_reference(a.data, names, joints_fn, a.seed + 1)
+    from umcvae.evaluate.data import load_real
+    real_data, _ = load_real(a.data)  # read once: the reference windows and the per-window real clips
+    real = real_reference(real_data, names, joints_fn, a.seed + 1)
     actions = np.repeat(np.arange(len(names)), a.n)
     poses = page.generate(actions, a.frames, np.random.default_rng(a.seed))
     result = {"protocol": {"frames": a.frames, "n": a.n, "seed": a.seed, "models": a.models,
@@ -321,7 +319,7 @@ def main(argv=None) -> int:
               "names": names, "train_frames_max": gen.manifest["decoder"].get("train_lengths", [WINDOW, WINDOW])[1],
               "windows": score(poses, actions, names, joints_fn, recognizer, real),
               "path": path_checks(poses, actions, names, real_root_steps(a.data)),
-              "real_windows": real_by_window(a.data, names, joints_fn, recognizer, a.frames),
+              "real_windows": real_by_window(real_data, names, joints_fn, recognizer, a.frames),
               "real_root_speed": real["root_speed"]}
     return write_outputs(result, a.json, a.figure, a.readme)
 
