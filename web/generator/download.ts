@@ -62,7 +62,8 @@ async function readAll(res: Response, file: string, total: number, limit: number
  * throws GenerationError 'file-missing'; wrong first bytes 'file-corrupt'; with `expected`, a size
  * mismatch 'file-truncated' and a hash mismatch 'file-corrupt'.
  */
-export async function downloadFile(url: string, file: string, expected: Expected | null, onProgress?: ProgressCallback): Promise<Uint8Array> {
+export async function downloadFile(url: string, file: string, expected: Expected | null, onProgress?: ProgressCallback,
+  onResponse?: (res: Response) => void): Promise<Uint8Array> {
   let res: Response;
   try {
     res = await fetch(url);
@@ -71,6 +72,13 @@ export async function downloadFile(url: string, file: string, expected: Expected
   }
   if (!res.ok) {
     throw new GenerationError('file-missing', `could not download ${file}: the server answered ${res.status} ${res.statusText}`.trim());
+  }
+  // onResponse gets the response itself (e.g. to compile the runtime's wasm as it streams in); the
+  // checks below read a copy of its body
+  if (onResponse) {
+    const own = res;
+    res = res.clone();
+    onResponse(own);
   }
   const header = Number(res.headers.get('content-length') ?? 0);
   const total = expected?.bytes ?? (Number.isFinite(header) ? header : 0);

@@ -11,6 +11,7 @@ import mjsUrl from 'onnxruntime-web/ort-wasm-simd-threaded.mjs?url';
 import { FilmBank } from './bank';
 import { Decoder } from './decoder';
 import { downloadFile } from './download';
+import { answerWithCompiled, downloadRuntimeWasm } from './runtimeWasm';
 import { GenerationError } from './errors';
 import type { Manifest } from './manifest';
 import { modelFileUrl, registerLocalFiles } from './modelUrl';
@@ -36,9 +37,10 @@ function post(msg: FromWorker, transfer: Transferable[] = []): void {
 
 const progress = (p: { file: string; loaded: number; total: number }) => post({ type: 'progress', ...p });
 const wasmAbsolute = new URL(wasmUrl, import.meta.url).href;
-// The runtime's wasm does not depend on the model: its download starts with the worker (which the
-// page starts before its manifest is in: client.ts prestart), not with the init message.
-const wasmDownload = downloadFile(wasmAbsolute, __ORT_WASM__.file, { ...__ORT_WASM__, source: "this build's" }, progress);
+// The runtime's wasm does not depend on the model: its download (and its compile, as it streams in:
+// runtimeWasm.ts) starts with the worker (which the page starts before its manifest is in: client.ts
+// prestart), not with the init message.
+const wasmDownload = downloadRuntimeWasm(wasmAbsolute, __ORT_WASM__.file, { ...__ORT_WASM__, source: "this build's" }, progress);
 wasmDownload.catch(() => {}); // reported by load(), which awaits it
 
 async function load(m: Manifest, baseUrl: string, threads: number | null | undefined): Promise<void> {
@@ -52,14 +54,22 @@ async function load(m: Manifest, baseUrl: string, threads: number | null | undef
   const session = Promise.all([
     downloadFile(url(m.decoder.file), m.decoder.file, m.files[m.decoder.file] ?? null, progress),
     wasmDownload,
-  ]).then(async ([modelBytes, wasmBytes]) => {
+  ]).then(async ([modelBytes, wasm]) => {
     sessionStart = performance.now();
     ort.env.wasm.numThreads = threadsFor(isolated, navigator.hardwareConcurrency, threads);
     ort.env.wasm.wasmPaths = { wasm: wasmAbsolute, mjs: new URL(mjsUrl, import.meta.url).href };
-    ort.env.wasm.wasmBinary = wasmBytes;
-    const made = await Decoder.create(ort, modelBytes, m);
-    created = performance.now();
-    return made;
+    // the whole buffer, which the runtime wraps without a copy, so that its instantiate is answered
+    // with the module compiled during the download
+    const whole = wasm.bytes.byteOffset === 0 && wasm.bytes.byteLength === wasm.bytes.buffer.byteLength;
+    ort.env.wasm.wasmBinary = whole ? wasm.bytes.buffer : wasm.bytes;
+    const undo = answerWithCompiled(wasm);
+    try {
+      const made = await Decoder.create(ort, modelBytes, m);
+      created = performance.now();
+      return made;
+    } finally {
+      undo();
+    }
   });
   let downloaded = 0;
   const bankBytes = downloadFile(url(m.film_bank.file), m.film_bank.file, m.files[m.film_bank.file] ?? null, progress).then((b) => {
