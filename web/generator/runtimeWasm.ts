@@ -1,12 +1,12 @@
 /**
  * onnxruntime-web's wasm, compiled while it downloads. Given the bytes (env.wasm.wasmBinary), the
- * runtime compiles them only once the download is whole, with WebAssembly.instantiate, and the
- * browser keeps no compiled code for the next visit (it does for a streamed compile of a fetched
- * file). So the worker compiles the response as it streams in (WebAssembly.compileStreaming), checks
- * the bytes as every model file is checked (size, sha256: download.ts), and answers the runtime's
- * instantiate of exactly those bytes with the module already compiled. Where a streamed compile is
- * not possible (no compileStreaming, a server that does not send application/wasm) the runtime
- * compiles the bytes itself, as before.
+ * runtime compiles them only once the download is whole, with WebAssembly.instantiate. So the
+ * worker compiles the response as it streams in (WebAssembly.compileStreaming), checks the bytes as
+ * every model file is checked (size, sha256: download.ts), and answers the runtime's instantiate of
+ * exactly those bytes with the module already compiled (InferenceSession creation 15-23% shorter:
+ * docs/results.md, "Start-up"; headless Chromium kept no compiled code for a reload either way).
+ * Where a streamed compile is not possible (no compileStreaming, a server that does not send
+ * application/wasm) the runtime compiles the bytes itself, as before.
  */
 import { downloadFile, type Expected, type ProgressCallback } from './download';
 

@@ -73,12 +73,14 @@ describe('answerWithCompiled', () => {
     const original = target.instantiate;
     const undo = answerWithCompiled(wasm, target);
     // the runtime's emscripten wraps the buffer it is given: new Uint8Array(buffer)
-    const got = (await (target.instantiate as (s: unknown) => Promise<{ instance: WebAssembly.Instance; module: WebAssembly.Module }>)(new Uint8Array(wasm.bytes.buffer)));
+    type Answer = { instance: WebAssembly.Instance; module: WebAssembly.Module };
+    const call = (source: unknown) => (target.instantiate as unknown as (s: unknown) => Promise<Answer>)(source);
+    const got = await call(new Uint8Array(wasm.bytes.buffer));
     expect(got.module).toBe(wasm.module);
     expect((got.instance.exports.ans as () => number)()).toBe(42);
     expect(calls).toEqual([wasm.module]);
     // a copy of the bytes (another buffer) is compiled from its bytes, as the original does
-    const copy = await (target.instantiate as (s: unknown) => Promise<{ module: WebAssembly.Module }>)(WASM.slice());
+    const copy = await call(WASM.slice());
     expect(copy.module).not.toBe(wasm.module);
     expect(calls[1]).toBeInstanceOf(Uint8Array);
     undo();
