@@ -8,6 +8,10 @@ import torch.nn as nn
 
 from umcvae.model.config import ModelConfig
 
+# decoder_root "heading": the largest turn a frame (radians; 5.7 degrees, 115 degrees a second at 20 fps;
+# a real 90-degree turn takes 40-60 frames)
+MAX_TURN = 0.1
+
 
 def film(z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor) -> torch.Tensor:
     """Eq. (3): z' = gamma * z + beta."""
@@ -145,11 +149,6 @@ class TemporalDecoder(nn.Module):
             pose = torch.cat((pose[..., :x], pose[..., x:x + 1].cumsum(1), pose[..., x + 1:z_],
                               pose[..., z_:z_ + 1].cumsum(1), pose[..., z_ + 1:]), dim=-1)
         return pose, torch.cat(last, 0)
-
-
-# decoder_root "heading": the largest turn a frame (radians; 5.7 degrees, 115 degrees a second at 20 fps;
-# a real 90-degree turn takes 40-60 frames)
-MAX_TURN = 0.1
 
 
 def turned(pose: torch.Tensor, heading: torch.Tensor, root_xz: tuple[int, int]) -> torch.Tensor:
