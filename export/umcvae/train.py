@@ -71,10 +71,17 @@ class Trainer:
         if unknown:
             raise ValueError(f"train.action_repeats names {unknown}, not actions of {tc.dataset} ({names})")
         repeats = np.array([tc.action_repeats.get(n, 1) for n in names], np.int64)
-        self.batches = WindowBatches(self.clips, cfg.model.window_frames, tc.batch_size, tc.seed,
+        window = cfg.model.window_frames
+        if tc.prior_decode_frames and (tc.prior_decode_frames % window or tc.prior_decode_frames < window):
+            raise ValueError(f"train.prior_decode_frames must be 0 or a multiple of model.window_frames ({window}), "
+                             f"got {tc.prior_decode_frames}")
+        if tc.prior_decode_frames > window and tc.prior_loss != "spectrum":
+            raise ValueError("train.prior_decode_frames scores the frames past the window with the phase-blind "
+                             "prior-z loss: it needs train.prior_loss \"spectrum\"")
+        self.batches = WindowBatches(self.clips, window, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
-                                     repeats=repeats)
+                                     repeats=repeats, continuation_frames=max(tc.prior_decode_frames - window, 0))
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)
@@ -190,7 +197,8 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
-                       prior_time_offset=tc.prior_time_offset)
+                       prior_time_offset=tc.prior_time_offset,
+                       prior_frames=tc.prior_decode_frames)
         if carried is not None:
             self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,

@@ -165,6 +165,18 @@ def test_windows_pad_short_clips_and_start_canonical(dataset):
     n = int(clips.length[idx[0]])
     assert torch.equal(m[0, n:], m[0, n - 1:n].expand(200 - n, -1))
     assert valid[0, :n].all() and not valid[0, n:].any()  # the padding is marked
+    # train.prior_decode_frames: the clip's next frames after each window, its start drawn as without them
+    plain = WindowBatches(clips, 16, 4, seed=0, canonical=False)
+    m, _, idx, _ = plain.batch(0, 0)
+    longer = WindowBatches(clips, 16, 4, seed=0, canonical=False, continuation_frames=32)
+    m2, _, idx2, valid2 = longer.batch(0, 0)
+    assert m2.shape == (4, 48, 147) and torch.equal(idx2, idx) and torch.equal(m2[:, :16], m)
+    for b in range(4):  # the frames that follow the window in its clip, then its last frame as padding
+        start = int(torch.nonzero((clips.frames[clips.start[idx[b]]:clips.start[idx[b]] + clips.length[idx[b]]]
+                                   == m[b, 0]).all(1))[0])
+        n = min(48, int(clips.length[idx[b]]) - start)
+        assert torch.equal(m2[b, :n], clips.frames[clips.start[idx[b]] + start:clips.start[idx[b]] + start + n])
+        assert valid2[b, :n].all() and not valid2[b, n:].any()
 
 
 def test_action_repeats_put_each_clip_of_an_action_that_many_times_in_an_epoch(dataset):

@@ -52,7 +52,8 @@ class UMCVAE(nn.Module):
         return module
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0,
+                prior_frames: int = 0) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -63,8 +64,15 @@ class UMCVAE(nn.Module):
         has "state", the GRUs' final state.
         prior_time_offset (training only, train.prior_time_offset): half the prior-z windows are
         decoded on a clock that starts at a random frame in 1..prior_time_offset ("t0" in the dict).
+        prior_frames (training only, train.prior_decode_frames): motion is [B, prior_frames, 147],
+        the window and the frames of its clip that follow; the encoders read the window
+        (model.window_frames), the prior-z windows are decoded for all prior_frames from frame 0
+        ("prior_recon" [prior rows, prior_frames, 147]) and "recon" holds every window's first
+        window_frames.
         """
-        length = motion.shape[1]
+        length = self.cfg.window_frames if prior_frames else motion.shape[1]
+        long = prior_frames if prior_frames > length else 0
+        motion = motion[:, :length]
         mu, logvar = self.encode(motion, action)
         z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar) if self.training else mu
         from_prior = None
@@ -76,13 +84,33 @@ class UMCVAE(nn.Module):
             later = from_prior & (torch.rand(z.shape[0]) < 0.5)
             t0 = torch.where(later, torch.randint(1, int(prior_time_offset) + 1, (z.shape[0],)), 0)
         gamma, beta = self.modulation(motion, action)
-        state = None
-        if carried is None:
-            recon = self.decoder(z, gamma, beta, length_tensor(length), t0)
+        prior_recon = None
+        if long and from_prior is not None and bool(from_prior.any()):
+            rows = (~from_prior).nonzero()[:, 0], from_prior.nonzero()[:, 0]
+            parts = [self.decode_rows(r, n, z, gamma, beta, carried, t0)
+                     for r, n in zip(rows, (length, long))]
+            recon = z.new_zeros(len(z), length, parts[1][0].shape[2])
+            recon[rows[0]], recon[rows[1]] = parts[0][0], parts[1][0][:, :length]
+            prior_recon = parts[1][0]
+            state = None
+            if carried is not None:
+                state = parts[1][1].new_zeros(parts[1][1].shape[0], len(z), parts[1][1].shape[2])
+                state[:, rows[0]], state[:, rows[1]] = parts[0][1], parts[1][1]
         else:
-            recon, state = self.decoder.decode_carried(z, gamma, beta, length_tensor(length), *carried, t0)
+            recon, state = self.decode_rows(None, length, z, gamma, beta, carried, t0)
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
-                "from_prior": from_prior, "state": state, "t0": t0}
+                "from_prior": from_prior, "state": state, "t0": t0, "prior_recon": prior_recon}
+
+    def decode_rows(self, rows, frames, z, gamma, beta, carried, t0):
+        """Training: decode the windows `rows` (None: all) for `frames` frames -> (motion, the GRUs'
+        final state or None without a carried state)."""
+        pick = (lambda x: x) if rows is None else (lambda x: None if x is None else x[rows])  # noqa: E731
+        if carried is None:
+            return self.decoder(pick(z), pick(gamma), pick(beta), length_tensor(frames), pick(t0)), None
+        state, weight = carried
+        state = state if rows is None else state[:, rows]
+        return self.decoder.decode_carried(pick(z), pick(gamma), pick(beta), length_tensor(frames),
+                                           state, pick(weight), pick(t0))
 
     @torch.no_grad()
     def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,

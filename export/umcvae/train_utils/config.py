@@ -70,6 +70,12 @@ class TrainConfig:
     # (a prior z carries no phase: the decoder takes its cycle from the time encoding, and stopped
     # where the encoding left its training range; docs/experiments.md, "Any length"). 0 (paper): off.
     prior_time_offset: int = 0
+    # Ours, for length: the prior-z windows are decoded for N frames from frame 0 (their window
+    # and the frames of its clip that follow it), each 64 frames scored by the prior-z loss against
+    # the clip's own (nothing past the clip's end), so that the decoder is trained on the path the
+    # page runs past frame 64: its own state and clock, never a fresh start at a later clock.
+    # 0 (paper): the window's own frames. A multiple of model.window_frames.
+    prior_decode_frames: int = 0
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
@@ -104,7 +110,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_time_offset", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_time_offset", "prior_decode_frames", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):

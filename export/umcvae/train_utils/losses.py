@@ -12,6 +12,21 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     return (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(dim=1)).mean()
 
 
+def continued_spectrum(long: torch.Tensor, target: torch.Tensor, valid: torch.Tensor | None,
+                       window: int) -> torch.Tensor:
+    """train.prior_decode_frames: long decodes [B, N, C] and their clips' frames [B, N, C] (valid
+    [B, N]: inside the clip) -> [B]: the prior-z loss of each `window` frames, averaged over those
+    that reach into the clip; padding counts as reconstructed exactly."""
+    from umcvae.train_utils.prior_loss import shift_invariant_loss
+    starts = range(0, long.shape[1] - window + 1, window)
+    if valid is None:
+        valid = torch.ones(long.shape[:2], dtype=torch.bool)
+    long = torch.where(valid[..., None], long, target)
+    parts = torch.stack([shift_invariant_loss(long[:, k:k + window], target[:, k:k + window]) for k in starts])
+    inside = torch.stack([valid[:, k:k + window].any(1) for k in starts]).to(parts.dtype)
+    return (parts * inside).sum(0) / inside.sum(0).clamp(min=1)
+
+
 def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body=None,
                    valid: torch.Tensor | None = None) -> dict:
     """Pose L2 on the 147 channels (and, with tc.lambda_velocity, on their frame-to-frame change),
@@ -21,16 +36,22 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum"). valid [B, T] (bool):
     the frames inside their clips; the others (padding) count as reconstructed exactly."""
     recon = out["recon"]
+    full, full_valid = motion, valid  # with train.prior_decode_frames: the window and its clip's next frames
     motion = motion[:, :recon.shape[1]]
     if valid is not None:  # padding past a clip's end: the target itself, no loss
-        recon = torch.where(valid[:, :recon.shape[1], None], recon, motion)
+        valid = valid[:, :recon.shape[1]]
+        recon = torch.where(valid[..., None], recon, motion)
     row_pose = ((recon - motion) ** 2).mean((1, 2))
     keep = None  # rows under the pose loss and vertex L2 (None: all)
     if tc.prior_loss == "spectrum" and out.get("from_prior") is not None and bool(out["from_prior"].any()):
         from umcvae.train_utils.prior_loss import shift_invariant_loss
         prior = out["from_prior"]
         keep = ~prior
-        spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
+        if out.get("prior_recon") is None:
+            spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
+        else:  # each window's length of the long decode against its clip's own frames, then the mean
+            spectrum = continued_spectrum(out["prior_recon"], full[prior], None if full_valid is None else full_valid[prior],
+                                          recon.shape[1]).sum() / len(prior)
     if keep is None:
         pose = row_pose.mean()
     else:

@@ -65,14 +65,16 @@ class WindowBatches:
     """Batches of random windows from a set of clips, per epoch a DistributedSampler permutation.
 
     batch(epoch, index) -> (motion [B, W, 147], action [B], clip [B], valid [B, W] bool); deterministic.
-    W = window_frames.
+    W = window_frames + continuation_frames: the window, then the frames of its clip that follow it
+    (padding past the clip's end), the window's start drawn as without them.
     repeats [A] (per action, default 1): each clip of action a is in the permutation repeats[a] times.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
                  mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
-                 fixed_windows: int = 0, repeats: np.ndarray | None = None):
+                 fixed_windows: int = 0, repeats: np.ndarray | None = None, continuation_frames: int = 0):
         self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
+        self.continuation_frames = continuation_frames  # frames of the clip after each window, appended
         self.seed, self.rank, self.canonical = seed, rank, canonical
         self.mirror = mirror and clips.mirrored_frames is not None
         per_clip = np.ones(len(clips), np.int64) if repeats is None else np.asarray(repeats, np.int64)[clips.action]
@@ -98,7 +100,7 @@ class WindowBatches:
         frames = self.window_frames
         # a window starts where it fits in the clip (at 0 in shorter clips)
         offset = (rng.random(len(idx)) * np.maximum(length - frames + 1, 1)).astype(np.int64)
-        t = offset[:, None] + np.arange(frames)[None, :]
+        t = offset[:, None] + np.arange(frames + self.continuation_frames)[None, :]
         valid = torch.from_numpy(t < length[:, None])
         t = np.minimum(t, length[:, None] - 1)  # past the clip's end: its last frame, as padding
         rows = torch.from_numpy(c.start[idx][:, None] + t)

@@ -59,6 +59,26 @@ def test_prior_time_offset_moves_only_the_prior_z_windows_clocks(model):
     assert 0.4 < later < 0.6  # half the prior-z windows start later, the others at frame 0
 
 
+def test_prior_frames_decode_the_prior_rows_past_the_window_from_frame_0(model):
+    """train.prior_decode_frames: the encoders read the window, the prior-z rows are decoded for all
+    the frames from clock 0, and a row's first window is the same as a plain decode's."""
+    x, a = torch.randn(6, 128, 147), torch.zeros(6, dtype=torch.long)
+    model.train()
+    torch.manual_seed(3)
+    out = model(x, a, prior_z_rate=0.5, prior_frames=128)
+    torch.manual_seed(3)
+    plain = model(x[:, :64], a, prior_z_rate=0.5)
+    model.eval()
+    prior = out["from_prior"]
+    assert torch.equal(prior, plain["from_prior"]) and 0 < int(prior.sum()) < 6
+    assert out["recon"].shape == (6, 64, 147) and out["prior_recon"].shape == (int(prior.sum()), 128, 147)
+    torch.testing.assert_close(out["recon"], plain["recon"], atol=1e-5, rtol=1e-4)
+    torch.testing.assert_close(out["prior_recon"][:, :64], plain["recon"][prior], atol=1e-5, rtol=1e-4)
+    with torch.no_grad():
+        alone = model.decoder(out["z"][prior], out["gamma"][prior], out["beta"][prior], length_tensor(128))
+    torch.testing.assert_close(out["prior_recon"], alone, atol=1e-5, rtol=1e-4)
+
+
 def test_prior_z_rate_picks_about_that_fraction_of_windows(model):
     x, a = torch.randn(200, 64, 147), torch.zeros(200, dtype=torch.long)
     model.train()

@@ -51,3 +51,33 @@ def test_compute_losses_uses_it_only_on_prior_rows():
     assert wrong["pose"].item() > 0.1  # row 1 is now under pose L2, which sees the shift
     with pytest.raises(ValueError, match="prior_loss"):
         TrainConfig(prior_loss="fft")
+
+
+def test_a_long_decode_is_scored_window_by_window_against_its_clips_frames():
+    """train.prior_decode_frames: each 64 frames of a long decode get the phase-blind loss against the
+    clip's own; a window wholly past the clip's end is in no loss and in no mean."""
+    from umcvae.train_utils.losses import continued_spectrum
+    target = torch.cat([wave(), wave(amplitude=0.2)], dim=1)  # the clip slows after frame 64
+    kept_on = torch.cat([torch.roll(wave(), 3, dims=1), torch.roll(wave(amplitude=0.2), 9, dims=1)], dim=1)
+    same_swing = torch.cat([wave(), wave()], dim=1)  # the first window's swing carried on
+    assert continued_spectrum(kept_on, target, None, 64).item() < 1e-10
+    assert continued_spectrum(same_swing, target, None, 64).item() > 0.05
+    ended = torch.ones(1, 128, dtype=torch.bool)
+    ended[:, 64:] = False  # the clip ends at frame 64: its second window is padding
+    alone = continued_spectrum(same_swing[:, :64], target[:, :64], None, 64)
+    assert torch.allclose(continued_spectrum(same_swing, target, ended, 64), alone)
+    half = ended.clone()
+    half[:, 64:96] = True
+    assert continued_spectrum(same_swing, target, half, 64).item() > 0.0
+
+
+def test_compute_losses_scores_the_long_decodes_of_the_prior_rows():
+    motion = torch.cat([wave(128), wave(128, phase=1.0)])
+    recon = motion[:, :64].clone()
+    long = torch.roll(motion[1:], 5, dims=1)
+    out = {"recon": recon, "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4),
+           "from_prior": torch.tensor([False, True]), "prior_recon": long}
+    tc = TrainConfig(body=None, prior_loss="spectrum")
+    assert compute_losses(out, motion, tc)["prior_spectrum"].item() < 1e-6
+    flat = compute_losses({**out, "prior_recon": torch.zeros_like(long)}, motion, tc)
+    assert flat["prior_spectrum"].item() > 0.1 and flat["pose"].item() < 1e-10
