@@ -351,3 +351,19 @@ def test_resume_removes_stale_temporaries_and_logs_each_step_once(dataset, tmp_p
     assert not (run / ".tmp-abc123").exists()
     steps = [json.loads(line)["step"] for line in (run / "train.jsonl").read_text().splitlines()]
     assert steps == [1, 2, 3, 4, 5, 6]
+
+
+def test_prior_decode_frames_trains_the_prior_rows_past_the_window(dataset, tmp_path):
+    """train.prior_decode_frames: a step reads the window and its clip's next frames, decodes the
+    prior-z rows for all of them and scores them; settings that cannot work are refused by name."""
+    cfg = small_config(dataset, prior_decode_frames=128, prior_z_rate=0.5, prior_loss="spectrum",
+                       carried_state_rate=0.5)
+    trainer = Trainer(cfg, str(tmp_path / "long"), quiet=True)
+    assert trainer.next_batch()[0].shape[1] == 128
+    for _ in range(2):  # the second step starts some windows from the first's carried states
+        rec = trainer.train_step()
+    assert np.isfinite(rec["prior_spectrum"]) and np.isfinite(rec["pose"])
+    for bad, match in (({"prior_decode_frames": 100}, "multiple of model.window_frames"),
+                       ({"prior_decode_frames": 128, "prior_loss": "l2"}, "prior_loss")):
+        with pytest.raises(ValueError, match=match):
+            Trainer(small_config(dataset, prior_z_rate=0.5, **bad), str(tmp_path / "bad"), quiet=True)
