@@ -1,11 +1,14 @@
 import { createHash } from 'node:crypto';
 import fs from 'node:fs';
+import path from 'node:path';
 import { createRequire } from 'node:module';
 import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY, DEV_HEADERS, PAGE_HEADERS } from './web/io/csp.ts';
 import { describeUserBody } from './web/io/userBody.ts';
 import { SERVICE_WORKER_FILE } from './web/isolation/register.ts';
+import { compressAssets, servePrecompressed } from './web/io/precompressed.ts';
 
+let builtAssets = '';
 const SERVICE_WORKER = SERVICE_WORKER_FILE.replace(/\.js$/, '');
 
 // A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
@@ -40,6 +43,24 @@ export default defineConfig({
   server: { host: '127.0.0.1', headers: { ...DEV_HEADERS } },
   preview: { headers: { ...PAGE_HEADERS } },
   plugins: [
+    {
+      // Large scripts and the runtime's wasm stored as brotli when built, and served so by
+      // `vite preview` (web/io/precompressed.ts): not gzipped again on every request.
+      name: 'precompressed-assets',
+      apply: 'build',
+      configResolved(c) {
+        builtAssets = path.resolve(c.root, c.build.outDir, c.build.assetsDir);
+      },
+      async closeBundle() {
+        await compressAssets(builtAssets);
+      },
+    },
+    {
+      name: 'precompressed-preview',
+      configurePreviewServer(server) {
+        server.middlewares.use(servePrecompressed(path.resolve(server.config.root, server.config.build.outDir), PAGE_HEADERS));
+      },
+    },
     {
       // The built page carries the CSP (web/io/csp.ts) for hosts that set no headers; the dev
       // server's page does not (its header, DEV_HEADERS, allows the hot-reload client's inline styles).
