@@ -73,6 +73,12 @@ class ModelConfig:
     decoder_gru_layers: int = 4
     time_encoding_dim: int = 256
     time_encoding_max_period: float = 10000.0
+    # 0 (paper): the sinusoid's periods spread geometrically up to time_encoding_max_period, so past
+    # the frames a decoder was trained on every frame's encoding is new to it. P (ours): harmonics of
+    # P frames no faster than the paper's fastest channel (periods P, P/2, ... down to 2 pi frames,
+    # repeated over the channels), so TE(t + P) = TE(t) and a decoder trained on P frames has met
+    # every frame's encoding.
+    time_encoding_period: int = 0
     latent_reinforcement: bool = True  # ablation "w/o LR" sets False
     # Ours, off for the paper's decoder (docs/experiments.md has the measured effect of each):
     # "mlp": the GRUs' input is a per-frame MLP (two GELU layers) of [z'; TE(t)], not one Linear,
@@ -121,6 +127,9 @@ class ModelConfig:
                 raise ValueError(f"model.{name} must be >= 1, got {getattr(self, name)}")
         if self.time_encoding_dim % 2:
             raise ValueError("time_encoding_dim must be even (sin and cos pairs)")
+        if self.time_encoding_period and (self.time_encoding_period < 2 or self.time_encoding_period % 2):
+            raise ValueError(f"model.time_encoding_period must be 0 (the paper's sinusoid) or an even number of frames >= 2, "
+                             f"got {self.time_encoding_period}")
         if self.latent_reinforcement and self.decoder_hidden != self.latent_dim:
             raise ValueError("latent reinforcement adds z to the GRU inputs: decoder_hidden must equal latent_dim")
         for name in ("gagcn_gating_dropout", "film_gamma_dropout"):

@@ -143,7 +143,7 @@ def count_parameters(module: nn.Module) -> int:
 _OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False}
 # Fields removed since (options no shipped or ablation model uses; docs/experiments.md): a checkpoint
 # that has one at this value is read without it, any other value is a model this code cannot build.
-_RETIRED_FIELDS = {"latent_time_modulation": False, "time_encoding": "sinusoid", "time_encoding_period": 64}
+_RETIRED_FIELDS = {"latent_time_modulation": False, "time_encoding": "sinusoid"}
 
 
 def model_config_of(ckpt: dict) -> ModelConfig:
@@ -151,6 +151,8 @@ def model_config_of(ckpt: dict) -> ModelConfig:
     cfg_dict = dict(ckpt["config"]["model"] if "model" in ckpt["config"] else ckpt["config"])
     for key, value in _OLDER_CHECKPOINT_DEFAULTS.items():
         cfg_dict.setdefault(key, value)
+    if "time_encoding" in cfg_dict:  # the retired pair (time_encoding, time_encoding_period): its period unused
+        cfg_dict.pop("time_encoding_period", None)
     for key, value in _RETIRED_FIELDS.items():
         if key in cfg_dict and cfg_dict.pop(key) != value:
             raise ValueError(f"the checkpoint's model uses {key}, an option this code no longer has "

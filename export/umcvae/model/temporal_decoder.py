@@ -38,7 +38,11 @@ class TemporalDecoder(nn.Module):
         super().__init__()
         self.latent_reinforcement = cfg.latent_reinforcement
         half = cfg.time_encoding_dim // 2
-        inv_freq = torch.exp(-math.log(cfg.time_encoding_max_period) * torch.arange(half) / half)
+        if cfg.time_encoding_period:  # harmonics of one period: TE(t + P) = TE(t)
+            period = cfg.time_encoding_period
+            inv_freq = 2 * math.pi * (torch.arange(half) % periodic_harmonics(period) + 1) / period
+        else:
+            inv_freq = torch.exp(-math.log(cfg.time_encoding_max_period) * torch.arange(half) / half)
         self.register_buffer("inv_freq", inv_freq, persistent=False)
         self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
         self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
@@ -149,6 +153,13 @@ class TemporalDecoder(nn.Module):
             pose = torch.cat((pose[..., :x], pose[..., x:x + 1].cumsum(1), pose[..., x + 1:z_],
                               pose[..., z_:z_ + 1].cumsum(1), pose[..., z_ + 1:]), dim=-1)
         return pose, torch.cat(last, 0)
+
+
+def periodic_harmonics(period: int) -> int:
+    """How many harmonics of `period` frames the periodic time encoding uses: those no faster than the
+    paper's fastest channel (a period of 2 pi frames); faster ones alternate nearly every frame, and a
+    probe's decoder shook in the frames only the phase-blind loss scores (docs/experiments.md)."""
+    return max(1, int(period / (2 * math.pi)))
 
 
 def turned(pose: torch.Tensor, heading: torch.Tensor, root_xz: tuple[int, int]) -> torch.Tensor:

@@ -26,3 +26,15 @@ def test_a_retired_option_is_read_at_its_no_op_value_and_refused_otherwise():
     assert model_config_of({"config": {"model": {**cfg, "latent_time_modulation": False}}}) == ModelConfig()
     with pytest.raises(ValueError, match="latent_time_modulation"):
         model_config_of({"config": {"model": {**cfg, "latent_time_modulation": True}}})
+
+
+def test_the_retired_time_encoding_pair_is_read_as_the_paper_s_sinusoid():
+    """Checkpoints of the retired option pair carry time_encoding_period 64 beside time_encoding
+    "sinusoid" (the period unused): read as the paper's encoding, not as today's periodic one."""
+    from umcvae.model import model_config_of
+    cfg = ModelConfig().to_dict()
+    old = {**cfg, "time_encoding": "sinusoid", "time_encoding_period": 64}
+    assert model_config_of({"config": {"model": old}}) == ModelConfig()
+    with pytest.raises(ValueError, match="time_encoding"):
+        model_config_of({"config": {"model": {**old, "time_encoding": "periodic"}}})
+    assert model_config_of({"config": {"model": {**cfg, "time_encoding_period": 128}}}).time_encoding_period == 128

@@ -176,3 +176,19 @@ def test_a_clock_from_t0_reads_the_time_encoding_of_frames_t0_on():
     assert torch.allclose(plain, zero, atol=1e-6)
     assert torch.allclose(later[0], plain[0], atol=1e-6)
     assert not torch.allclose(later[1], plain[1], atol=1e-3) and not torch.allclose(later[2], plain[2], atol=1e-3)
+
+
+def test_a_periodic_time_encoding_repeats_every_period_and_the_paper_s_does_not():
+    """model.time_encoding_period P: harmonics of P frames, TE(t + P) = TE(t); 0: the paper's sinusoid."""
+    periodic = TemporalDecoder(ModelConfig(time_encoding_period=128))
+    t = torch.arange(300)
+    te = periodic.encode_time(t)
+    assert torch.allclose(te[128:256], te[0:128], atol=1e-4) and torch.allclose(te[256:300], te[0:44], atol=1e-4)
+    assert not torch.allclose(te[1], te[0], atol=1e-2)  # every frame of a period is its own
+    assert math.isclose(2 * math.pi / float(periodic.inv_freq.max()), 128 / 20, rel_tol=1e-6)  # no faster than 2 pi frames
+    assert math.isclose(2 * math.pi / float(periodic.inv_freq.min()), 128, rel_tol=1e-6)
+    paper = TemporalDecoder(ModelConfig()).encode_time(t)
+    assert not torch.allclose(paper[128:256], paper[0:128], atol=1e-2)
+    for bad in (1, 3, -2):
+        with pytest.raises(ValueError, match="time_encoding_period"):
+            ModelConfig(time_encoding_period=bad)
