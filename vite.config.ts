@@ -6,9 +6,9 @@ import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY, DEV_HEADERS, PAGE_HEADERS } from './web/io/csp.ts';
 import { describeUserBody } from './web/io/userBody.ts';
 import { SERVICE_WORKER_FILE } from './web/isolation/register.ts';
+import type { Plugin } from 'vite';
 import { compressAssets, servePrecompressed } from './web/io/precompressed.ts';
 
-let builtAssets = '';
 const SERVICE_WORKER = SERVICE_WORKER_FILE.replace(/\.js$/, '');
 
 // A user's own SMPL body (python -m umcvae.body.from_smpl), looked up once when the dev server
@@ -19,6 +19,22 @@ const userBody = describeUserBody('public', fs, sha256);
 // and the worker checks the downloaded copy against its sha256 like a model file.
 const ortWasm = fs.readFileSync(createRequire(import.meta.url).resolve('onnxruntime-web/ort-wasm-simd-threaded.wasm'));
 const runtimeWasm = { file: 'ort-wasm-simd-threaded.wasm', bytes: ortWasm.byteLength, sha256: sha256(ortWasm) };
+
+// Large scripts and the runtime's wasm stored as brotli when built, and served so by `vite preview`
+// (web/io/precompressed.ts): not gzipped again on every request.
+function precompressedAssets(): Plugin {
+  let assets = '';
+  return {
+    name: 'precompressed-assets',
+    apply: 'build',
+    configResolved(c) {
+      assets = path.resolve(c.root, c.build.outDir, c.build.assetsDir);
+    },
+    async closeBundle() {
+      await compressAssets(assets);
+    },
+  };
+}
 
 // base './' makes the built site work from any sub-path of any static host.
 export default defineConfig({
@@ -43,18 +59,7 @@ export default defineConfig({
   server: { host: '127.0.0.1', headers: { ...DEV_HEADERS } },
   preview: { headers: { ...PAGE_HEADERS } },
   plugins: [
-    {
-      // Large scripts and the runtime's wasm stored as brotli when built, and served so by
-      // `vite preview` (web/io/precompressed.ts): not gzipped again on every request.
-      name: 'precompressed-assets',
-      apply: 'build',
-      configResolved(c) {
-        builtAssets = path.resolve(c.root, c.build.outDir, c.build.assetsDir);
-      },
-      async closeBundle() {
-        await compressAssets(builtAssets);
-      },
-    },
+    precompressedAssets(),
     {
       name: 'precompressed-preview',
       configurePreviewServer(server) {

@@ -127,8 +127,9 @@ class ModelConfig:
                 raise ValueError(f"model.{name} must be >= 1, got {getattr(self, name)}")
         if self.time_encoding_dim % 2:
             raise ValueError("time_encoding_dim must be even (sin and cos pairs)")
-        if self.time_encoding_period and (self.time_encoding_period < 2 or self.time_encoding_period % 2):
-            raise ValueError(f"model.time_encoding_period must be 0 (the paper's sinusoid) or an even number of frames >= 2, "
+        if self.time_encoding_period and (self.time_encoding_period < 8 or self.time_encoding_period % 2):
+            raise ValueError(f"model.time_encoding_period must be 0 (the paper's sinusoid) or an even number of frames >= 8 "
+                             f"(its harmonics are those no faster than 2 pi frames: a shorter period has none), "
                              f"got {self.time_encoding_period}")
         if self.latent_reinforcement and self.decoder_hidden != self.latent_dim:
             raise ValueError("latent reinforcement adds z to the GRU inputs: decoder_hidden must equal latent_dim")

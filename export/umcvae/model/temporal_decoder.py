@@ -159,7 +159,7 @@ def periodic_harmonics(period: int) -> int:
     """How many harmonics of `period` frames the periodic time encoding uses: those no faster than the
     paper's fastest channel (a period of 2 pi frames); faster ones alternate nearly every frame, and a
     probe's decoder shook in the frames only the phase-blind loss scores (docs/experiments.md)."""
-    return max(1, int(period / (2 * math.pi)))
+    return int(period / (2 * math.pi))  # >= 1: ModelConfig accepts periods of 8 frames or more
 
 
 def turned(pose: torch.Tensor, heading: torch.Tensor, root_xz: tuple[int, int]) -> torch.Tensor:

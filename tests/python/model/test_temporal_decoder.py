@@ -189,6 +189,6 @@ def test_a_periodic_time_encoding_repeats_every_period_and_the_paper_s_does_not(
     assert math.isclose(2 * math.pi / float(periodic.inv_freq.min()), 128, rel_tol=1e-6)
     paper = TemporalDecoder(ModelConfig()).encode_time(t)
     assert not torch.allclose(paper[128:256], paper[0:128], atol=1e-2)
-    for bad in (1, 3, -2):
+    for bad in (1, 3, -2, 6):  # 6: shorter than 2 pi frames, no harmonic
         with pytest.raises(ValueError, match="time_encoding_period"):
             ModelConfig(time_encoding_period=bad)
