@@ -49,12 +49,17 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
-             "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json"}
+             "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
+             "bandai10_any_length_periodic.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
     assert cfgs["wo_film.json"].model.modulation == "bias"
     assert not cfgs["wo_lr.json"].model.latent_reinforcement
+    # the any-length recipe with a periodic time encoding of the window's own length (its row in docs/experiments.md)
+    periodic, any_length = cfgs["bandai10_any_length_periodic.json"], cfgs["bandai10_any_length.json"]
+    assert periodic.model.time_encoding_period == periodic.model.window_frames == 64
+    assert dataclasses.replace(periodic.model, time_encoding_period=0) == any_length.model
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
     assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
