@@ -16,10 +16,12 @@ the training windows do, and scored per window and action: the recognizer's accu
 speed (ankles for locomotion, wrists for the hand actions) and the steps or swings per second over
 real test windows' (umcvae.evaluate.dynamics); the root's speed over the real windows' of that
 action. Per action over the whole clips: the largest one-frame root step against 1.5x the real
-clips' 99th percentile (umcvae.evaluate.root_steps), and the least move along the heading over 4
-frames (a slide back). Per action and window: what the recognizer reads the clips as, the real test
-clips that reach that window scored the same way (none, past the real clips' lengths), and the
-turns' heading at the window's end.
+clips' 99th percentile (umcvae.evaluate.root_steps), the least move along the heading over 4
+frames (a slide back), and the largest one-frame move of the action's limb relative to the pelvis
+against the real clips' 99th percentile of the same (a hand that drops in a frame or two). Per
+action and window: what the recognizer reads the clips as, the real test clips that reach that
+window scored the same way (none, past the real clips' lengths), and the turns' heading at the
+window's end.
 """
 from __future__ import annotations
 
@@ -175,6 +177,37 @@ def path_checks(poses: np.ndarray, actions: np.ndarray, names, real_steps: dict)
     return out
 
 
+def limb_moves(joints: np.ndarray, limb: str) -> np.ndarray:
+    """joints [N, T, 24, 3] -> [N, T - 1]: the largest one-frame move (metres) of the limb's joints
+    (umcvae.evaluate.dynamics.LIMBS: "wrists" or "ankles") relative to the pelvis."""
+    from umcvae.evaluate.dynamics import LIMBS
+    from umcvae.skeleton import SMPL_JOINTS
+    rel = joints[:, :, [SMPL_JOINTS.index(n) for n in LIMBS[limb]]] - joints[:, :, :1]
+    return np.linalg.norm(np.diff(rel, axis=1), axis=-1).max(-1)
+
+
+def real_limb_moves(real, names, joints_fn) -> dict:
+    """Per action, every clip of the dataset: the 99th percentile of limb_moves (cm)."""
+    joints = joints_fn(real.frames[None])  # every frame of the dataset in one pass, cut per clip below
+    out = {}
+    for a, name in enumerate(names):
+        clips = np.flatnonzero(real.action == a)
+        moves = [limb_moves(joints[:, s:s + n], action_kinds.limb_of(name))[0]
+                 for s, n in zip(real.clip_start[clips], real.clip_length[clips])]
+        out[name] = float(np.percentile(np.concatenate(moves), 99)) * 100
+    return out
+
+
+def limb_checks(poses: np.ndarray, actions: np.ndarray, names, joints_fn, real_p99_cm: dict) -> dict:
+    """Per action over the whole clips: the largest one-frame limb move (cm) and its ratio to the real p99."""
+    out = {}
+    for i in np.unique(actions):
+        largest = float(limb_moves(joints_fn(poses[actions == i]), action_kinds.limb_of(names[i])).max()) * 100
+        out[names[i]] = {"largest_limb_move_cm": round(largest, 2),
+                         "limb_over_real_p99": round(largest / real_p99_cm[names[i]], 2)}
+    return out
+
+
 def main_table(result: dict) -> str:
     """Markdown: per window the accuracy and, per group of actions, limb speed / real, steps or
     swings per second / real and (locomotion) root speed / real; then the root's path per action."""
@@ -192,11 +225,12 @@ def main_table(result: dict) -> str:
                  f" / {mean(r, m, 'steps_per_s') if mean(r, m, 'steps_per_s') != '-' else mean(r, m, 'swings_per_s')}"
                  f" / {mean(r, m, 'root_speed')}" for m in groups.values()]
         lines.append(f"| {w['frames'][0]}-{w['frames'][1]} | {100 * w['accuracy']:.0f}% | " + " | ".join(cells) + " |")
-    lines += ["", "| action | largest one-frame root step (cm) | / real p99 | least move along the heading, 4 frames (cm) |",
-              "|---|---|---|---|"]
+    lines += ["", "| action | largest one-frame root step (cm) | / real p99 | least move along the heading, 4 frames (cm) "
+              "| largest one-frame limb move (cm) | / real p99 |", "|---|---|---|---|---|---|"]
     for n in names:
-        p = result["path"][n]
-        lines.append(f"| {n} | {p['largest_step_cm']:.1f} | {p['over_real_p99']:.2f} | {p['least_heading_move_cm']:.1f} |")
+        p, limb = result["path"][n], result.get("limbs", {}).get(n)  # results saved before the limb check: "-"
+        moves = f"{limb['largest_limb_move_cm']:.1f} | {limb['limb_over_real_p99']:.2f}" if limb else "- | -"
+        lines.append(f"| {n} | {p['largest_step_cm']:.1f} | {p['over_real_p99']:.2f} | {p['least_heading_move_cm']:.1f} | {moves} |")
     if "real_windows" in result:
         lines += ["", action_table(result)]
     p = result["protocol"]
@@ -319,6 +353,7 @@ def main(argv=None) -> int:
               "names": names, "train_frames_max": gen.manifest["decoder"].get("train_lengths", [WINDOW, WINDOW])[1],
               "windows": score(poses, actions, names, joints_fn, recognizer, real),
               "path": path_checks(poses, actions, names, real_root_steps(a.data)),
+              "limbs": limb_checks(poses, actions, names, joints_fn, real_limb_moves(real_data, names, joints_fn)),
               "real_windows": real_by_window(real_data, names, joints_fn, recognizer, a.frames),
               "real_root_speed": real["root_speed"]}
     return write_outputs(result, a.json, a.figure, a.readme)

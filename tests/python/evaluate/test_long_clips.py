@@ -3,7 +3,8 @@ import json
 
 import numpy as np
 
-from umcvae.evaluate.long_clips import held_frames, main_table, path_checks, windows_of
+from umcvae.evaluate.long_clips import held_frames, limb_checks, limb_moves, main_table, path_checks, windows_of
+from umcvae.skeleton import SMPL_JOINTS
 
 
 def test_windows_are_back_to_back_and_the_last_ends_with_the_clip():
@@ -49,7 +50,30 @@ def test_the_table_has_a_row_per_window_and_a_path_row_per_action():
     assert lines[0].startswith("| frames | accuracy | walk, run: limb / steps or swings / root speed |")
     assert lines[2] == "| 0-64 | 50% | 1.00 / 1.10 / 0.90 | 0.50 / 0.80 / 2.00 | 1.00 / - / 1.00 |"
     assert lines[3].startswith("| 64-128 | 25% |")
-    assert "| walk | 5.0 | 0.50 | 1.0 |" in lines
+    assert "| walk | 5.0 | 0.50 | 1.0 | - | - |" in lines  # a result saved before the limb check
+    limbs = {n: {"largest_limb_move_cm": 3.0, "limb_over_real_p99": 1.5} for n in names}
+    table = main_table({**result_of(names, [{"frames": [0, 64], "accuracy": 0.5, "ratios": r, "accuracy_by_action": acc}]),
+                        "limbs": limbs})
+    assert "| walk | 5.0 | 0.50 | 1.0 | 3.0 | 1.50 |" in table.splitlines()
+
+
+def test_limb_checks_find_the_hand_that_drops_in_a_frame():
+    """The largest one-frame move of the action's limb (wrists for hand actions, ankles for
+    locomotion) relative to the pelvis, over the real p99: a body walking on with a still hand
+    scores 0, a hand that drops 12 cm in one frame 12 cm."""
+    frames = 30
+    joints = np.zeros((2, frames, 24, 3), np.float32)
+    joints[:, :, :, 2] = np.linspace(0, 3, frames)[None, :, None]  # the whole body walks on: no limb move
+    joints[1, 15:, SMPL_JOINTS.index("right_wrist"), 1] -= 0.12  # the second clip's hand drops at frame 15
+    moves = limb_moves(joints, "wrists")
+    assert moves.shape == (2, frames - 1) and np.allclose(moves[0], 0, atol=1e-6)
+    assert np.isclose(moves[1].max(), 0.12, atol=1e-6) and int(moves[1].argmax()) == 14
+    poses = np.zeros((2, frames, 147))
+    poses[1, :, 0] = 1  # which clip's joints the stand-in forward kinematics gives
+    out = limb_checks(poses, np.array([0, 1]), ["walk", "wave-right-hand"],
+                      lambda p: joints[p[:, 0, 0].astype(int)], {"walk": 2.0, "wave-right-hand": 4.0})
+    assert out["walk"] == {"largest_limb_move_cm": 0.0, "limb_over_real_p99": 0.0}  # its ankles, still
+    assert out["wave-right-hand"] == {"largest_limb_move_cm": 12.0, "limb_over_real_p99": 3.0}
 
 
 def test_render_writes_the_table_and_the_figure_and_names_a_bad_file(tmp_path, capsys):
