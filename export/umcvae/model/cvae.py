@@ -53,7 +53,7 @@ class UMCVAE(nn.Module):
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
                 carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0,
-                prior_frames: int = 0) -> dict:
+                prior_frames: int = 0, random_clock_phase: bool = False) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -64,6 +64,8 @@ class UMCVAE(nn.Module):
         has "state", the GRUs' final state.
         prior_time_offset (training only, train.prior_time_offset): half the prior-z windows are
         decoded on a clock that starts at a random frame in 1..prior_time_offset ("t0" in the dict).
+        random_clock_phase (training only, train.random_clock_phase): every window's clock starts at a
+        random frame in 0..P-1 of the periodic time encoding (model.time_encoding_period P; "t0").
         prior_frames (training only, train.prior_decode_frames): motion is [B, prior_frames, 147],
         the window and the frames of its clip that follow; the encoders read the window
         (model.window_frames), the prior-z windows are decoded for all prior_frames from frame 0
@@ -83,6 +85,10 @@ class UMCVAE(nn.Module):
         if from_prior is not None and prior_time_offset > 0:
             later = from_prior & (torch.rand(z.shape[0]) < 0.5)
             t0 = torch.where(later, torch.randint(1, int(prior_time_offset) + 1, (z.shape[0],)), 0)
+        if self.training and random_clock_phase:
+            if not self.cfg.time_encoding_period:
+                raise ValueError("random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0)")
+            t0 = torch.randint(0, self.cfg.time_encoding_period, (z.shape[0],))
         gamma, beta = self.modulation(motion, action)
         prior_recon = None
         if long and from_prior is not None and bool(from_prior.any()):

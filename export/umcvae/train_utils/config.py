@@ -70,6 +70,14 @@ class TrainConfig:
     # (a prior z carries no phase: the decoder takes its cycle from the time encoding, and stopped
     # where the encoding left its training range; docs/experiments.md, "Any length"). 0 (paper): off.
     prior_time_offset: int = 0
+    # Ours, for length: every training window's clock starts at a random frame in 0..P-1 of the
+    # periodic time encoding (model.time_encoding_period P), so that no phase of the encoding comes
+    # with a window's start or end. Windows are drawn where they fit in their clip, so a clip's
+    # first and last frames fall at a window's first and last far more often than anywhere else, and
+    # a decoder on the clock started at 0 learnt to begin every period as a clip begins (the waving
+    # hand dropped at each 64th frame; docs/experiments.md, "The hand that drops every 64 frames").
+    # The page's clock starts at 0, one of the phases trained. False (paper): every clock starts at 0.
+    random_clock_phase: bool = False
     # Ours, for length: the prior-z windows are decoded for N frames from frame 0 (their window
     # and the frames of its clip that follow it), each 64 frames scored by the prior-z loss against
     # the clip's own (nothing past the clip's end), so that the decoder is trained on the path the
@@ -124,6 +132,8 @@ class TrainConfig:
                 isinstance(k, str) and isinstance(v, int) and not isinstance(v, bool) and v >= 1
                 for k, v in self.action_repeats.items()):
             raise ValueError(f"train.action_repeats must map action names to whole numbers >= 1, got {self.action_repeats!r}")
+        if self.random_clock_phase and self.prior_time_offset:
+            raise ValueError("train.random_clock_phase and train.prior_time_offset both move the clocks: use one")
         if self.minutes is not None and not self.minutes > 0:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
 
@@ -169,6 +179,11 @@ class Config:
     name: str = "run"
     model: ModelConfig = field(default_factory=ModelConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
+
+    def __post_init__(self):
+        if self.train.random_clock_phase and not self.model.time_encoding_period:
+            raise ValueError("train.random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0): "
+                             "the paper's sinusoid has no phase to draw")
 
     def to_dict(self) -> dict:
         return {"name": self.name, "model": self.model.to_dict(), "train": dataclasses.asdict(self.train)}

@@ -46,11 +46,19 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
         Config.from_dict({"base": "recipe.json"})
 
 
+def test_a_random_clock_phase_needs_a_periodic_encoding_and_no_other_clock_offset():
+    with pytest.raises(ValueError, match="time_encoding_period"):
+        Config.from_dict({"train": {"random_clock_phase": True}})
+    with pytest.raises(ValueError, match="prior_time_offset"):
+        Config.from_dict({"model": {"time_encoding_period": 64}, "train": {"random_clock_phase": True, "prior_time_offset": 9}})
+    assert Config.from_dict({"model": {"time_encoding_period": 64}, "train": {"random_clock_phase": True}}).train.random_clock_phase
+
+
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
-             "bandai10_any_length_periodic.json"}
+             "bandai10_any_length_periodic.json", "bandai10_random_phase.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -60,6 +68,11 @@ def test_shipped_configs_parse():
     periodic, any_length = cfgs["bandai10_any_length_periodic.json"], cfgs["bandai10_any_length.json"]
     assert periodic.model.time_encoding_period == periodic.model.window_frames == 64
     assert dataclasses.replace(periodic.model, time_encoding_period=0) == any_length.model
+    # and with every window's clock at a random phase of the period: the recipe is otherwise the same
+    phase = cfgs["bandai10_random_phase.json"]
+    assert phase.model == periodic.model and phase.train.random_clock_phase and not periodic.train.random_clock_phase
+    assert dataclasses.replace(phase.train, random_clock_phase=False, minutes=None, release_checkpoint=None) == \
+        dataclasses.replace(periodic.train, minutes=None, release_checkpoint=None)
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
     assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
