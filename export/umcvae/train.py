@@ -197,7 +197,6 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
-                       prior_time_offset=tc.prior_time_offset,
                        prior_frames=tc.prior_decode_frames, random_clock_phase=tc.random_clock_phase)
         if carried is not None:
             self.carried = out["state"].detach()

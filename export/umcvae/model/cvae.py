@@ -52,8 +52,8 @@ class UMCVAE(nn.Module):
         return module
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_time_offset: int = 0,
-                prior_frames: int = 0, random_clock_phase: bool = False) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_frames: int = 0,
+                random_clock_phase: bool = False) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -62,8 +62,6 @@ class UMCVAE(nn.Module):
         carried (training only): (state [layers, B, H], weight [B]): the GRUs start from
         weight * state + (1 - weight) * their start state (train.carried_state_rate); the dict then
         has "state", the GRUs' final state.
-        prior_time_offset (training only, train.prior_time_offset): half the prior-z windows are
-        decoded on a clock that starts at a random frame in 1..prior_time_offset ("t0" in the dict).
         random_clock_phase (training only, train.random_clock_phase): every window's clock starts at a
         random frame in 0..P-1 of the periodic time encoding (model.time_encoding_period P; "t0").
         prior_frames (training only, train.prior_decode_frames): motion is [B, prior_frames, 147],
@@ -81,10 +79,7 @@ class UMCVAE(nn.Module):
         if self.training and prior_z_rate > 0:
             from_prior = torch.rand(z.shape[0]) < prior_z_rate
             z = torch.where(from_prior[:, None], torch.randn_like(z), z)
-        t0 = None  # prior_time_offset (training only): half the prior-z windows' clocks start at a random frame
-        if from_prior is not None and prior_time_offset > 0:
-            later = from_prior & (torch.rand(z.shape[0]) < 0.5)
-            t0 = torch.where(later, torch.randint(1, int(prior_time_offset) + 1, (z.shape[0],)), 0)
+        t0 = None  # the plain clock: every window's starts at frame 0
         if self.training and random_clock_phase:
             if not self.cfg.time_encoding_period:
                 raise ValueError("random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0)")

@@ -85,7 +85,7 @@ class TemporalDecoder(nn.Module):
 
     def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
                 length: torch.Tensor | None, t0: torch.Tensor | None = None) -> torch.Tensor:
-        """t0 [B] (training only, train.prior_time_offset): each window's clock starts at t0, not 0."""
+        """t0 [B] (training only, train.random_clock_phase): each window's clock starts at t0, not 0."""
         if gamma.dim() == 3:  # per-frame schedules [B, T, D]
             return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length, t0)
         return self.decode_modulated(film(z, gamma, beta), z, length, t0)

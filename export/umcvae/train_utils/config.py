@@ -64,12 +64,6 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
-    # Ours, for length: half the prior-z windows' clocks start at a random frame in 1..N (their loss
-    # is blind to phase, so where their clock starts costs them nothing), the others at 0, so the
-    # decoder meets the time encoding of frames past its 64-frame windows on the path the page runs
-    # (a prior z carries no phase: the decoder takes its cycle from the time encoding, and stopped
-    # where the encoding left its training range; docs/experiments.md, "Any length"). 0 (paper): off.
-    prior_time_offset: int = 0
     # Ours, for length: every training window's clock starts at a random frame in 0..P-1 of the
     # periodic time encoding (model.time_encoding_period P), so that no phase of the encoding comes
     # with a window's start or end. Windows are drawn where they fit in their clip, so a clip's
@@ -118,7 +112,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_time_offset", "prior_decode_frames", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):
@@ -132,8 +126,6 @@ class TrainConfig:
                 isinstance(k, str) and isinstance(v, int) and not isinstance(v, bool) and v >= 1
                 for k, v in self.action_repeats.items()):
             raise ValueError(f"train.action_repeats must map action names to whole numbers >= 1, got {self.action_repeats!r}")
-        if self.random_clock_phase and self.prior_time_offset:
-            raise ValueError("train.random_clock_phase and train.prior_time_offset both move the clocks: use one")
         if self.minutes is not None and not self.minutes > 0:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
 

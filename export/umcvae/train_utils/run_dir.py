@@ -18,6 +18,10 @@ from umcvae.io_utils import atomic_write_bytes
 RUN_FILES = ("checkpoint.pt", "train.jsonl", "final.json")
 # train keys that say how a run is executed, not how its weights are trained
 OPERATIONAL_KEYS = ("num_threads", "checkpoint_minutes", "release_checkpoint")
+# Train keys no longer in the config, with the value that meant "off": a checkpoint that saved
+# them so resumes as it was trained (train.prior_time_offset moved half the prior-z windows'
+# clocks; it did not help and was removed: docs/experiments.md).
+RETIRED_TRAIN_KEYS = {"prior_time_offset": 0}
 
 
 def prepare_run_dir(run_dir: str, resume: bool, overwrite: bool, clean: bool = True) -> None:
@@ -60,7 +64,7 @@ def config_changes(saved: dict, current: dict, defaults: dict) -> dict:
     """{"train.key": [checkpoint's value, the new value]} for every train key that differs (the
     operational keys aside; a key the checkpoint predates counts as its default). The model
     config is checked on its own: weights of another shape cannot be continued at all."""
-    old = {**defaults, **saved}
+    old = {**defaults, **{k: v for k, v in saved.items() if RETIRED_TRAIN_KEYS.get(k, object()) != v}}
     changes = {}
     for key in sorted(set(old) | set(current)):
         if key in OPERATIONAL_KEYS:

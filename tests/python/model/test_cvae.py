@@ -40,25 +40,6 @@ def test_prior_z_windows_decode_from_noise_not_from_the_encoder(model):
     model.eval()
 
 
-def test_prior_time_offset_moves_only_the_prior_z_windows_clocks(model):
-    """train.prior_time_offset: windows decoded from the encoder's z keep the plain clock."""
-    x, a = torch.randn(6, 64, 147), torch.zeros(6, dtype=torch.long)
-    model.eval()  # no sampling noise, no dropout: only the clock can differ
-    with torch.no_grad():
-        plain = model(x, a)["recon"]
-        kept = model(x, a, prior_time_offset=256)["recon"]  # eval: no prior-z windows
-    assert torch.equal(plain, kept)
-    model.train()
-    x, a = torch.randn(400, 64, 147), torch.zeros(400, dtype=torch.long)
-    with torch.no_grad():
-        out = model(x, a, prior_z_rate=0.5, prior_time_offset=256)
-    model.eval()
-    t0, prior = out["t0"], out["from_prior"]
-    assert (t0[~prior] == 0).all() and 0 <= int(t0.min()) and int(t0.max()) <= 256
-    later = (t0[prior] > 0).float().mean().item()
-    assert 0.4 < later < 0.6  # half the prior-z windows start later, the others at frame 0
-
-
 def test_random_clock_phase_starts_every_window_s_clock_within_one_period():
     """train.random_clock_phase: every window (encoder's z and prior z alike) starts its clock at a
     random frame of the period, each phase about as often; evaluation keeps the plain clock; a model

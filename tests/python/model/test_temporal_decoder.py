@@ -163,7 +163,7 @@ def test_heading_root_turns_at_most_max_turn_a_frame():
 
 
 def test_a_clock_from_t0_reads_the_time_encoding_of_frames_t0_on():
-    """train.prior_time_offset: a window decoded from t0 gets TE(t0 + t); t0 = 0 is the plain clock."""
+    """train.random_clock_phase: a window decoded from t0 gets TE(t0 + t); t0 = 0 is the plain clock."""
     torch.manual_seed(0)
     cfg = ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True, decoder_gru_layers=2)
     dec = TemporalDecoder(cfg).eval()

@@ -46,11 +46,9 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
         Config.from_dict({"base": "recipe.json"})
 
 
-def test_a_random_clock_phase_needs_a_periodic_encoding_and_no_other_clock_offset():
+def test_a_random_clock_phase_needs_a_periodic_encoding():
     with pytest.raises(ValueError, match="time_encoding_period"):
         Config.from_dict({"train": {"random_clock_phase": True}})
-    with pytest.raises(ValueError, match="prior_time_offset"):
-        Config.from_dict({"model": {"time_encoding_period": 64}, "train": {"random_clock_phase": True, "prior_time_offset": 9}})
     assert Config.from_dict({"model": {"time_encoding_period": 64}, "train": {"random_clock_phase": True}}).train.random_clock_phase
 
 
