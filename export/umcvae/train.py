@@ -81,7 +81,8 @@ class Trainer:
         self.batches = WindowBatches(self.clips, window, tc.batch_size, tc.seed,
                                      mirror=tc.mirror, canonical=tc.canonical_windows,
                                      num_replicas=self.world, rank=self.rank, fixed_windows=tc.fixed_windows,
-                                     repeats=repeats, continuation_frames=max(tc.prior_decode_frames - window, 0))
+                                     repeats=repeats, continuation_frames=max(tc.prior_decode_frames - window, 0),
+                                     overhang=tc.window_overhang)
         self.vertex_body = None
         if tc.body and tc.lambda_vertex > 0:
             self.vertex_body = VertexLossBody(load_body(repo_path(tc.body)), tc.vertex_subset, tc.seed)

@@ -179,6 +179,37 @@ def test_windows_pad_short_clips_and_start_canonical(dataset):
         assert valid2[b, :n].all() and not valid2[b, n:].any()
 
 
+def test_windows_with_an_overhang_run_past_either_end_of_their_clip_the_rest_padding(dataset):
+    """train.window_overhang: a window may start up to N frames before its clip and end up to N
+    after it; the frames outside are the clip's first or last frame, valid False; every window keeps
+    window - N frames of its clip, and the clip's first frame falls at every one of the window's
+    first N + 1 frames."""
+    clips = load_clips(dataset, "train", mirror=False)
+    batches = WindowBatches(clips, 16, 4, seed=0, canonical=False, overhang=12)
+    first_at = set()
+    for index in range(batches.batches_per_epoch):
+        for epoch in range(20):
+            m, _, idx, valid = batches.batch(epoch, index)
+            for b in range(4):
+                v = valid[b].numpy()
+                frames = clips.frames[clips.start[idx[b]]:clips.start[idx[b]] + clips.length[idx[b]]]
+                inside = np.flatnonzero(v)
+                assert len(inside) >= 4 and (np.diff(inside) == 1).all()  # one run of the clip's frames
+                lead, tail = inside[0], inside[-1]
+                assert torch.equal(m[b, :lead], frames[:1].expand(lead, -1)) or lead == 0
+                assert torch.equal(m[b, tail + 1:], frames[-1:].expand(15 - tail, -1)) or tail == 15
+                if lead > 0:
+                    assert torch.equal(m[b, lead], frames[0])
+                    first_at.add(int(lead))
+                elif torch.equal(m[b, 0], frames[0]):
+                    first_at.add(0)
+    assert first_at == set(range(13))
+    with pytest.raises(ValueError, match="overhang"):
+        WindowBatches(clips, 16, 4, seed=0, overhang=16)
+    with pytest.raises(ValueError, match="window_overhang"):
+        small_config(dataset, window_overhang=64)
+
+
 def test_action_repeats_put_each_clip_of_an_action_that_many_times_in_an_epoch(dataset):
     clips = load_clips(dataset, "train", mirror=False)
     plain = WindowBatches(clips, 32, 2, seed=0, canonical=False)

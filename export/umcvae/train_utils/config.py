@@ -72,6 +72,12 @@ class TrainConfig:
     # hand dropped at each 64th frame; docs/experiments.md, "The hand that drops every 64 frames").
     # The page's clock starts at 0, one of the phases trained. False (paper): every clock starts at 0.
     random_clock_phase: bool = False
+    # Ours, for length: a window may start up to N frames before its clip's first frame and end up
+    # to N frames after its last, the frames outside the clip padding without loss
+    # (train_utils.windows.WindowBatches), for the same cause as train.random_clock_phase: on
+    # windows drawn where they fit, a clip's first and last frames fall at the window's first and
+    # last. 0 (paper): windows where they fit in their clip. Less than model.window_frames.
+    window_overhang: int = 0
     # Ours, for length: the prior-z windows are decoded for N frames from frame 0 (their window
     # and the frames of its clip that follow it), each 64 frames scored by the prior-z loss against
     # the clip's own (nothing past the clip's end), so that the decoder is trained on the path the
@@ -112,7 +118,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "window_overhang", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):
@@ -173,6 +179,9 @@ class Config:
     train: TrainConfig = field(default_factory=TrainConfig)
 
     def __post_init__(self):
+        if self.train.window_overhang >= self.model.window_frames:
+            raise ValueError(f"train.window_overhang must be less than model.window_frames ({self.model.window_frames}), "
+                             f"got {self.train.window_overhang}")
         if self.train.random_clock_phase and not self.model.time_encoding_period:
             raise ValueError("train.random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0): "
                              "the paper's sinusoid has no phase to draw")

@@ -68,13 +68,21 @@ class WindowBatches:
     W = window_frames + continuation_frames: the window, then the frames of its clip that follow it
     (padding past the clip's end), the window's start drawn as without them.
     repeats [A] (per action, default 1): each clip of action a is in the permutation repeats[a] times.
+    overhang (train.window_overhang): a window may start up to this many frames before its clip's
+    first frame and end up to as many after its last (the frames outside the clip are padding,
+    valid False), so that a clip's first and last frames fall anywhere in the first and last
+    overhang + 1 frames of the window, not at its first and last frame far more often than elsewhere.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
                  mirror: bool = False, canonical: bool = True, num_replicas: int = 1, rank: int = 0,
-                 fixed_windows: int = 0, repeats: np.ndarray | None = None, continuation_frames: int = 0):
+                 fixed_windows: int = 0, repeats: np.ndarray | None = None, continuation_frames: int = 0,
+                 overhang: int = 0):
         self.clips, self.window_frames, self.batch_size = clips, window_frames, batch_size
         self.continuation_frames = continuation_frames  # frames of the clip after each window, appended
+        if not 0 <= overhang < window_frames:
+            raise ValueError(f"a window's overhang must be 0..{window_frames - 1} frames (a window keeps a frame of its clip), got {overhang}")
+        self.overhang = overhang
         self.seed, self.rank, self.canonical = seed, rank, canonical
         self.mirror = mirror and clips.mirrored_frames is not None
         per_clip = np.ones(len(clips), np.int64) if repeats is None else np.asarray(repeats, np.int64)[clips.action]
@@ -98,11 +106,13 @@ class WindowBatches:
         c = self.clips
         length = c.length[idx]
         frames = self.window_frames
-        # a window starts where it fits in the clip (at 0 in shorter clips)
-        offset = (rng.random(len(idx)) * np.maximum(length - frames + 1, 1)).astype(np.int64)
+        # a window starts where it fits in the clip (at 0 in shorter clips), or up to `overhang`
+        # frames before its first frame and after its last
+        h = self.overhang
+        offset = (rng.random(len(idx)) * (np.maximum(length - frames + 1, 1) + 2 * h)).astype(np.int64) - h
         t = offset[:, None] + np.arange(frames + self.continuation_frames)[None, :]
-        valid = torch.from_numpy(t < length[:, None])
-        t = np.minimum(t, length[:, None] - 1)  # past the clip's end: its last frame, as padding
+        valid = torch.from_numpy((t >= 0) & (t < length[:, None]))
+        t = np.clip(t, 0, length[:, None] - 1)  # outside the clip: its first or last frame, as padding
         rows = torch.from_numpy(c.start[idx][:, None] + t)
         action = c.action[idx].copy()
         motion = c.frames[rows]

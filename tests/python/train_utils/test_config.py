@@ -56,7 +56,7 @@ def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
-             "bandai10_any_length_periodic.json", "bandai10_random_phase.json"}
+             "bandai10_any_length_periodic.json", "bandai10_random_phase.json", "bandai10_window_overhang.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -70,6 +70,11 @@ def test_shipped_configs_parse():
     phase = cfgs["bandai10_random_phase.json"]
     assert phase.model == periodic.model and phase.train.random_clock_phase and not periodic.train.random_clock_phase
     assert dataclasses.replace(phase.train, random_clock_phase=False, minutes=None, release_checkpoint=None) == \
+        dataclasses.replace(periodic.train, minutes=None, release_checkpoint=None)
+    # or with windows that run past their clip's ends
+    overhang = cfgs["bandai10_window_overhang.json"]
+    assert overhang.model == periodic.model and overhang.train.window_overhang == 48
+    assert dataclasses.replace(overhang.train, window_overhang=0, minutes=None, release_checkpoint=None) == \
         dataclasses.replace(periodic.train, minutes=None, release_checkpoint=None)
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
