@@ -52,8 +52,7 @@ class UMCVAE(nn.Module):
         return module
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_frames: int = 0,
-                random_clock_phase: bool = False) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_frames: int = 0) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -62,8 +61,6 @@ class UMCVAE(nn.Module):
         carried (training only): (state [layers, B, H], weight [B]): the GRUs start from
         weight * state + (1 - weight) * their start state (train.carried_state_rate); the dict then
         has "state", the GRUs' final state.
-        random_clock_phase (training only, train.random_clock_phase): every window's clock starts at a
-        random frame in 0..P-1 of the periodic time encoding (model.time_encoding_period P; "t0").
         prior_frames (training only, train.prior_decode_frames): motion is [B, prior_frames, 147],
         the window and the frames of its clip that follow; the encoders read the window
         (model.window_frames), the prior-z windows are decoded for all prior_frames from frame 0
@@ -79,16 +76,11 @@ class UMCVAE(nn.Module):
         if self.training and prior_z_rate > 0:
             from_prior = torch.rand(z.shape[0]) < prior_z_rate
             z = torch.where(from_prior[:, None], torch.randn_like(z), z)
-        t0 = None  # the plain clock: every window's starts at frame 0
-        if self.training and random_clock_phase:
-            if not self.cfg.time_encoding_period:
-                raise ValueError("random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0)")
-            t0 = torch.randint(0, self.cfg.time_encoding_period, (z.shape[0],))
         gamma, beta = self.modulation(motion, action)
         prior_recon = None
         if long and from_prior is not None and bool(from_prior.any()):
             rows = (~from_prior).nonzero()[:, 0], from_prior.nonzero()[:, 0]
-            parts = [self.decode_rows(r, n, z, gamma, beta, carried, t0)
+            parts = [self.decode_rows(r, n, z, gamma, beta, carried)
                      for r, n in zip(rows, (length, long))]
             recon = z.new_zeros(len(z), length, parts[1][0].shape[2])
             recon[rows[0]], recon[rows[1]] = parts[0][0], parts[1][0][:, :length]
@@ -98,20 +90,20 @@ class UMCVAE(nn.Module):
                 state = parts[1][1].new_zeros(parts[1][1].shape[0], len(z), parts[1][1].shape[2])
                 state[:, rows[0]], state[:, rows[1]] = parts[0][1], parts[1][1]
         else:
-            recon, state = self.decode_rows(None, length, z, gamma, beta, carried, t0)
+            recon, state = self.decode_rows(None, length, z, gamma, beta, carried)
         return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
-                "from_prior": from_prior, "state": state, "t0": t0, "prior_recon": prior_recon}
+                "from_prior": from_prior, "state": state, "prior_recon": prior_recon}
 
-    def decode_rows(self, rows, frames, z, gamma, beta, carried, t0):
+    def decode_rows(self, rows, frames, z, gamma, beta, carried):
         """Training: decode the windows `rows` (None: all) for `frames` frames -> (motion, the GRUs'
         final state or None without a carried state)."""
         pick = (lambda x: x) if rows is None else (lambda x: None if x is None else x[rows])  # noqa: E731
         if carried is None:
-            return self.decoder(pick(z), pick(gamma), pick(beta), length_tensor(frames), pick(t0)), None
+            return self.decoder(pick(z), pick(gamma), pick(beta), length_tensor(frames)), None
         state, weight = carried
         state = state if rows is None else state[:, rows]
         return self.decoder.decode_carried(pick(z), pick(gamma), pick(beta), length_tensor(frames),
-                                           state, pick(weight), pick(t0))
+                                           state, pick(weight))
 
     @torch.no_grad()
     def generate(self, gamma: torch.Tensor, beta: torch.Tensor, frames: int,

@@ -84,22 +84,19 @@ class TemporalDecoder(nn.Module):
         return self.encode_time(torch.arange(frames, device=self.inv_freq.device))
 
     def forward(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor,
-                length: torch.Tensor | None, t0: torch.Tensor | None = None) -> torch.Tensor:
-        """t0 [B] (training only, train.random_clock_phase): each window's clock starts at t0, not 0."""
+                length: torch.Tensor | None) -> torch.Tensor:
         if gamma.dim() == 3:  # per-frame schedules [B, T, D]
-            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length, t0)
-        return self.decode_modulated(film(z, gamma, beta), z, length, t0)
+            return self.decode_modulated(film(z[:, None, :], gamma, beta), z, length)
+        return self.decode_modulated(film(z, gamma, beta), z, length)
 
-    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
-                         t0: torch.Tensor | None = None) -> torch.Tensor:
+    def decode_modulated(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None) -> torch.Tensor:
         """The decoder after FiLM: z' [B, D] or per frame [B, T, D] (modulated), z [B, D] (for
         latent reinforcement)."""
         first = z_mod[:, 0] if z_mod.dim() == 3 else z_mod
-        return self.decode_from_state(z_mod, z, length, self.start_state(first), t0)[0]
+        return self.decode_from_state(z_mod, z, length, self.start_state(first))[0]
 
     def decode_carried(self, z: torch.Tensor, gamma: torch.Tensor, beta: torch.Tensor, length: torch.Tensor,
-                       carried: torch.Tensor, weight: torch.Tensor,
-                       t0: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+                       carried: torch.Tensor, weight: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Training (train.carried_state_rate): z, gamma, beta [B, D], the GRUs starting from
         weight * carried + (1 - weight) * start_state(z') (carried [layers, B, H], weight [B]) ->
         (motion [B, T, 147], the GRUs' final state [layers, B, H])."""
@@ -107,7 +104,7 @@ class TemporalDecoder(nn.Module):
         start = self.start_state(z_mod)
         start = torch.zeros_like(carried) if start is None else start
         w = weight[None, :, None]
-        return self.decode_from_state(z_mod, z, length, w * carried + (1 - w) * start, t0)
+        return self.decode_from_state(z_mod, z, length, w * carried + (1 - w) * start)
 
     @property
     def state_shape(self) -> tuple[int, int]:
@@ -122,18 +119,14 @@ class TemporalDecoder(nn.Module):
         return torch.tanh(self.initial_state(z_mod)).reshape(z_mod.shape[0], len(self.grus), -1).transpose(0, 1)
 
     def decode_from_state(self, z_mod: torch.Tensor, z: torch.Tensor, length: torch.Tensor | None,
-                          state: torch.Tensor | None, t0: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+                          state: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
         """As decode_modulated, the GRUs starting from `state` [layers, B, H] (None: zeros) ->
         (motion [B, T, 147], each GRU's state after the last frame [layers, B, H])."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
         te = self.time_encoding(z_mod.shape[1] if length is None else length)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         z_in = per_frame(self.z_to_input(z_mod))  # first: the exported graph's node order (umcvae.export)
-        if t0 is None:
-            h = z_in + self.time_to_input(te)[None, :, :]
-        else:  # each window's clock from its own t0
-            t = torch.arange(te.shape[0], device=te.device)[None, :] + t0[:, None]
-            h = z_in + self.time_to_input(self.encode_time(t.reshape(-1)).reshape(len(t0), te.shape[0], -1))
+        h = z_in + self.time_to_input(te)[None, :, :]
         if self.input_mlp is not None:
             h = self.input_mlp(h)
         last = []

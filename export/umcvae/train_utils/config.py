@@ -64,17 +64,9 @@ class TrainConfig:
     # "spectrum" (train_utils.prior_loss: means and temporal spectrum magnitudes, blind to the
     # phase that a prior z cannot know; no vertex loss on them).
     prior_loss: str = "l2"
-    # Ours, for length: every training window's clock starts at a random frame in 0..P-1 of the
-    # periodic time encoding (model.time_encoding_period P), so that no phase of the encoding comes
-    # with a window's start or end. Windows are drawn where they fit in their clip, so a clip's
-    # first and last frames fall at a window's first and last far more often than anywhere else, and
-    # a decoder on the clock started at 0 learnt to begin every period as a clip begins (the waving
-    # hand dropped at each 64th frame; docs/experiments.md, "The hand that drops every 64 frames").
-    # The page's clock starts at 0, one of the phases trained. False (paper): every clock starts at 0.
-    random_clock_phase: bool = False
     # Ours, for length: a window may start up to N frames before its clip's first frame and end up
     # to N frames after its last, the frames outside the clip padding without loss
-    # (train_utils.windows.WindowBatches), for the same cause as train.random_clock_phase: on
+    # (train_utils.windows.WindowBatches), so that no phase of the time encoding comes with a clip's ends: on
     # windows drawn where they fit, a clip's first and last frames fall at the window's first and
     # last. 0 (paper): windows where they fit in their clip. Less than model.window_frames.
     window_overhang: int = 0
@@ -182,9 +174,6 @@ class Config:
         if self.train.window_overhang >= self.model.window_frames:
             raise ValueError(f"train.window_overhang must be less than model.window_frames ({self.model.window_frames}), "
                              f"got {self.train.window_overhang}")
-        if self.train.random_clock_phase and not self.model.time_encoding_period:
-            raise ValueError("train.random_clock_phase needs a periodic time encoding (model.time_encoding_period > 0): "
-                             "the paper's sinusoid has no phase to draw")
 
     def to_dict(self) -> dict:
         return {"name": self.name, "model": self.model.to_dict(), "train": dataclasses.asdict(self.train)}

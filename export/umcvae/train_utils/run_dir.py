@@ -20,8 +20,9 @@ RUN_FILES = ("checkpoint.pt", "train.jsonl", "final.json")
 OPERATIONAL_KEYS = ("num_threads", "checkpoint_minutes", "release_checkpoint")
 # Train keys no longer in the config, with the value that meant "off": a checkpoint that saved
 # them so resumes as it was trained (train.prior_time_offset moved half the prior-z windows'
-# clocks; it did not help and was removed: docs/experiments.md).
-RETIRED_TRAIN_KEYS = {"prior_time_offset": 0}
+# clocks, train.random_clock_phase every window's; neither helped and both were removed:
+# docs/experiments.md).
+RETIRED_TRAIN_KEYS = {"prior_time_offset": 0, "random_clock_phase": False}
 
 
 def prepare_run_dir(run_dir: str, resume: bool, overwrite: bool, clean: bool = True) -> None:

@@ -40,28 +40,6 @@ def test_prior_z_windows_decode_from_noise_not_from_the_encoder(model):
     model.eval()
 
 
-def test_random_clock_phase_starts_every_window_s_clock_within_one_period():
-    """train.random_clock_phase: every window (encoder's z and prior z alike) starts its clock at a
-    random frame of the period, each phase about as often; evaluation keeps the plain clock; a model
-    on the paper's sinusoid (no period) refuses it."""
-    torch.manual_seed(0)
-    periodic = UMCVAE(ModelConfig(num_actions=5, time_encoding_period=64))
-    x, a = torch.randn(384, 64, 147), torch.zeros(384, dtype=torch.long)
-    with torch.no_grad():
-        out = periodic.train()(x, a, prior_z_rate=0.5, random_clock_phase=True)
-        periodic.eval()
-        plain = periodic(x[:4], a[:4])["recon"]
-        assert torch.equal(plain, periodic(x[:4], a[:4], random_clock_phase=True)["recon"])  # eval: clock at 0
-    t0 = out["t0"]
-    assert int(t0.min()) == 0 and int(t0.max()) == 63
-    counts = torch.bincount(t0, minlength=64).float()
-    assert counts.min() > 0 and counts.max() < 3 * counts.mean()  # every phase drawn, none favoured
-    for rows in (out["from_prior"], ~out["from_prior"]):
-        assert t0[rows].float().mean().item() == pytest.approx(31.5, abs=6)
-    with pytest.raises(ValueError, match="time_encoding_period"):
-        UMCVAE(ModelConfig(num_actions=5)).train()(x[:2], a[:2], random_clock_phase=True)
-
-
 def test_prior_frames_decode_the_prior_rows_past_the_window_from_frame_0(model):
     """train.prior_decode_frames: the encoders read the window, the prior-z rows are decoded for all
     the frames from clock 0, and a row's first window is the same as a plain decode's."""

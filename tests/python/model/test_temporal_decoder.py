@@ -162,22 +162,6 @@ def test_heading_root_turns_at_most_max_turn_a_frame():
     assert torch.allclose(per_frame, torch.full_like(per_frame, MAX_TURN), atol=1e-4)
 
 
-def test_a_clock_from_t0_reads_the_time_encoding_of_frames_t0_on():
-    """train.random_clock_phase: a window decoded from t0 gets TE(t0 + t); t0 = 0 is the plain clock."""
-    torch.manual_seed(0)
-    cfg = ModelConfig(decoder_input="mlp", decoder_residual=True, decoder_initial_state=True, decoder_gru_layers=2)
-    dec = TemporalDecoder(cfg).eval()
-    z, gamma, beta = torch.randn(3, 256), 1 + 0.1 * torch.randn(3, 256), 0.1 * torch.randn(3, 256)
-    length = length_tensor(24)
-    with torch.no_grad():
-        plain = dec(z, gamma, beta, length)
-        zero = dec(z, gamma, beta, length, torch.zeros(3, dtype=torch.int64))
-        later = dec(z, gamma, beta, length, torch.tensor([0, 40, 200]))
-    assert torch.allclose(plain, zero, atol=1e-6)
-    assert torch.allclose(later[0], plain[0], atol=1e-6)
-    assert not torch.allclose(later[1], plain[1], atol=1e-3) and not torch.allclose(later[2], plain[2], atol=1e-3)
-
-
 def test_a_periodic_time_encoding_repeats_every_period_and_the_paper_s_does_not():
     """model.time_encoding_period P: harmonics of P frames, TE(t + P) = TE(t); 0: the paper's sinusoid."""
     periodic = TemporalDecoder(ModelConfig(time_encoding_period=128))

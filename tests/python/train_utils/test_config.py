@@ -46,17 +46,11 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
         Config.from_dict({"base": "recipe.json"})
 
 
-def test_a_random_clock_phase_needs_a_periodic_encoding():
-    with pytest.raises(ValueError, match="time_encoding_period"):
-        Config.from_dict({"train": {"random_clock_phase": True}})
-    assert Config.from_dict({"model": {"time_encoding_period": 64}, "train": {"random_clock_phase": True}}).train.random_clock_phase
-
-
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
-             "bandai10_any_length_periodic.json", "bandai10_random_phase.json", "bandai10_window_overhang.json"}
+             "bandai10_any_length_periodic.json", "bandai10_window_overhang.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -66,12 +60,7 @@ def test_shipped_configs_parse():
     periodic, any_length = cfgs["bandai10_any_length_periodic.json"], cfgs["bandai10_any_length.json"]
     assert periodic.model.time_encoding_period == periodic.model.window_frames == 64
     assert dataclasses.replace(periodic.model, time_encoding_period=0) == any_length.model
-    # and with every window's clock at a random phase of the period: the recipe is otherwise the same
-    phase = cfgs["bandai10_random_phase.json"]
-    assert phase.model == periodic.model and phase.train.random_clock_phase and not periodic.train.random_clock_phase
-    assert dataclasses.replace(phase.train, random_clock_phase=False, minutes=None, release_checkpoint=None) == \
-        dataclasses.replace(periodic.train, minutes=None, release_checkpoint=None)
-    # or with windows that run past their clip's ends
+    # and with windows that run past their clip's ends
     overhang = cfgs["bandai10_window_overhang.json"]
     assert overhang.model == periodic.model and overhang.train.window_overhang == 48
     assert dataclasses.replace(overhang.train, window_overhang=0, minutes=None, release_checkpoint=None) == \
