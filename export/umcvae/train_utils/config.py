@@ -76,6 +76,11 @@ class TrainConfig:
     # page runs past frame 64: its own state and clock, never a fresh start at a later clock.
     # 0 (paper): the window's own frames. A multiple of model.window_frames.
     prior_decode_frames: int = 0
+    # Ours, for length: the windows of those long decodes that the prior-z loss scores start every N
+    # frames. 0: back to back (frames 0-64, 64-128, ...), so that no scored window holds frames 63
+    # and 64 together, and the phase-blind loss cannot see a jump between them. N < 64 (e.g. 32) adds
+    # windows across each 64th frame.
+    prior_score_stride: int = 0
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
@@ -110,7 +115,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "window_overhang", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "prior_score_stride", "window_overhang", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):
@@ -171,6 +176,9 @@ class Config:
     train: TrainConfig = field(default_factory=TrainConfig)
 
     def __post_init__(self):
+        if self.train.prior_score_stride > self.model.window_frames:
+            raise ValueError(f"train.prior_score_stride must be 0 or at most model.window_frames ({self.model.window_frames}), "
+                             f"got {self.train.prior_score_stride}")
         if self.train.window_overhang >= self.model.window_frames:
             raise ValueError(f"train.window_overhang must be less than model.window_frames ({self.model.window_frames}), "
                              f"got {self.train.window_overhang}")

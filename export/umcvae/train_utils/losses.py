@@ -13,12 +13,13 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
 
 
 def continued_spectrum(long: torch.Tensor, target: torch.Tensor, valid: torch.Tensor | None,
-                       window: int) -> torch.Tensor:
+                       window: int, stride: int = 0) -> torch.Tensor:
     """train.prior_decode_frames: long decodes [B, N, C] and their clips' frames [B, N, C] (valid
-    [B, N]: inside the clip) -> [B]: the prior-z loss of each `window` frames, averaged over those
-    that reach into the clip; padding counts as reconstructed exactly."""
+    [B, N]: inside the clip) -> [B]: the prior-z loss of each `window` frames starting every
+    `stride` frames (0: back to back), averaged over those that reach into the clip; padding counts
+    as reconstructed exactly."""
     from umcvae.train_utils.prior_loss import shift_invariant_loss
-    starts = range(0, long.shape[1] - window + 1, window)
+    starts = range(0, long.shape[1] - window + 1, stride or window)
     if valid is None:
         valid = torch.ones(long.shape[:2], dtype=torch.bool)
     long = torch.where(valid[..., None], long, target)
@@ -51,7 +52,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
             spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
         else:  # each window's length of the long decode against its clip's own frames, then the mean
             spectrum = continued_spectrum(out["prior_recon"], full[prior], None if full_valid is None else full_valid[prior],
-                                          recon.shape[1]).sum() / len(prior)
+                                          recon.shape[1], tc.prior_score_stride).sum() / len(prior)
     if keep is None:
         pose = row_pose.mean()
     else:

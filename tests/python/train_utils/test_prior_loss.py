@@ -71,6 +71,18 @@ def test_a_long_decode_is_scored_window_by_window_against_its_clips_frames():
     assert continued_spectrum(same_swing, target, half, 64).item() > 0.0
 
 
+def test_windows_across_the_64th_frame_see_a_jump_there_that_back_to_back_windows_do_not():
+    """train.prior_score_stride: a decode that starts its swing afresh at frame 64 (each 64 frames a
+    phase-shifted copy of the clip's own) costs nothing to back-to-back windows, and the window over
+    frames 32-96 (stride 32) sees the jump."""
+    from umcvae.train_utils.losses import continued_spectrum
+    target = wave(128)
+    restarted = torch.cat([torch.roll(target[:, :64], 20, dims=1), torch.roll(target[:, 64:], 41, dims=1)], dim=1)
+    assert continued_spectrum(restarted, target, None, 64).item() < 1e-10
+    assert continued_spectrum(restarted, target, None, 64, 32).item() > 1e-3
+    assert continued_spectrum(target, target, None, 64, 32).item() < 1e-10
+
+
 def test_compute_losses_scores_the_long_decodes_of_the_prior_rows():
     motion = torch.cat([wave(128), wave(128, phase=1.0)])
     recon = motion[:, :64].clone()
