@@ -204,6 +204,9 @@ def test_windows_with_an_overhang_run_past_either_end_of_their_clip_the_rest_pad
                 elif torch.equal(m[b, 0], frames[0]):
                     first_at.add(0)
     assert first_at == set(range(13))
+    short = WindowBatches(clips, 200, 4, seed=0, canonical=False, overhang=199)  # longer than every clip
+    for index in range(short.batches_per_epoch):
+        assert short.batch(0, index)[3].any(1).all()  # each window keeps a frame of its clip
     with pytest.raises(ValueError, match="overhang"):
         WindowBatches(clips, 16, 4, seed=0, overhang=16)
     with pytest.raises(ValueError, match="window_overhang"):

@@ -71,7 +71,8 @@ class WindowBatches:
     overhang (train.window_overhang): a window may start up to this many frames before its clip's
     first frame and end up to as many after its last (the frames outside the clip are padding,
     valid False), so that a clip's first and last frames fall anywhere in the first and last
-    overhang + 1 frames of the window, not at its first and last frame far more often than elsewhere.
+    overhang + 1 frames of the window, not at its first and last frame far more often than elsewhere;
+    a window keeps window_frames - overhang frames of a clip as long as that, at least one of a shorter.
     """
 
     def __init__(self, clips: Clips, window_frames: int, batch_size: int, seed: int,
@@ -107,9 +108,10 @@ class WindowBatches:
         length = c.length[idx]
         frames = self.window_frames
         # a window starts where it fits in the clip (at 0 in shorter clips), or up to `overhang`
-        # frames before its first frame and after its last
+        # frames before its first frame and after its last, keeping at least one of its frames
         h = self.overhang
-        offset = (rng.random(len(idx)) * (np.maximum(length - frames + 1, 1) + 2 * h)).astype(np.int64) - h
+        last = np.minimum(np.maximum(length - frames, 0) + h, length - 1)  # the latest start
+        offset = (rng.random(len(idx)) * (last + h + 1)).astype(np.int64) - h
         t = offset[:, None] + np.arange(frames + self.continuation_frames)[None, :]
         valid = torch.from_numpy((t >= 0) & (t < length[:, None]))
         t = np.clip(t, 0, length[:, None] - 1)  # outside the clip: its first or last frame, as padding
