@@ -81,6 +81,9 @@ class TrainConfig:
     # and 64 together, and the phase-blind loss cannot see a jump between them. N < 64 (e.g. 32) adds
     # windows across each 64th frame.
     prior_score_stride: int = 0
+    # Ours, for length: those windows' loss also compares the spectrum of the frame-to-frame change
+    # (weight lambda_velocity), where a jump between two frames stands out. False: the pose only.
+    prior_velocity: bool = False
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a

@@ -13,17 +13,24 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
 
 
 def continued_spectrum(long: torch.Tensor, target: torch.Tensor, valid: torch.Tensor | None,
-                       window: int, stride: int = 0) -> torch.Tensor:
+                       window: int, stride: int = 0, velocity: float = 0.0) -> torch.Tensor:
     """train.prior_decode_frames: long decodes [B, N, C] and their clips' frames [B, N, C] (valid
     [B, N]: inside the clip) -> [B]: the prior-z loss of each `window` frames starting every
     `stride` frames (0: back to back), averaged over those that reach into the clip; padding counts
-    as reconstructed exactly."""
+    as reconstructed exactly. velocity > 0: plus that weight times the same loss of the frame-to-frame
+    change, in the windows wholly inside the clip (a jump between two frames is a spike there, spread
+    over every frequency, where in the pose it is a step that the motion's own low frequencies hide)."""
     from umcvae.train_utils.prior_loss import shift_invariant_loss
     starts = range(0, long.shape[1] - window + 1, stride or window)
     if valid is None:
         valid = torch.ones(long.shape[:2], dtype=torch.bool)
     long = torch.where(valid[..., None], long, target)
     parts = torch.stack([shift_invariant_loss(long[:, k:k + window], target[:, k:k + window]) for k in starts])
+    if velocity > 0:
+        change = lambda x: x[:, 1:] - x[:, :-1]  # noqa: E731
+        whole = torch.stack([valid[:, k:k + window].all(1) for k in starts]).to(parts.dtype)
+        parts = parts + velocity * whole * torch.stack(
+            [shift_invariant_loss(change(long[:, k:k + window]), change(target[:, k:k + window])) for k in starts])
     inside = torch.stack([valid[:, k:k + window].any(1) for k in starts]).to(parts.dtype)
     return (parts * inside).sum(0) / inside.sum(0).clamp(min=1)
 
@@ -52,7 +59,8 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
             spectrum = shift_invariant_loss(recon[prior], motion[prior]).sum() / len(prior)
         else:  # each window's length of the long decode against its clip's own frames, then the mean
             spectrum = continued_spectrum(out["prior_recon"], full[prior], None if full_valid is None else full_valid[prior],
-                                          recon.shape[1], tc.prior_score_stride).sum() / len(prior)
+                                          recon.shape[1], tc.prior_score_stride,
+                                          tc.lambda_velocity if tc.prior_velocity else 0.0).sum() / len(prior)
     if keep is None:
         pose = row_pose.mean()
     else:

@@ -81,6 +81,11 @@ def test_windows_across_the_64th_frame_see_a_jump_there_that_back_to_back_window
     assert continued_spectrum(restarted, target, None, 64).item() < 1e-10
     assert continued_spectrum(restarted, target, None, 64, 32).item() > 1e-3
     assert continued_spectrum(target, target, None, 64, 32).item() < 1e-10
+    # the same jump in the frame-to-frame change: train.prior_velocity
+    pose_only = continued_spectrum(restarted, target, None, 64, 32).item()
+    assert continued_spectrum(restarted, target, None, 64, 32, velocity=4.0).item() - pose_only > 0.05
+    assert continued_spectrum(restarted, target, None, 64, 0, velocity=4.0).item() < 1e-3  # back to back: unseen (63 changes: leakage only)
+    assert continued_spectrum(target, target, None, 64, 32, velocity=4.0).item() < 1e-10
 
 
 def test_compute_losses_scores_the_long_decodes_of_the_prior_rows():
