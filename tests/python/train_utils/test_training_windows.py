@@ -1,4 +1,4 @@
-"""train_utils.windows: the training windows (crops, padding, overhang, repeats, mirroring, canonical form)."""
+"""train_utils.windows (test_windows.py is evaluate.windows's): the training windows (crops, padding, overhang, repeats, mirroring, canonical form)."""
 import numpy as np
 import pytest
 import torch
