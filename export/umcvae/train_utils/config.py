@@ -134,6 +134,11 @@ class TrainConfig:
             raise ValueError(f"train.action_repeats must map action names to whole numbers >= 1, got {self.action_repeats!r}")
         if self.minutes is not None and not self.minutes > 0:
             raise ValueError(f"train.minutes must be > 0 or null, got {self.minutes}")
+        if (self.prior_score_stride or self.prior_velocity) and not self.prior_decode_frames:
+            raise ValueError("train.prior_score_stride and train.prior_velocity score the long prior-z decodes: "
+                             "they need train.prior_decode_frames > 0")
+        if self.prior_velocity and not self.lambda_velocity > 0:
+            raise ValueError("train.prior_velocity weighs the frame-to-frame change by train.lambda_velocity, which is 0")
 
 
 _TYPE_WORDS = {"int": "a whole number", "float": "a number", "bool": "true or false", "str": "a string",

@@ -46,6 +46,16 @@ def test_a_config_takes_the_model_and_recipe_of_its_base(tmp_path):
         Config.from_dict({"base": "recipe.json"})
 
 
+def test_the_long_decodes_scoring_switches_need_long_decodes():
+    with pytest.raises(ValueError, match="prior_decode_frames"):
+        Config.from_dict({"train": {"prior_score_stride": 32}})
+    with pytest.raises(ValueError, match="lambda_velocity"):
+        Config.from_dict({"train": {"prior_decode_frames": 128, "prior_velocity": True}})
+    cfg = Config.from_dict({"train": {"prior_decode_frames": 128, "prior_score_stride": 32, "prior_velocity": True,
+                                      "lambda_velocity": 4.0}})
+    assert cfg.train.prior_score_stride == 32 and cfg.train.prior_velocity
+
+
 def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
