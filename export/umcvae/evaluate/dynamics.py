@@ -36,13 +36,18 @@ _J = {name: i for i, name in enumerate(SMPL_JOINTS)}
 LIMBS = {"wrists": ("left_wrist", "right_wrist"), "ankles": ("left_ankle", "right_ankle")}
 
 
-def limb_speed(joints: np.ndarray, names=LIMBS["wrists"]) -> np.ndarray:
-    """joints [N, T, 24, 3] in m -> [N]: mean |frame-to-frame step| of the named joints relative
-    to the pelvis (joint 0), in cm per frame."""
+def limb_steps(joints: np.ndarray, names=LIMBS["wrists"]) -> np.ndarray:
+    """joints [N, T, 24, 3] in m -> [N, T - 1, len(names)]: |frame-to-frame step| of the named
+    joints relative to the pelvis (joint 0), in m."""
     if joints.ndim != 4 or joints.shape[2] != len(SMPL_JOINTS) or joints.shape[1] < 2:
         raise ValueError(f"expected joints [N, T >= 2, {len(SMPL_JOINTS)}, 3], got {joints.shape}")
     rel = joints[:, :, [SMPL_JOINTS.index(n) for n in names]] - joints[:, :, :1]
-    return np.linalg.norm(np.diff(rel, axis=1), axis=-1).mean((1, 2)) * 100
+    return np.linalg.norm(np.diff(rel, axis=1), axis=-1)
+
+
+def limb_speed(joints: np.ndarray, names=LIMBS["wrists"]) -> np.ndarray:
+    """joints [N, T, 24, 3] in m -> [N]: mean limb_steps of the named joints, in cm per frame."""
+    return limb_steps(joints, names).mean((1, 2)) * 100
 
 
 def _check(joints: np.ndarray) -> np.ndarray:

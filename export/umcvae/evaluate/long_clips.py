@@ -180,10 +180,8 @@ def path_checks(poses: np.ndarray, actions: np.ndarray, names, real_steps: dict)
 def limb_moves(joints: np.ndarray, limb: str) -> np.ndarray:
     """joints [N, T, 24, 3] -> [N, T - 1]: the largest one-frame move (metres) of the limb's joints
     (umcvae.evaluate.dynamics.LIMBS: "wrists" or "ankles") relative to the pelvis."""
-    from umcvae.evaluate.dynamics import LIMBS
-    from umcvae.skeleton import SMPL_JOINTS
-    rel = joints[:, :, [SMPL_JOINTS.index(n) for n in LIMBS[limb]]] - joints[:, :, :1]
-    return np.linalg.norm(np.diff(rel, axis=1), axis=-1).max(-1)
+    from umcvae.evaluate.dynamics import LIMBS, limb_steps
+    return limb_steps(joints, LIMBS[limb]).max(-1)
 
 
 def real_limb_moves(real, names, joints_fn) -> dict:
