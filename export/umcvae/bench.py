@@ -32,13 +32,11 @@ def decoder_flops(cfg, batch: int, frames: int) -> float:
     """Multiply-adds x 2 of one decoder call."""
     h, d, p = cfg.decoder_hidden, cfg.latent_dim, cfg.pose_channels
     gru_step = 3 * 2 * (h * h + h * h)  # input and hidden matmuls of the three gates
-    e = cfg.time_encoding_dim if cfg.time_input else 0
+    e = cfg.time_encoding_dim
     per_frame = cfg.decoder_gru_layers * gru_step + 2 * e * h + 2 * h * p
     per_call = 2 * d * h
-    if cfg.decoder_input == "mlp" and cfg.time_input:  # two more Linears per frame
+    if cfg.decoder_input == "mlp":  # two more Linears per frame
         per_frame += 2 * 2 * h * h
-    elif cfg.decoder_input == "mlp":  # no time input: the MLP reads z' alone, once a call
-        per_call += 2 * 2 * h * h
     if cfg.decoder_initial_state:  # z' -> every GRU's first state, once
         per_call += 2 * d * h * cfg.decoder_gru_layers
     return batch * (frames * per_frame + per_call)

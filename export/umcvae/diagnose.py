@@ -119,8 +119,7 @@ def gradient_norms(model: UMCVAE) -> dict:
     dec = model.decoder
     norms = {}
     for name, mod in groups.items():
-        params = (list(dec.z_to_input.parameters())
-                  + (list(dec.time_to_input.parameters()) if dec.time_to_input is not None else [])
+        params = (list(dec.z_to_input.parameters()) + list(dec.time_to_input.parameters())
                   + (list(dec.input_mlp.parameters()) if dec.input_mlp is not None else [])) if name == "decoder_input" \
             else [p for g in dec.grus for p in g.parameters()] if name == "decoder_grus" else list(mod.parameters())
         sq = sum(float(p.grad.pow(2).sum()) for p in params if p.grad is not None)

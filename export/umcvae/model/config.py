@@ -79,10 +79,6 @@ class ModelConfig:
     # repeated over the channels), so TE(t + P) = TE(t) and a decoder trained on P frames has met
     # every frame's encoding.
     time_encoding_period: int = 0
-    # True (paper): the decoder's input is [z'; TE(t)]. False (ours): z' alone every frame, so that the
-    # GRUs' state is the only clock: no frame past the training windows is new to the decoder and
-    # none (frame 64 on a periodic clock) can begin the motion again.
-    time_input: bool = True
     latent_reinforcement: bool = True  # ablation "w/o LR" sets False
     # Ours, off for the paper's decoder (docs/experiments.md has the measured effect of each):
     # "mlp": the GRUs' input is a per-frame MLP (two GELU layers) of [z'; TE(t)], not one Linear,
@@ -131,8 +127,6 @@ class ModelConfig:
                 raise ValueError(f"model.{name} must be >= 1, got {getattr(self, name)}")
         if self.time_encoding_dim % 2:
             raise ValueError("time_encoding_dim must be even (sin and cos pairs)")
-        if not self.time_input and self.time_encoding_period:
-            raise ValueError("model.time_encoding_period sets the time input's period: it needs model.time_input true")
         if self.time_encoding_period and (self.time_encoding_period < 8 or self.time_encoding_period % 2):
             raise ValueError(f"model.time_encoding_period must be 0 (the paper's sinusoid) or an even number of frames >= 8 "
                              f"(its harmonics are those no faster than 2 pi frames: a shorter period has none), "

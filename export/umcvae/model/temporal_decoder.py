@@ -27,7 +27,7 @@ class TemporalDecoder(nn.Module):
     and for a whole sequence.
 
     z' = gamma * z + beta is repeated over the T frames next to a sinusoidal time encoding of
-    t = 0..T-1 (model.time_input False, ours: no time encoding; the GRUs' state carries time), projected by a Linear (model.decoder_input "mlp": a per-frame MLP), and decoded by
+    t = 0..T-1, projected by a Linear (model.decoder_input "mlp": a per-frame MLP), and decoded by
     model.decoder_gru_layers separate GRU layers (the paper: four; the shipped config: two, adding to
     a residual stream with model.decoder_residual). Latent reinforcement ADDS the unmodulated z to
     the inputs of every GRU layer after the first, keeping the decoder's attention on z (paper 3.1). The time encoding is built from torch.arange(length[0])
@@ -45,9 +45,7 @@ class TemporalDecoder(nn.Module):
             inv_freq = torch.exp(-math.log(cfg.time_encoding_max_period) * torch.arange(half) / half)
         self.register_buffer("inv_freq", inv_freq, persistent=False)
         self.z_to_input = nn.Linear(cfg.latent_dim, cfg.decoder_hidden)
-        # model.time_input False: no time encoding at all, the GRUs carry time in their state
-        self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False) \
-            if cfg.time_input else None
+        self.time_to_input = nn.Linear(cfg.time_encoding_dim, cfg.decoder_hidden, bias=False)
         self.input_mlp = None
         if cfg.decoder_input == "mlp":  # the first Linear is z_to_input + time_to_input, as above
             self.input_mlp = nn.Sequential(nn.GELU(), nn.Linear(cfg.decoder_hidden, cfg.decoder_hidden), nn.GELU(),
@@ -79,13 +77,6 @@ class TemporalDecoder(nn.Module):
         """[T] time indices -> [T, time_encoding_dim] (sin then cos)."""
         angles = t.to(self.inv_freq.dtype)[:, None] * self.inv_freq[None, :]
         return torch.cat((torch.sin(angles), torch.cos(angles)), dim=1)
-
-    @staticmethod
-    def no_time(length: torch.Tensor | int, like: torch.Tensor) -> torch.Tensor:
-        """length int64 [1] or int -> zeros [1, T, 1]: broadcasts a per-clip input over T frames and
-        keeps T dynamic in a traced graph (an expand to a traced size would fix it)."""
-        frames = length[0] if torch.is_tensor(length) and length.dim() == 1 else length
-        return torch.zeros(frames, 1, dtype=like.dtype, device=like.device)[None]
 
     def time_encoding(self, length: torch.Tensor | int) -> torch.Tensor:
         """length int64 [1] or int (a traced graph: a 0-dim size) -> TE(t) for t = 0..T-1, [T, time_encoding_dim]."""
@@ -132,16 +123,12 @@ class TemporalDecoder(nn.Module):
         """As decode_modulated, the GRUs starting from `state` [layers, B, H] (None: zeros) ->
         (motion [B, T, 147], each GRU's state after the last frame [layers, B, H])."""
         # Linear([z'; TE(t)]) written as two Linears so a constant z' is broadcast over T without a repeat
-        frames = z_mod.shape[1] if length is None else length
+        te = self.time_encoding(z_mod.shape[1] if length is None else length)
         per_frame = lambda x: x if z_mod.dim() == 3 else x[:, None, :]  # noqa: E731
         z_in = per_frame(self.z_to_input(z_mod))  # first: the exported graph's node order (umcvae.export)
-        if self.time_to_input is not None:
-            h = z_in + self.time_to_input(self.time_encoding(frames))[None, :, :]
-            if self.input_mlp is not None:
-                h = self.input_mlp(h)
-        else:  # model.time_input False: every frame's input is z' alone (one MLP pass for a constant z')
-            h = self.input_mlp(z_in) if self.input_mlp is not None else z_in
-            h = h if z_mod.dim() == 3 else h + self.no_time(frames, h)
+        h = z_in + self.time_to_input(te)[None, :, :]
+        if self.input_mlp is not None:
+            h = self.input_mlp(h)
         last = []
         for i, gru in enumerate(self.grus):
             x = self.norms[i](h) if self.residual else h

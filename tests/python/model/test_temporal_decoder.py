@@ -176,25 +176,3 @@ def test_a_periodic_time_encoding_repeats_every_period_and_the_paper_s_does_not(
     for bad in (1, 3, -2, 6):  # 6: shorter than 2 pi frames, no harmonic
         with pytest.raises(ValueError, match="time_encoding_period"):
             ModelConfig(time_encoding_period=bad)
-
-
-def test_a_decoder_with_no_time_input_has_only_its_state_for_a_clock():
-    """model.time_input False: no time encoding; a constant z' is one input for every frame (the clip
-    path and a per-frame schedule of the same row agree), T stays dynamic in the exported graph, and
-    a period without a time input is refused."""
-    from umcvae.export import check_parity, decoder_onnx_bytes
-    torch.manual_seed(0)
-    cfg = ModelConfig(latent_dim=32, decoder_hidden=32, decoder_gru_layers=2, decoder_input="mlp",
-                      decoder_residual=True, decoder_initial_state=True, decoder_root="heading", time_input=False)
-    dec = TemporalDecoder(cfg).eval()
-    assert dec.time_to_input is None
-    z, g, b = torch.randn(2, 32), 1 + 0.3 * torch.randn(2, 32), 0.3 * torch.randn(2, 32)
-    with torch.no_grad():
-        clip = dec(z, g, b, length_tensor(90))
-        scheduled = dec(z, g[:, None].expand(-1, 90, -1), b[:, None].expand(-1, 90, -1), None)
-    assert clip.shape == (2, 90, 147) and torch.allclose(clip, scheduled, atol=1e-5)
-    assert not torch.allclose(clip[:, 10, :144], clip[:, 70, :144], atol=1e-3)  # the state moves the pose
-    assert not any("time" in name for name, _ in dec.named_parameters())
-    check_parity(dec, decoder_onnx_bytes(dec, 32), 32)  # B and T dynamic, up to 200 frames
-    with pytest.raises(ValueError, match="time_input"):
-        ModelConfig(time_input=False, time_encoding_period=64)
