@@ -60,7 +60,7 @@ def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
-             "bandai10_any_length_periodic.json", "bandai10_window_overhang.json"}
+             "bandai10_any_length_periodic.json", "bandai10_window_overhang.json", "bandai10_clock_32.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -75,6 +75,13 @@ def test_shipped_configs_parse():
     assert overhang.model == periodic.model and overhang.train.window_overhang == 48
     assert dataclasses.replace(overhang.train, window_overhang=0, minutes=None, release_checkpoint=None) == \
         dataclasses.replace(periodic.train, minutes=None, release_checkpoint=None)
+    # and with a clock of half the window, the long decodes scored across every 64th frame and by their change
+    clock_32 = cfgs["bandai10_clock_32.json"]
+    assert dataclasses.replace(clock_32.model, time_encoding_period=64) == periodic.model
+    assert clock_32.model.time_encoding_period == 32
+    assert dataclasses.replace(clock_32.train, prior_score_stride=0, prior_velocity=False, minutes=None,
+                               release_checkpoint=None) == dataclasses.replace(overhang.train, minutes=None,
+                                                                               release_checkpoint=None)
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
     assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
