@@ -136,7 +136,7 @@ def count_parameters(module: nn.Module) -> int:
 _OLDER_CHECKPOINT_DEFAULTS = {"aawe_output_norm": False}
 # Fields removed since (options no shipped or ablation model uses; docs/experiments.md): a checkpoint
 # that has one at this value is read without it, any other value is a model this code cannot build.
-_RETIRED_FIELDS = {"latent_time_modulation": False, "time_encoding": "sinusoid"}
+_RETIRED_FIELDS = {"latent_time_modulation": False, "time_encoding": "sinusoid", "time_input": True}
 
 
 def model_config_of(ckpt: dict) -> ModelConfig:

@@ -26,6 +26,9 @@ def test_a_retired_option_is_read_at_its_no_op_value_and_refused_otherwise():
     assert model_config_of({"config": {"model": {**cfg, "latent_time_modulation": False}}}) == ModelConfig()
     with pytest.raises(ValueError, match="latent_time_modulation"):
         model_config_of({"config": {"model": {**cfg, "latent_time_modulation": True}}})
+    assert model_config_of({"config": {"model": {**cfg, "time_input": True}}}) == ModelConfig()
+    with pytest.raises(ValueError, match="time_input"):  # a decoder with no time input
+        model_config_of({"config": {"model": {**cfg, "time_input": False}}})
 
 
 def test_the_retired_time_encoding_pair_is_read_as_the_paper_s_sinusoid():
