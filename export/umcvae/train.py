@@ -198,7 +198,7 @@ class Trainer:
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
-                       prior_frames=tc.prior_decode_frames)
+                       prior_frames=tc.prior_decode_frames, next_frames=tc.continuation_l2)
         if carried is not None:
             self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,

@@ -52,7 +52,8 @@ class UMCVAE(nn.Module):
         return module
 
     def forward(self, motion: torch.Tensor, action: torch.Tensor, prior_z_rate: float = 0.0,
-                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_frames: int = 0) -> dict:
+                carried: tuple[torch.Tensor, torch.Tensor] | None = None, prior_frames: int = 0,
+                next_frames: int = 0) -> dict:
         """Training pass on windows motion [B, T, 147], action [B] -> dict with recon, mu, logvar, ...
 
         prior_z_rate (training only): the fraction of windows whose z is replaced by a fresh
@@ -66,6 +67,9 @@ class UMCVAE(nn.Module):
         (model.window_frames), the prior-z windows are decoded for all prior_frames from frame 0
         ("prior_recon" [prior rows, prior_frames, 147]) and "recon" holds every window's first
         window_frames.
+        next_frames (training only, train.continuation_l2; with prior_frames): the other windows
+        are decoded that many frames past their window too ("recon_next" [B, next_frames, 147], the
+        prior-z rows' part of it unused).
         """
         length = self.cfg.window_frames if prior_frames else motion.shape[1]
         long = prior_frames if prior_frames > length else 0
@@ -81,17 +85,18 @@ class UMCVAE(nn.Module):
         if long and from_prior is not None and bool(from_prior.any()):
             rows = (~from_prior).nonzero()[:, 0], from_prior.nonzero()[:, 0]
             parts = [self.decode_rows(r, n, z, gamma, beta, carried)
-                     for r, n in zip(rows, (length, long))]
-            recon = z.new_zeros(len(z), length, parts[1][0].shape[2])
-            recon[rows[0]], recon[rows[1]] = parts[0][0], parts[1][0][:, :length]
+                     for r, n in zip(rows, (length + next_frames, long))]
+            recon = z.new_zeros(len(z), length + next_frames, parts[1][0].shape[2])
+            recon[rows[0]], recon[rows[1]] = parts[0][0], parts[1][0][:, :length + next_frames]
             prior_recon = parts[1][0]
             state = None
             if carried is not None:
                 state = parts[1][1].new_zeros(parts[1][1].shape[0], len(z), parts[1][1].shape[2])
                 state[:, rows[0]], state[:, rows[1]] = parts[0][1], parts[1][1]
         else:
-            recon, state = self.decode_rows(None, length, z, gamma, beta, carried)
-        return {"recon": recon, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
+            recon, state = self.decode_rows(None, length + next_frames, z, gamma, beta, carried)
+        recon, recon_next = recon[:, :length], recon[:, length:]
+        return {"recon": recon, "recon_next": recon_next if next_frames else None, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
                 "from_prior": from_prior, "state": state, "prior_recon": prior_recon}
 
     def decode_rows(self, rows, frames, z, gamma, beta, carried):

@@ -84,6 +84,12 @@ class TrainConfig:
     # Ours, for length: those windows' loss also compares the spectrum of the frame-to-frame change
     # (weight lambda_velocity), where a jump between two frames stands out. False: the pose only.
     prior_velocity: bool = False
+    # Ours, for length: the encoder-z windows are decoded N frames past their window, and those
+    # frames get the pose L2 against the frames of the clip that follow (where it goes on; none past
+    # its end), so that a decoder that begins again after frame 64 pays for it in full, as the
+    # phase-blind loss of the long prior-z decodes does not. 0 (paper): the window's own frames. At
+    # most prior_decode_frames - window_frames (the frames of the clip a batch holds).
+    continuation_l2: int = 0
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
@@ -118,7 +124,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "prior_score_stride", "window_overhang", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "prior_score_stride", "window_overhang", "continuation_l2", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):
@@ -187,6 +193,11 @@ class Config:
         if self.train.prior_score_stride > self.model.window_frames:
             raise ValueError(f"train.prior_score_stride must be 0 or at most model.window_frames ({self.model.window_frames}), "
                              f"got {self.train.prior_score_stride}")
+        room = max(self.train.prior_decode_frames - self.model.window_frames, 0)
+        if self.train.continuation_l2 > room:
+            raise ValueError(f"train.continuation_l2 scores frames of the clip past the window, which a batch holds only "
+                             f"with train.prior_decode_frames: at most {room} here "
+                             f"(prior_decode_frames - window_frames), got {self.train.continuation_l2}")
         if self.train.window_overhang >= self.model.window_frames:
             raise ValueError(f"train.window_overhang must be less than model.window_frames ({self.model.window_frames}), "
                              f"got {self.train.window_overhang}")

@@ -72,6 +72,14 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
         change = lambda x: x[:, 1:] - x[:, :-1]  # noqa: E731
         losses["velocity"] = ((change(recon) - change(motion)) ** 2).mean((1, 2)).sum() / len(row_pose)
         total = total + tc.lambda_velocity * losses["velocity"]
+    if out.get("recon_next") is not None:  # train.continuation_l2: the frames past the window, where the clip goes on
+        after = slice(recon.shape[1], recon.shape[1] + out["recon_next"].shape[1])
+        going_on = torch.ones(full.shape[:2], dtype=torch.bool)[:, after] if full_valid is None else full_valid[:, after]
+        if keep is not None:
+            going_on = going_on & keep[:, None]
+        err = ((out["recon_next"] - full[:, after]) ** 2).mean(2)
+        losses["continuation"] = (err * going_on).sum() / going_on.sum().clamp(min=1)
+        total = total + tc.lambda_pose * losses["continuation"]
     if keep is not None:
         losses["prior_spectrum"] = spectrum
         total = total + tc.lambda_pose * spectrum

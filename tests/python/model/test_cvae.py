@@ -60,6 +60,24 @@ def test_prior_frames_decode_the_prior_rows_past_the_window_from_frame_0(model):
     torch.testing.assert_close(out["prior_recon"], alone, atol=1e-5, rtol=1e-4)
 
 
+def test_next_frames_decode_the_other_rows_past_their_window(model):
+    """train.continuation_l2: the encoder-z rows are decoded next_frames past the window, on the same
+    clock and state as the window's frames ("recon" unchanged, "recon_next" the frames after)."""
+    x, a = torch.randn(6, 128, 147), torch.zeros(6, dtype=torch.long)
+    model.train()
+    torch.manual_seed(3)
+    out = model(x, a, prior_z_rate=0.5, prior_frames=128, next_frames=16)
+    torch.manual_seed(3)
+    plain = model(x, a, prior_z_rate=0.5, prior_frames=128)
+    model.eval()
+    own = ~out["from_prior"]
+    assert out["recon_next"].shape == (6, 16, 147) and plain["recon_next"] is None
+    torch.testing.assert_close(out["recon"], plain["recon"], atol=1e-5, rtol=1e-4)
+    with torch.no_grad():
+        alone = model.decoder(out["z"][own], out["gamma"][own], out["beta"][own], length_tensor(80))
+    torch.testing.assert_close(out["recon_next"][own], alone[:, 64:], atol=1e-5, rtol=1e-4)
+
+
 def test_prior_z_rate_picks_about_that_fraction_of_windows(model):
     x, a = torch.randn(200, 64, 147), torch.zeros(200, dtype=torch.long)
     model.train()

@@ -67,3 +67,32 @@ def test_the_decoder_may_decode_fewer_frames_than_the_window_holds():
     motion = torch.randn(2, 64, 147)
     out = {"recon": motion[:, :40].clone(), "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4)}
     assert float(compute_losses(out, motion, TrainConfig(body=None))["pose"]) == 0
+
+
+def test_the_frames_past_the_window_are_scored_where_the_clip_goes_on():
+    """train.continuation_l2: the decode's frames past the window against the clip's next frames,
+    pose L2 where the clip goes on (valid), none on a prior-z row; a decode that begins again pays."""
+    clip = swing(0.3, frames=80, cycles=2.5)  # 80 frames: the 64-frame window and 16 that follow
+    window, going_on, begins_again = clip[:, :64], clip[:, 64:], clip[:, :16]
+    out = lambda nxt: {"recon": window.clone(), "recon_next": nxt, "mu": torch.zeros(1, 4), "logvar": torch.zeros(1, 4)}  # noqa: E731
+    tc = TrainConfig(body=None)
+    assert float(compute_losses(out(going_on.clone()), clip, tc)["continuation"]) == 0
+    restart = compute_losses(out(begins_again.clone()), clip, tc)
+    assert float(restart["continuation"]) == pytest.approx(float(((begins_again - going_on) ** 2).mean()), rel=1e-5)
+    assert float(restart["total"]) == pytest.approx(float(restart["pose"] + restart["continuation"]), rel=1e-5)
+    ended = torch.ones(1, 80, dtype=torch.bool)
+    ended[:, 64:] = False  # the clip ends with the window
+    assert float(compute_losses(out(begins_again.clone()), clip, tc, valid=ended)["continuation"]) == 0
+    two = {"recon": torch.cat([window, window]), "recon_next": torch.cat([going_on, begins_again]),
+           "mu": torch.zeros(2, 4), "logvar": torch.zeros(2, 4), "from_prior": torch.tensor([False, True])}
+    scored = compute_losses(two, torch.cat([clip, clip]), TrainConfig(body=None, prior_loss="spectrum"))
+    assert float(scored["continuation"]) == 0  # the prior-z row's frames past the window: its own loss scores them
+
+
+def test_the_continuation_needs_the_clip_frames_a_batch_holds():
+    from umcvae.train_utils.config import Config
+    with pytest.raises(ValueError, match="continuation_l2"):
+        Config.from_dict({"train": {"continuation_l2": 16}})
+    with pytest.raises(ValueError, match="continuation_l2"):
+        Config.from_dict({"train": {"prior_decode_frames": 128, "continuation_l2": 65}})
+    assert Config.from_dict({"train": {"prior_decode_frames": 128, "continuation_l2": 16}}).train.continuation_l2 == 16
