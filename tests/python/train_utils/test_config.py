@@ -60,7 +60,8 @@ def test_shipped_configs_parse():
     folder = os.path.join(REPO, "export", "configs")
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
-             "bandai10_any_length_periodic.json", "bandai10_window_overhang.json", "bandai10_clock_32.json"}
+             "bandai10_any_length_periodic.json", "bandai10_window_overhang.json", "bandai10_clock_32.json",
+             "bandai10_continuation.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -82,6 +83,11 @@ def test_shipped_configs_parse():
     assert dataclasses.replace(clock_32.train, prior_score_stride=0, prior_velocity=False, minutes=None,
                                release_checkpoint=None) == dataclasses.replace(overhang.train, minutes=None,
                                                                                release_checkpoint=None)
+    # and with the frames past the window under the pose L2
+    continuation = cfgs["bandai10_continuation.json"]
+    assert continuation.model == clock_32.model and continuation.train.continuation_l2 == 16
+    assert dataclasses.replace(continuation.train, continuation_l2=0, release_checkpoint=None) == \
+        dataclasses.replace(clock_32.train, release_checkpoint=None)
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
     assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
