@@ -42,7 +42,9 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     as in ACTOR (the paper's 1/T sum of norms, squared and averaged over channels). With
     tc.prior_loss "spectrum", the windows decoded from a prior z (out["from_prior"]) get
     train_utils.prior_loss instead of pose and vertex L2 ("prior_spectrum"). valid [B, T] (bool):
-    the frames inside their clips; the others (padding) count as reconstructed exactly."""
+    the frames inside their clips; the others (padding) count as reconstructed exactly. With
+    out["recon_next"] (train.continuation_l2): pose L2 on the encoder-z windows' frames past the
+    window against the clip's next frames, where it goes on ("continuation")."""
     recon = out["recon"]
     full, full_valid = motion, valid  # with train.prior_decode_frames: the window and its clip's next frames
     motion = motion[:, :recon.shape[1]]
