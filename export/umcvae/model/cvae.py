@@ -96,8 +96,9 @@ class UMCVAE(nn.Module):
         else:
             recon, state = self.decode_rows(None, length + next_frames, z, gamma, beta, carried)
         recon, recon_next = recon[:, :length], recon[:, length:]
-        return {"recon": recon, "recon_next": recon_next if next_frames else None, "mu": mu, "logvar": logvar, "z": z, "gamma": gamma, "beta": beta,
-                "from_prior": from_prior, "state": state, "prior_recon": prior_recon}
+        return {"recon": recon, "recon_next": recon_next if next_frames else None, "mu": mu, "logvar": logvar,
+                "z": z, "gamma": gamma, "beta": beta, "from_prior": from_prior, "state": state,
+                "prior_recon": prior_recon}
 
     def decode_rows(self, rows, frames, z, gamma, beta, carried):
         """Training: decode the windows `rows` (None: all) for `frames` frames -> (motion, the GRUs'

@@ -12,6 +12,11 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     return (-0.5 * (1 + logvar - mu.pow(2) - logvar.exp()).sum(dim=1)).mean()
 
 
+def frame_change(x: torch.Tensor) -> torch.Tensor:
+    """[B, T, C] -> [B, T - 1, C]: each frame's change from the one before."""
+    return x[:, 1:] - x[:, :-1]
+
+
 def continued_spectrum(long: torch.Tensor, target: torch.Tensor, valid: torch.Tensor | None,
                        window: int, stride: int = 0, velocity: float = 0.0) -> torch.Tensor:
     """train.prior_decode_frames: long decodes [B, N, C] and their clips' frames [B, N, C] (valid
@@ -27,10 +32,9 @@ def continued_spectrum(long: torch.Tensor, target: torch.Tensor, valid: torch.Te
     long = torch.where(valid[..., None], long, target)
     parts = torch.stack([shift_invariant_loss(long[:, k:k + window], target[:, k:k + window]) for k in starts])
     if velocity > 0:
-        change = lambda x: x[:, 1:] - x[:, :-1]  # noqa: E731
         whole = torch.stack([valid[:, k:k + window].all(1) for k in starts]).to(parts.dtype)
         parts = parts + velocity * whole * torch.stack(
-            [shift_invariant_loss(change(long[:, k:k + window]), change(target[:, k:k + window])) for k in starts])
+            [shift_invariant_loss(frame_change(long[:, k:k + window]), frame_change(target[:, k:k + window])) for k in starts])
     inside = torch.stack([valid[:, k:k + window].any(1) for k in starts]).to(parts.dtype)
     return (parts * inside).sum(0) / inside.sum(0).clamp(min=1)
 
@@ -71,8 +75,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
     losses = {"pose": pose, "kl": kl_divergence(out["mu"], out["logvar"])}
     total = tc.lambda_pose * losses["pose"] + tc.lambda_kl * losses["kl"]
     if tc.lambda_velocity > 0 and len(motion) and motion.shape[1] > 1:
-        change = lambda x: x[:, 1:] - x[:, :-1]  # noqa: E731
-        losses["velocity"] = ((change(recon) - change(motion)) ** 2).mean((1, 2)).sum() / len(row_pose)
+        losses["velocity"] = ((frame_change(recon) - frame_change(motion)) ** 2).mean((1, 2)).sum() / len(row_pose)
         total = total + tc.lambda_velocity * losses["velocity"]
     if out.get("recon_next") is not None:  # train.continuation_l2: the frames past the window, where the clip goes on
         after = slice(recon.shape[1], recon.shape[1] + out["recon_next"].shape[1])
