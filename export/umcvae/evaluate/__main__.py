@@ -72,6 +72,9 @@ def main(argv=None) -> int:
     p.add_argument("--aug-steps", type=int, default=1500,
                    help="training steps of each recognizer of the augmentation figure")
     p.add_argument("--docs", default="docs", help="folder of the three figures")
+    p.add_argument("--long-clips", default="docs/long_clips.json",
+                   help="a `python -m umcvae.evaluate.long_clips --json` result, kept in metrics.json when it is of "
+                        "the models' decoder")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                    help="worker processes of one thread each (umcvae.evaluate.tasks); 1: this process, every core")
     args = p.parse_args(argv)
@@ -130,6 +133,10 @@ def main(argv=None) -> int:
                                               done[("aug", True)]["generated"], args.aug_steps,
                                               os.path.join(docs, "augmentation.png")),
         }
+    from umcvae.evaluate.long_clips import of_models
+    long_clips = of_models(args.long_clips, args.models)
+    if long_clips is not None:  # the length table, as measured on this decoder
+        result["long_clips"] = long_clips
     result["seconds"] = round(time.time() - t0, 1)
     out = args.out or (os.path.join(tempfile.mkdtemp(), "metrics.json") if args.quick
                        else os.path.join(args.models, "metrics.json"))

@@ -47,11 +47,27 @@ def windows_of(frames: int) -> list[tuple[int, int]]:
     return out
 
 
+def of_decoder(result: dict, decoder_sha256: str) -> bool:
+    """Whether a saved result was measured on this decoder (its sha256) and has windows."""
+    return result.get("protocol", {}).get("decoder_sha256") == decoder_sha256 and bool(result.get("windows"))
+
+
+def of_models(path: str, models: str) -> dict | None:
+    """The saved result at `path` when it is of the decoder in the models folder `models`, else None."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        result = json.load(f)
+    with open(os.path.join(models, "manifest.json")) as f:
+        m = json.load(f)
+    return result if of_decoder(result, m["files"][m["decoder"]["file"]]["sha256"]) else None
+
+
 def held_frames(result: dict, decoder_sha256: str, keep: float = 0.95) -> int | None:
     """How long a clip of this decoder holds its action, as measured: the end of the last 64-frame
     window, counted from frame 0 without a gap, recognised at least `keep` x as often as the first.
     None when the result is of another decoder (its sha256) or has no windows."""
-    if result.get("protocol", {}).get("decoder_sha256") != decoder_sha256 or not result.get("windows"):
+    if not of_decoder(result, decoder_sha256):
         return None
     first = result["windows"][0]["accuracy"]
     held = None

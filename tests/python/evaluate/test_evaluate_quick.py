@@ -28,7 +28,8 @@ def quick(data, folder, *extra) -> dict:
     assert main(["--quick", "--data", data, "--out", str(out), "--readme", str(readme),
                  "--models", os.path.join(ROOT, "public", "models"),
                  "--recognizer", os.path.join(ROOT, "export", "checkpoints", "recognizer_bandai10.pt"),
-                 "--ablations", str(folder / "none"), *extra]) == 0
+                 "--ablations", str(folder / "none"), "--long-clips", os.path.join(ROOT, "docs", "long_clips.json"),
+                 *extra]) == 0
     assert readme.read_text().count("old") == 1, "--quick must not rewrite the README table"
     return json.loads(out.read_text())
 
@@ -53,6 +54,10 @@ def test_quick_evaluation_runs_end_to_end(two_workers):
     for row in (real, model, unlocked):
         for key in ("fid_tr", "fid_te", "acc", "div", "mm"):
             assert row[key]["mean"] == row[key]["mean"], f"{row['name']}.{key} is NaN"
+    # the committed length table is of the committed decoder: metrics.json keeps it
+    manifest = json.load(open(os.path.join(ROOT, "public", "models", "manifest.json")))
+    assert result["long_clips"]["protocol"]["decoder_sha256"] == manifest["files"][manifest["decoder"]["file"]]["sha256"]
+    assert len(result["long_clips"]["windows"]) == 5
     # On real data the recognizer must do far better than chance (10 classes).
     assert real["acc"]["mean"] > 0.5
 

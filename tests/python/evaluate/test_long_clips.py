@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 
-from umcvae.evaluate.long_clips import held_frames, limb_checks, limb_moves, main_table, path_checks, windows_of
+from umcvae.evaluate.long_clips import held_frames, limb_checks, limb_moves, main_table, of_models, path_checks, windows_of
 from umcvae.skeleton import SMPL_JOINTS
 
 
@@ -108,6 +108,20 @@ def test_held_frames_is_the_end_of_the_windows_that_keep_the_first_ones_accuracy
     assert held_frames(result([0.99, 0.42, 0.38, 0.40, 0.42]), "abc") == 64
     assert held_frames(result([0.99, 0.99, 0.99, 0.99, 0.99]), "another decoder") is None
     assert held_frames({"protocol": {"decoder_sha256": "abc"}, "windows": []}, "abc") is None
+
+
+def test_a_saved_result_is_kept_only_for_the_decoder_it_was_measured_on(tmp_path):
+    models = tmp_path / "models"
+    models.mkdir()
+    (models / "manifest.json").write_text(json.dumps({"decoder": {"file": "decoder.onnx"},
+                                                      "files": {"decoder.onnx": {"sha256": "abc"}}}))
+    saved = tmp_path / "long_clips.json"
+    assert of_models(str(saved), str(models)) is None  # none saved
+    ours = {"protocol": {"decoder_sha256": "abc"}, "windows": [{"frames": [0, 64], "accuracy": 0.9}]}
+    saved.write_text(json.dumps(ours))
+    assert of_models(str(saved), str(models)) == ours
+    saved.write_text(json.dumps({**ours, "protocol": {"decoder_sha256": "another"}}))
+    assert of_models(str(saved), str(models)) is None
 
 
 def test_read_as_is_the_most_given_label_and_its_share():
