@@ -19,6 +19,8 @@ export interface TeachFacts {
   readonly fps: number;
   /** the frames of the training windows, when the manifest says */
   readonly trainFrames: number | null;
+  /** how long its clips were measured to keep their action, when longer than its windows */
+  readonly heldFrames: number | null;
   /** share of the bank's variance the map shows (its two axes together), null without a map */
   readonly mapVariance: number | null;
 }
@@ -39,6 +41,7 @@ export function teachFacts(m: Manifest): TeachFacts {
     channels: m.pose.channels,
     fps: m.fps,
     trainFrames: m.decoder.train_lengths?.[1] ?? m.decoder.train_length ?? null,
+    heldFrames: m.decoder.held_frames ?? null,
     mapVariance: v ? v[0] + v[1] : null,
   };
 }

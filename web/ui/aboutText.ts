@@ -3,7 +3,7 @@
  * from the manifest (web/teach/captions.ts `teachFacts`), so another model's manifest gives other
  * words; without a manifest the words stay general. Pure: Node tests cover it.
  */
-import type { Manifest } from '../generator/manifest';
+import { PAGE_LENGTHS, type Manifest } from '../generator/manifest';
 import { listWords, teachFacts, type TeachFacts } from '../teach/captions';
 
 /** The GRU layers latent reinforcement feeds z to (every layer after the first), in words. */
@@ -31,7 +31,12 @@ export function aboutFacts(manifest: Manifest | null | undefined): TeachFacts | 
 /** "; it was trained on windows of up to N frames ..." from the manifest, or nothing without it. */
 function trainedFor(f: TeachFacts | null): string {
   if (!f || !f.trainFrames) return '';
-  return `; it was trained on windows of up to ${f.trainFrames} frames (${(f.trainFrames / f.fps).toFixed(1)} s), and the page offers clips up to that length`;
+  const seconds = (n: number) => `${n} frames (${(n / f.fps).toFixed(1)} s)`;
+  const trained = `; it was trained on windows of up to ${seconds(f.trainFrames)}`;
+  if (f.heldFrames && f.heldFrames > f.trainFrames) {
+    return `${trained}, and its clips were measured to keep their action up to ${seconds(f.heldFrames)}, so the page offers clips up to ${Math.min(f.heldFrames, PAGE_LENGTHS[1])} frames`;
+  }
+  return `${trained}, and the page offers clips up to that length`;
 }
 
 /** One paragraph per string. */

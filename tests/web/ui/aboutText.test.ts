@@ -21,6 +21,16 @@ describe('aboutText', () => {
     expect(text).not.toContain('any length');
   });
 
+  it('says how long the clips were measured to hold where that is longer than the windows', () => {
+    const trained = manifest.decoder.train_lengths?.[1] ?? manifest.decoder.train_length ?? 64;
+    const held = { ...manifest, decoder: { ...manifest.decoder, held_frames: trained * 2 } };
+    const text = explanation(held).join(' ');
+    expect(text).toContain(`keep their action up to ${trained * 2} frames`);
+    expect(text).toContain(`the page offers clips up to ${Math.min(trained * 2, 120)} frames`);
+    const short = { ...manifest, decoder: { ...manifest.decoder, held_frames: trained } };
+    expect(explanation(short).join(' ')).toContain('the page offers clips up to that length');
+  });
+
   it('names the layers latent reinforcement feeds, and leaves it out where the model has none', () => {
     expect(reinforcedLayers(2)).toBe('GRU layer 2');
     expect(reinforcedLayers(4)).toBe('GRU layers 2-4');
