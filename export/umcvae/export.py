@@ -187,7 +187,8 @@ def build_manifest(ckpt: dict, cfg, bank: dict, bank_dtype: str, rest_joints: np
                  "source": "Bandai Namco Research Motion Dataset (dataset-2), retargeted to SMPL-24",
                  "license": "CC BY-NC 4.0", "credit": DATA_CREDIT, "non_commercial": True,
                  "notice": "The trained model inherits the data's licence: non-commercial use only."},
-        "metrics": metrics,
+        # the length table stays in metrics.json: the page reads only decoder.held_frames from it
+        "metrics": {k: v for k, v in metrics.items() if k != "long_clips"} if metrics else metrics,
         "files": files,
     }
 

@@ -124,6 +124,9 @@ def test_reexport_gives_identical_files(tmp_path):
 
     from umcvae.export import export
     shutil.copy(os.path.join(MODELS, "body.glb"), tmp_path / "body.glb")
+    # metrics.json with the length table: the manifest takes the metrics without it
+    metrics = json.load(open(os.path.join(MODELS, "metrics.json")))
+    (tmp_path / "metrics.json").write_text(json.dumps({**metrics, "long_clips": {"windows": []}}))
     ckpt = os.path.join(ROOT, "export", "checkpoints", "umcvae_bandai10.pt")
     bank = os.path.join(ROOT, "export", "checkpoints", "film_bank_bandai10.npz")
     report = export(ckpt, bank, str(tmp_path), long_clips=os.path.join(ROOT, "docs", "long_clips.json"))
@@ -132,6 +135,7 @@ def test_reexport_gives_identical_files(tmp_path):
         assert sha256_file(tmp_path / name) == sha256_file(os.path.join(MODELS, name)), name
     fresh = json.load(open(tmp_path / "manifest.json"))
     shipped = json.load(open(os.path.join(MODELS, "manifest.json")))
+    assert "long_clips" not in fresh["metrics"] and fresh["metrics"]["rows"] == metrics["rows"]
     fresh.pop("metrics"), shipped.pop("metrics")
     assert fresh == shipped
 
