@@ -3,7 +3,7 @@
  * from the manifest (web/teach/captions.ts `teachFacts`), so another model's manifest gives other
  * words; without a manifest the words stay general. Pure: Node tests cover it.
  */
-import { PAGE_LENGTHS, type Manifest } from '../generator/manifest';
+import { clipLengths, type Manifest } from '../generator/manifest';
 import { listWords, teachFacts, type TeachFacts } from '../teach/captions';
 
 /** The GRU layers latent reinforcement feeds z to (every layer after the first), in words. */
@@ -29,12 +29,12 @@ export function aboutFacts(manifest: Manifest | null | undefined): TeachFacts | 
 }
 
 /** "; it was trained on windows of up to N frames ..." from the manifest, or nothing without it. */
-function trainedFor(f: TeachFacts | null): string {
-  if (!f || !f.trainFrames) return '';
+function trainedFor(f: TeachFacts | null, manifest: Manifest | null | undefined): string {
+  if (!f || !f.trainFrames || !manifest) return '';
   const seconds = (n: number) => `${n} frames (${(n / f.fps).toFixed(1)} s)`;
   const trained = `; it was trained on windows of up to ${seconds(f.trainFrames)}`;
   if (f.heldFrames && f.heldFrames > f.trainFrames) {
-    return `${trained}, and its clips were measured to keep their action up to ${seconds(f.heldFrames)}, so the page offers clips up to ${Math.min(f.heldFrames, PAGE_LENGTHS[1])} frames`;
+    return `${trained}, and its clips were measured to keep their action up to ${seconds(f.heldFrames)}, so the page offers clips up to ${clipLengths(manifest)[1]} frames`;
   }
   return `${trained}, and the page offers clips up to that length`;
 }
@@ -52,7 +52,7 @@ export function explanation(manifest?: Manifest | null): string[] {
       'rhythm, pace and posture, whatever the action. Here z is simply drawn at random from a seed.',
     'During training, an action-aware "teacher" encoder sees the motion and its label and produces two vectors, ' +
       'gamma and beta. FiLM (feature-wise linear modulation) turns z into z\u2032 = gamma \u00d7 z + beta, which the ' +
-      `${decoder} turns back into a motion, frame by frame${trainedFor(f)}.`,
+      `${decoder} turns back into a motion, frame by frame${trainedFor(f, manifest)}.`,
     'At inference there is no motion to show the teacher, so the (gamma, beta) pairs it produced for the training ' +
       `motions are stored in ${bank}. Generating means: pick a bank entry of the action, modulate a random z, ` +
       'decode. Blending two entries (slider A\u2013B) morphs one action or style into another.',

@@ -79,7 +79,7 @@ def compute_losses(out: dict, motion: torch.Tensor, tc: TrainConfig, vertex_body
         total = total + tc.lambda_velocity * losses["velocity"]
     if out.get("recon_next") is not None:  # train.continuation_l2: the frames past the window, where the clip goes on
         after = slice(recon.shape[1], recon.shape[1] + out["recon_next"].shape[1])
-        going_on = torch.ones(full.shape[:2], dtype=torch.bool)[:, after] if full_valid is None else full_valid[:, after]
+        going_on = torch.ones_like(out["recon_next"][..., 0], dtype=torch.bool) if full_valid is None else full_valid[:, after]
         if keep is not None:
             going_on = going_on & keep[:, None]
         err = ((out["recon_next"] - full[:, after]) ** 2).mean(2)
