@@ -197,8 +197,9 @@ class Trainer:
         # the decoder learns to read the steps' phase from z (docs/experiments.md, "Limb dynamics")
         plain = self.step < tc.autoencoder_steps
         carried = None if plain or tc.carried_state_rate == 0 else self.carried_batch(len(motion))
+        next_frames = tc.continuation_l2 if self.step >= tc.continuation_from else 0
         out = self.net(motion, action, 0.0 if plain else tc.prior_z_rate, carried,
-                       prior_frames=tc.prior_decode_frames, next_frames=tc.continuation_l2)
+                       prior_frames=tc.prior_decode_frames, next_frames=next_frames)
         if carried is not None:
             self.carried = out["state"].detach()
         losses = compute_losses(out, motion, dataclasses.replace(tc, lambda_kl=0.0) if plain else tc,

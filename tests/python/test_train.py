@@ -309,3 +309,16 @@ def test_prior_decode_frames_trains_the_prior_rows_past_the_window(dataset, tmp_
                        ({"prior_decode_frames": 128, "prior_loss": "l2"}, "prior_loss")):
         with pytest.raises(ValueError, match=match):
             Trainer(small_config(dataset, prior_z_rate=0.5, **bad), str(tmp_path / "bad"), quiet=True)
+
+
+def test_the_continuation_l2_starts_at_continuation_from(dataset, tmp_path):
+    """train.continuation_from: the frames past the window are scored only from that step on."""
+    cfg = small_config(dataset, max_steps=4, prior_decode_frames=128, prior_z_rate=0.5, prior_loss="spectrum",
+                       continuation_l2=16, continuation_from=2)
+    trainer = Trainer(cfg, str(tmp_path / "late"), quiet=True)
+    before = [trainer.train_step() for _ in range(2)]
+    after = trainer.train_step()
+    assert all("continuation" not in rec for rec in before)
+    assert math.isfinite(after["continuation"]) and after["continuation"] > 0
+    with pytest.raises(ValueError, match="continuation_from"):
+        small_config(dataset, continuation_from=-1)

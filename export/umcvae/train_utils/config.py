@@ -90,6 +90,9 @@ class TrainConfig:
     # phase-blind loss of the long prior-z decodes does not. 0 (paper): the window's own frames. At
     # most prior_decode_frames - window_frames (the frames of the clip a batch holds).
     continuation_l2: int = 0
+    # Ours: the step from which continuation_l2 is on (0: from the first step, through the
+    # plain-autoencoder phase; e.g. autoencoder_steps: with the full loss only).
+    continuation_from: int = 0
     # Ours, for sequences: after the plain-autoencoder steps, this fraction of each batch's windows
     # start their GRUs from w * (the final state of another window of the previous batch, detached)
     # + (1 - w) * their own start state, w ~ U(0, 1), and must still reconstruct the window: a
@@ -124,7 +127,7 @@ class TrainConfig:
             if not getattr(self, name) > 0:
                 raise ValueError(f"train.{name} must be > 0, got {getattr(self, name)}")
         for name in ("lambda_pose", "lambda_vertex", "lambda_velocity", "lambda_kl", "lambda_agnostic", "weight_decay", "grad_clip",
-                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "prior_score_stride", "window_overhang", "continuation_l2", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
+                     "warmup_steps", "lr_hold_steps", "autoencoder_steps", "prior_decode_frames", "prior_score_stride", "window_overhang", "continuation_l2", "continuation_from", "vertex_subset", "vertex_frames", "num_threads", "fixed_windows"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0, got {getattr(self, name)}")
         for name in ("prior_z_rate", "carried_state_rate"):

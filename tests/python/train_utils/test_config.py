@@ -61,7 +61,7 @@ def test_shipped_configs_parse():
     names = {"bandai10.json", "smoke.json", "bandai10_equal_budget.json", "shipped_equal_budget.json", "wo_in.json",
              "wo_film.json", "wo_lr.json", "bandai18.json", "bandai10_any_length.json",
              "bandai10_any_length_periodic.json", "bandai10_window_overhang.json", "bandai10_clock_32.json",
-             "bandai10_continuation.json"}
+             "bandai10_continuation.json", "bandai10_continuation_late.json"}
     assert names == set(os.listdir(folder))  # one recipe: what produces a shipped artifact or a table row
     cfgs = {n: load_config(os.path.join(folder, n)) for n in names}
     assert not cfgs["wo_in.json"].model.instance_norm
@@ -88,6 +88,11 @@ def test_shipped_configs_parse():
     assert continuation.model == clock_32.model and continuation.train.continuation_l2 == 16
     assert dataclasses.replace(continuation.train, continuation_l2=0, release_checkpoint=None) == \
         dataclasses.replace(clock_32.train, release_checkpoint=None)
+    # and with it only from the end of the plain-autoencoder phase
+    late = cfgs["bandai10_continuation_late.json"]
+    assert late.model == continuation.model and late.train.continuation_from == late.train.autoencoder_steps == 3000
+    assert dataclasses.replace(late.train, continuation_from=0, release_checkpoint=None) == \
+        dataclasses.replace(continuation.train, release_checkpoint=None)
     assert cfgs["bandai18.json"].model.num_actions == 18  # the 18-action set (data/bandai18.npz)
     # every config names its dataset (none is assumed); the name comes from the file
     assert {n: (c.train.dataset, c.train.dataset_name) for n, c in cfgs.items() if n.startswith("bandai18")} == \
