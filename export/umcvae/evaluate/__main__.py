@@ -86,7 +86,7 @@ def main(argv=None) -> int:
         print(f"error: --workers must be >= 1, got {args.workers}", file=sys.stderr)
         return 2
     reps = 2 if args.quick else args.reps
-    cores = os.cpu_count() or 1
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1  # taskset's cores
     settings = Settings(data=args.data, models=args.models, recognizer=args.recognizer, ablations=args.ablations,
                         checkpoint=args.checkpoint, length=args.length, aug_steps=args.aug_steps, quick=args.quick,
                         threads=cores if args.workers == 1 else max(1, cores // args.workers))
