@@ -29,6 +29,7 @@ import numpy as np
 import torch
 
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.errors import InputError, first_line
 from umcvae.io_utils import atomic_write_bytes
 from umcvae.model import UMCVAE, model_from_checkpoint
@@ -205,7 +206,7 @@ def main(argv=None) -> int:
     if not os.path.exists(args.checkpoint):
         print(f"error: {args.checkpoint}: no such file, expected a UM-CVAE checkpoint (train with `python -m umcvae.train`)", file=sys.stderr)
         return 2
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(usable_cores())
     model, ckpt = model_from_checkpoint(args.checkpoint)
     dataset = args.dataset or ckpt["config"]["train"]["dataset"]
     clips = load_clips(repo_path(dataset), "train")

@@ -13,6 +13,7 @@ import tempfile
 import time
 
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.evaluate.figures import VARIABLE_LENGTHS
 from umcvae.evaluate.protocol import METRICS, summarise
 from umcvae.evaluate.recognizer import load_recognizer
@@ -75,7 +76,7 @@ def main(argv=None) -> int:
     p.add_argument("--long-clips", default="docs/long_clips.json",
                    help="a `python -m umcvae.evaluate.long_clips --json` result, kept in metrics.json when it is of "
                         "the models' decoder")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+    p.add_argument("--workers", type=int, default=usable_cores(),
                    help="worker processes of one thread each (umcvae.evaluate.tasks); 1: this process, every core")
     args = p.parse_args(argv)
     t0 = time.time()
@@ -86,7 +87,7 @@ def main(argv=None) -> int:
         print(f"error: --workers must be >= 1, got {args.workers}", file=sys.stderr)
         return 2
     reps = 2 if args.quick else args.reps
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1  # taskset's cores
+    cores = usable_cores()
     settings = Settings(data=args.data, models=args.models, recognizer=args.recognizer, ablations=args.ablations,
                         checkpoint=args.checkpoint, length=args.length, aug_steps=args.aug_steps, quick=args.quick,
                         threads=cores if args.workers == 1 else max(1, cores // args.workers))

@@ -20,6 +20,7 @@ import torch
 
 from umcvae.bank import cut_windows, film_parameters, keep_per_group, sequence_means
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.generators import TorchGenerator
 from umcvae.evaluate.protocol import evaluate_row
@@ -53,7 +54,7 @@ def main(argv=None) -> int:
     p.add_argument("--reps", type=int, default=3)
     p.add_argument("--choices", nargs="*", default=list(CHOICES), choices=CHOICES)
     args = p.parse_args(argv)
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(usable_cores())
     from umcvae.motion_joints import JointsFromPoses
     gen = TorchGenerator(args.checkpoint, bank_later=True)
     clips = load_clips(repo_path(gen.ckpt["config"]["train"]["dataset"]), "train")

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.protocol import features_of
 from umcvae.evaluate.recognizer import load_recognizer
@@ -98,7 +99,7 @@ def main(argv=None) -> int:
     p.add_argument("--body", default="public/models/body.glb")
     p.add_argument("--length", type=int, default=64)
     args = p.parse_args(argv)
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(usable_cores())
     from umcvae.motion_joints import JointsFromPoses
     real, _ = load_real(args.data)
     recognizer, _ = load_recognizer(args.recognizer)

@@ -6,6 +6,7 @@ import os
 import numpy as np
 
 from umcvae.bank_entries import expand_entries
+from umcvae.cores import usable_cores
 from umcvae.onnx_feeds import decoder_feeds
 from umcvae.skeleton import POSE_CHANNELS
 
@@ -53,7 +54,7 @@ class OnnxGenerator(BankGenerator):
         self.bank_action = np.array([e["action"] for e in expand_entries(bank["entries"], bank["count"])])
         self.latent_dim = self.manifest["decoder"]["latent_dim"]
         opts = ort.SessionOptions()
-        opts.intra_op_num_threads = threads or os.cpu_count() or 1
+        opts.intra_op_num_threads = threads or usable_cores()
         self.session = ort.InferenceSession(os.path.join(models_dir, self.manifest["decoder"]["file"]), opts,
                                             providers=["CPUExecutionProvider"])
         self.batch = batch

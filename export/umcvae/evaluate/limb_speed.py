@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 
 import numpy as np
 import torch
 
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.evaluate.compliance import decoded_training_windows
 from umcvae.evaluate.data import load_real
 from umcvae.evaluate.dynamics import LIMBS, limb_speed
@@ -57,7 +57,7 @@ def main(argv=None) -> int:
     p.add_argument("--body", default="public/models/body.glb")
     p.add_argument("--length", type=int, default=64)
     args = p.parse_args(argv)
-    torch.set_num_threads(os.cpu_count() or 1)
+    torch.set_num_threads(usable_cores())
     from umcvae.motion_joints import JointsFromPoses
     real, names = load_real(args.data)
     rows = limb_speeds(args.checkpoint, real, JointsFromPoses(args.body), names, args.length)
