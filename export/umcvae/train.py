@@ -27,6 +27,7 @@ import torch.distributed as dist
 from tqdm import tqdm
 
 from umcvae.cli import command
+from umcvae.cores import usable_cores
 from umcvae.errors import InputError
 from umcvae.io_utils import atomic_torch_save, atomic_write_json, load_checkpoint, sha256_file
 from umcvae.model import UMCVAE, count_parameters, model_config_of
@@ -54,7 +55,7 @@ class Trainer:
         self.world = dist.get_world_size() if self.distributed else 1
         prepare_run_dir(run_dir, resume, overwrite, clean=self.rank == 0)  # before minutes of loading
         self.allow_config_change, self.config_changes = allow_config_change, []
-        threads = tc.num_threads or os.cpu_count() or 1
+        threads = tc.num_threads or usable_cores()
         torch.set_num_threads(max(1, threads // self.world))
         seed_everything(tc.seed + self.rank)
 

@@ -111,7 +111,7 @@ class TrainConfig:
     vertex_frames: int = 8  # frames per window the vertex loss skins (random each step); 0 = all
     log_every: int = 10
     checkpoint_minutes: float = 3.0
-    num_threads: int = 0  # 0: os.cpu_count() (shared among torchrun processes)
+    num_threads: int = 0  # 0: umcvae.cores.usable_cores() (shared among torchrun processes)
     fixed_windows: int = 0  # > 0: train on this many fixed windows (overfit tests)
     release_checkpoint: str | None = None  # weights-only checkpoint written at the end
 
